@@ -1,0 +1,5 @@
+"""Policies users run on the SoftArm environments: baselines with an SB3-style predict()."""
+
+from .baselines import ArimotoPolicy
+
+__all__ = ["ArimotoPolicy"]

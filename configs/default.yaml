@@ -1,0 +1,96 @@
+# Default configuration of SoftArmHRC-v0. Keys match softarm_env/config.py (units in the names).
+# Joint numbers are plausible values for the UNIPI SoftArm, not measurements: see README.
+sim:
+  physics_dt_s: 0.001
+  control_dt_s: 0.01
+  gravity_m_per_s2: 9.81
+  solver_iterations: 50
+  blowup_joint_speed_rad_per_s: 50.0
+arm:
+  base_height_m: 0.3
+  base_radius_m: 0.05
+  joints:
+  - name: base_yaw
+    axis: yaw
+    lower_limit_rad: -1.309
+    upper_limit_rad: 1.309
+    neutral_angle_rad: 0.0
+    link_length_m: 0.0
+    link_radius_m: 0.07
+    link_mass_kg: 0.8
+    max_pressure_pa: 600000.0
+    muscle_a_m2: 0.00117
+    muscle_b_m2: 0.00333
+    rest_contraction: 0.15
+    lever_m: 0.03
+    muscle_length_m: 0.3
+    pressure_time_constant_s: 0.03
+    viscous_damping_nms_per_rad: 0.3
+  - name: shoulder_pitch
+    axis: pitch
+    lower_limit_rad: -0.349
+    upper_limit_rad: 1.396
+    neutral_angle_rad: 0.524
+    link_length_m: 0.35
+    link_radius_m: 0.035
+    link_mass_kg: 1.0
+    max_pressure_pa: 600000.0
+    muscle_a_m2: 0.00172
+    muscle_b_m2: 0.00556
+    rest_contraction: 0.15
+    lever_m: 0.03
+    muscle_length_m: 0.3
+    pressure_time_constant_s: 0.03
+    viscous_damping_nms_per_rad: 0.3
+  - name: elbow_pitch
+    axis: pitch
+    lower_limit_rad: -1.571
+    upper_limit_rad: 1.571
+    neutral_angle_rad: 0.0
+    link_length_m: 0.3
+    link_radius_m: 0.03
+    link_mass_kg: 0.6
+    max_pressure_pa: 600000.0
+    muscle_a_m2: 0.00129
+    muscle_b_m2: 0.00417
+    rest_contraction: 0.15
+    lever_m: 0.02
+    muscle_length_m: 0.25
+    pressure_time_constant_s: 0.03
+    viscous_damping_nms_per_rad: 0.1
+  min_stiffness_fraction: 0.1
+  contact_stiffness_n_per_m: 0.0
+  contact_damping_ns_per_m: 0.0
+arimoto:
+  kp_nm_per_rad:
+  - 6.0
+  - 10.0
+  - 4.0
+  kd_nms_per_rad:
+  - 1.5
+  - 2.0
+  - 0.5
+  gravity_compensation: true
+task:
+  time_limit_s: 5.0
+  success_tolerance_rad: 0.05
+  success_max_speed_rad_per_s: 0.1
+  limit_margin_rad: 0.1
+  min_start_target_distance_rad: 0.4
+  min_clearance_above_floor_m: 0.05
+  action_mode: absolute
+reward:
+  progress_weight_per_rad: 1.0
+  success_bonus: 10.0
+  impulse_weight_per_ns: 1.0
+render:
+  width_px: 320
+  height_px: 240
+  camera_target_m:
+  - 0.2
+  - 0.0
+  - 0.35
+  camera_distance_m: 1.6
+  camera_yaw_deg: 45.0
+  camera_pitch_deg: -25.0
+

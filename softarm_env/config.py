@@ -1,0 +1,355 @@
+"""Every setting of the environment, as frozen dataclasses with units in the names.
+
+`load_config(source)` builds an :class:`EnvConfig` from nothing (the defaults, which equal
+``configs/default.yaml``), a YAML path, or a nested dict of overrides. Unknown keys and
+out-of-range values raise :class:`ConfigError` naming the key path and the allowed range.
+
+Numbers with physical meaning live here and nowhere else.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any, Mapping, Union, get_args, get_origin, get_type_hints
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A config key is unknown, of the wrong type, or out of its allowed range."""
+
+
+def _rng(lo: float | None = None, hi: float | None = None, *, choices: tuple = ()) -> dict:
+    """Field metadata: closed range [lo, hi] (None = unbounded) or a set of choices."""
+    return {"range": (lo, hi), "choices": choices}
+
+
+def _f(default: Any, lo: float | None = None, hi: float | None = None, choices: tuple = ()):
+    return field(default=default, metadata=_rng(lo, hi, choices=choices))
+
+
+# --------------------------------------------------------------------------- physics
+@dataclass(frozen=True)
+class SimConfig:
+    """Physics and control timing."""
+
+    physics_dt_s: float = _f(0.001, 1e-5, 0.01)
+    control_dt_s: float = _f(0.01, 1e-4, 0.1)
+    gravity_m_per_s2: float = _f(9.81, 0.0, 20.0)
+    solver_iterations: int = _f(50, 1, 1000)
+    # Joint speed above which the state is a physics blow-up (rad/s); pybullet caps at 100.
+    blowup_joint_speed_rad_per_s: float = _f(50.0, 1.0, 99.0)
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return int(round(self.control_dt_s / self.physics_dt_s))
+
+
+# --------------------------------------------------------------------------- arm
+@dataclass(frozen=True)
+class JointConfig:
+    """One revolute joint, the link it moves, and its antagonistic McKibben pair.
+
+    Muscle model (method.md section 2): force F = p (a - b e), contraction e linear in the
+    joint angle around the rest contraction e0 with lever r and muscle length L. For the
+    pair: torque = r (a - b e0)(p1 - p2) - (r^2 b / L)(p1 + p2)(q - q_neutral).
+    """
+
+    name: str = "joint"
+    axis: str = _f("pitch", choices=("yaw", "pitch"))
+    lower_limit_rad: float = _f(-1.0, -math.pi, math.pi)
+    upper_limit_rad: float = _f(1.0, -math.pi, math.pi)
+    neutral_angle_rad: float = _f(0.0, -math.pi, math.pi)
+    # Link driven by this joint: a capsule along the link's x axis (yaw links: a sphere).
+    link_length_m: float = _f(0.3, 0.0, 2.0)
+    link_radius_m: float = _f(0.03, 0.005, 0.3)
+    link_mass_kg: float = _f(1.0, 0.01, 50.0)
+    # Muscle pair.
+    max_pressure_pa: float = _f(6.0e5, 1e4, 2e6)
+    muscle_a_m2: float = _f(1.7e-3, 1e-6, 1.0)
+    muscle_b_m2: float = _f(5.6e-3, 1e-6, 1.0)
+    rest_contraction: float = _f(0.15, 0.0, 0.5)
+    lever_m: float = _f(0.03, 1e-3, 0.5)
+    muscle_length_m: float = _f(0.3, 0.01, 2.0)
+    pressure_time_constant_s: float = _f(0.03, 1e-4, 1.0)
+    viscous_damping_nms_per_rad: float = _f(0.3, 0.0, 100.0)
+
+    @property
+    def torque_gain_m3(self) -> float:
+        """d torque / d (p1 - p2) = r (a - b e0), in N*m/Pa."""
+        return self.lever_m * (self.muscle_a_m2 - self.muscle_b_m2 * self.rest_contraction)
+
+    @property
+    def stiffness_gain_m3(self) -> float:
+        """d stiffness / d (p1 + p2) = r^2 b / L, in (N*m/rad)/Pa."""
+        return self.lever_m**2 * self.muscle_b_m2 / self.muscle_length_m
+
+    @property
+    def max_stiffness_nm_per_rad(self) -> float:
+        """Stiffness at total pressure p_max, the largest with the full torque range."""
+        return self.stiffness_gain_m3 * self.max_pressure_pa
+
+    @property
+    def max_torque_nm(self) -> float:
+        """Largest torque from the pressure difference, at total pressure p_max (N*m)."""
+        return self.torque_gain_m3 * self.max_pressure_pa
+
+
+def _default_joints() -> tuple[JointConfig, ...]:
+    return (
+        JointConfig(name="base_yaw", axis="yaw", lower_limit_rad=-1.309, upper_limit_rad=1.309,
+                    neutral_angle_rad=0.0, link_length_m=0.0, link_radius_m=0.07,
+                    link_mass_kg=0.8, muscle_a_m2=1.17e-3, muscle_b_m2=3.33e-3,
+                    lever_m=0.03, muscle_length_m=0.3, viscous_damping_nms_per_rad=0.3),
+        JointConfig(name="shoulder_pitch", axis="pitch", lower_limit_rad=-0.349,
+                    upper_limit_rad=1.396, neutral_angle_rad=0.524, link_length_m=0.35,
+                    link_radius_m=0.035, link_mass_kg=1.0, muscle_a_m2=1.72e-3,
+                    muscle_b_m2=5.56e-3, lever_m=0.03, muscle_length_m=0.3,
+                    viscous_damping_nms_per_rad=0.3),
+        JointConfig(name="elbow_pitch", axis="pitch", lower_limit_rad=-1.571,
+                    upper_limit_rad=1.571, neutral_angle_rad=0.0, link_length_m=0.30,
+                    link_radius_m=0.03, link_mass_kg=0.6, muscle_a_m2=1.29e-3,
+                    muscle_b_m2=4.17e-3, lever_m=0.02, muscle_length_m=0.25,
+                    viscous_damping_nms_per_rad=0.1),
+    )
+
+
+@dataclass(frozen=True)
+class ArmConfig:
+    """The SoftArm: a fixed column, a yaw joint on top, then shoulder and elbow pitch."""
+
+    base_height_m: float = _f(0.30, 0.05, 2.0)
+    base_radius_m: float = _f(0.05, 0.01, 0.5)
+    joints: tuple[JointConfig, ...] = field(default_factory=_default_joints)
+    # Stiffness fraction the action's lowest stiffness command maps to.
+    min_stiffness_fraction: float = _f(0.1, 0.01, 1.0)
+    # Contact stiffness/damping given to the arm links (pybullet soft contact).
+    contact_stiffness_n_per_m: float = _f(0.0, 0.0, 1e9)
+    contact_damping_ns_per_m: float = _f(0.0, 0.0, 1e7)
+
+    @property
+    def n_joints(self) -> int:
+        return len(self.joints)
+
+
+# --------------------------------------------------------------------------- control
+@dataclass(frozen=True)
+class ArimotoConfig:
+    """Joint PD plus gravity compensation: tau = Kp (q_d - q) - Kd qdot + g(q)."""
+
+    kp_nm_per_rad: tuple[float, ...] = _f((6.0, 10.0, 4.0), 0.0, 1e4)
+    kd_nms_per_rad: tuple[float, ...] = _f((1.5, 2.0, 0.5), 0.0, 1e3)
+    gravity_compensation: bool = True
+
+
+# --------------------------------------------------------------------------- task
+@dataclass(frozen=True)
+class TaskConfig:
+    """Point-to-point motion in joint space."""
+
+    time_limit_s: float = _f(5.0, 0.01, 3600.0)
+    success_tolerance_rad: float = _f(0.05, 1e-4, 1.0)
+    success_max_speed_rad_per_s: float = _f(0.1, 1e-4, 10.0)
+    # Start/target are drawn this far inside the joint limits (rad).
+    limit_margin_rad: float = _f(0.1, 0.0, 1.0)
+    min_start_target_distance_rad: float = _f(0.4, 0.0, 5.0)
+    # Lowest point of the arm (capsule surfaces) allowed at start and target (m above floor).
+    min_clearance_above_floor_m: float = _f(0.05, 0.0, 1.0)
+    # "absolute": the action is the actuator command.
+    action_mode: str = _f("absolute", choices=("absolute",))
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """reward = progress + success + impact, each term weighted here."""
+
+    progress_weight_per_rad: float = _f(1.0, 0.0, 1e6)
+    success_bonus: float = _f(10.0, 0.0, 1e6)
+    impulse_weight_per_ns: float = _f(1.0, 0.0, 1e6)
+
+
+@dataclass(frozen=True)
+class RenderConfig:
+    """The fixed viewpoint of render_mode='rgb_array'."""
+
+    width_px: int = _f(320, 16, 4096)
+    height_px: int = _f(240, 16, 4096)
+    camera_target_m: tuple[float, ...] = _f((0.2, 0.0, 0.35), -10.0, 10.0)
+    camera_distance_m: float = _f(1.6, 0.1, 20.0)
+    camera_yaw_deg: float = _f(45.0, -360.0, 360.0)
+    camera_pitch_deg: float = _f(-25.0, -90.0, 90.0)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    sim: SimConfig = field(default_factory=SimConfig)
+    arm: ArmConfig = field(default_factory=ArmConfig)
+    arimoto: ArimotoConfig = field(default_factory=ArimotoConfig)
+    task: TaskConfig = field(default_factory=TaskConfig)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    render: RenderConfig = field(default_factory=RenderConfig)
+
+    @property
+    def max_episode_steps(self) -> int:
+        return int(math.ceil(self.task.time_limit_s / self.sim.control_dt_s - 1e-9))
+
+
+# --------------------------------------------------------------------------- loading
+def _check_range(value: Any, meta: Mapping, path: str) -> None:
+    choices = meta.get("choices") or ()
+    if choices and value not in choices:
+        raise ConfigError(f"{path} = {value!r} is not allowed; choose one of {list(choices)}")
+    lo, hi = meta.get("range", (None, None))
+    items = value if isinstance(value, tuple) else (value,)
+    for v in items:
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            if not math.isfinite(v) or (lo is not None and v < lo) or (hi is not None and v > hi):
+                raise ConfigError(f"{path} = {value!r} is out of range; allowed [{lo}, {hi}]")
+
+
+def _coerce(value: Any, tp: Any, meta: Mapping, path: str) -> Any:
+    origin = get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        if isinstance(value, tp):
+            return value
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"{path} must be a mapping, got {value!r}")
+        return _build(tp, value, path)
+    if origin is tuple:
+        (item_tp, *_rest) = get_args(tp)
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{path} must be a list, got {value!r}")
+        return tuple(_coerce(v, item_tp, {}, f"{path}[{i}]") for i, v in enumerate(value))
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{path} must be true or false, got {value!r}")
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{path} must be an integer, got {value!r}")
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{path} must be a number, got {value!r}")
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{path} must be a string, got {value!r}")
+        return value
+    raise ConfigError(f"{path}: unsupported type {tp}")  # pragma: no cover
+
+
+def _build(cls: type, data: Mapping, path: str, base: Any = None) -> Any:
+    """Build dataclass `cls` from `data`, starting from `base` (or the defaults)."""
+    hints = get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        where = path or "config"
+        raise ConfigError(f"unknown key(s) {unknown} in {where}; known keys: {sorted(fields)}")
+    base = base if base is not None else cls()
+    values = {}
+    for name, f in fields.items():
+        key_path = f"{path}.{name}" if path else name
+        current = getattr(base, name)
+        if name not in data:
+            values[name] = current
+            continue
+        raw = data[name]
+        tp = hints[name]
+        if dataclasses.is_dataclass(tp) and isinstance(raw, Mapping):
+            values[name] = _build(tp, raw, key_path, base=current)
+        elif get_origin(tp) is tuple and dataclasses.is_dataclass(get_args(tp)[0]):
+            values[name] = _build_joint_list(get_args(tp)[0], raw, current, key_path)
+        else:
+            values[name] = _coerce(raw, tp, f.metadata, key_path)
+        _check_range(values[name], f.metadata, key_path)
+    obj = cls(**values)
+    _validate(obj, path)
+    return obj
+
+
+def _build_joint_list(item_cls: type, raw: Any, current: tuple, path: str) -> tuple:
+    """A list of dataclasses; entry i of `raw` overrides item i, later items are kept."""
+    if not isinstance(raw, (list, tuple)):
+        raise ConfigError(f"{path} must be a list, got {raw!r}")
+    items = []
+    for i, entry in enumerate(raw):
+        base = current[i] if i < len(current) else None
+        if not isinstance(entry, Mapping):
+            raise ConfigError(f"{path}[{i}] must be a mapping, got {entry!r}")
+        items.append(_build(item_cls, entry, f"{path}[{i}]", base=base))
+    return tuple(items) + tuple(current[len(items):])
+
+
+def _validate(obj: Any, path: str) -> None:
+    """Cross-field checks."""
+    p = (path + ".") if path else ""
+    if isinstance(obj, SimConfig):
+        ratio = obj.control_dt_s / obj.physics_dt_s
+        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+            raise ConfigError(
+                f"{p}control_dt_s = {obj.control_dt_s} must be a whole multiple of "
+                f"{p}physics_dt_s = {obj.physics_dt_s} (ratio {ratio:.6g})")
+    if isinstance(obj, JointConfig):
+        if not obj.lower_limit_rad < obj.upper_limit_rad:
+            raise ConfigError(f"{p}lower_limit_rad = {obj.lower_limit_rad} must be below "
+                              f"upper_limit_rad = {obj.upper_limit_rad}")
+        if obj.torque_gain_m3 <= 0:
+            raise ConfigError(f"{p}muscle_a_m2 = {obj.muscle_a_m2} must exceed muscle_b_m2 * "
+                              f"rest_contraction = {obj.muscle_b_m2 * obj.rest_contraction}")
+    if isinstance(obj, ArmConfig):
+        if obj.n_joints != 3:
+            raise ConfigError(f"{p}joints has {obj.n_joints} entries; the SoftArm has 3")
+    if isinstance(obj, ArimotoConfig):
+        for name in ("kp_nm_per_rad", "kd_nms_per_rad"):
+            if len(getattr(obj, name)) != 3:
+                raise ConfigError(f"{p}{name} = {getattr(obj, name)} needs 3 values (one per joint)")
+    if isinstance(obj, RenderConfig) and len(obj.camera_target_m) != 3:
+        raise ConfigError(f"{p}camera_target_m = {obj.camera_target_m} needs 3 values (x, y, z)")
+
+
+ConfigSource = Union[None, str, os.PathLike, Mapping[str, Any], EnvConfig]
+
+
+def load_config(source: ConfigSource = None, overrides: Mapping[str, Any] | None = None) -> EnvConfig:
+    """EnvConfig from defaults (None), a YAML file path, a nested dict, or an EnvConfig.
+
+    `overrides` (a nested dict) is applied on top.
+    """
+    if source is None:
+        cfg = EnvConfig()
+    elif isinstance(source, EnvConfig):
+        cfg = source
+    elif isinstance(source, Mapping):
+        cfg = _build(EnvConfig, source, "")
+    elif isinstance(source, (str, os.PathLike)):
+        path = os.fspath(source)
+        if not os.path.isfile(path):
+            raise ConfigError(f"config file {path!r} does not exist")
+        with open(path, encoding="utf-8") as fh:
+            try:
+                data = yaml.safe_load(fh) or {}
+            except yaml.YAMLError as exc:
+                raise ConfigError(f"config file {path!r} is not valid YAML: {exc}") from exc
+        if not isinstance(data, Mapping):
+            raise ConfigError(f"config file {path!r} must hold a mapping at top level")
+        cfg = _build(EnvConfig, data, "")
+    else:
+        raise ConfigError(f"config must be None, a path, a dict or an EnvConfig, got {type(source)}")
+    if overrides:
+        cfg = _build(EnvConfig, overrides, "", base=cfg)
+    return cfg
+
+
+def config_to_dict(cfg: Any) -> Any:
+    """Plain nested dict/list form of a config (for YAML dumps and hashing)."""
+    if dataclasses.is_dataclass(cfg):
+        return {f.name: config_to_dict(getattr(cfg, f.name)) for f in dataclasses.fields(cfg)}
+    if isinstance(cfg, tuple):
+        return [config_to_dict(v) for v in cfg]
+    return cfg

@@ -1,0 +1,240 @@
+"""SoftArmHRCEnv: the SoftArm with variable-stiffness joints as a Gymnasium environment.
+
+One control step (control_dt_s) = decode action -> allocate pressures -> `substeps`
+physics steps (pressure lag, VSA torque re-applied every step, contact impulse summed)
+-> observe -> reward terms.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pybullet as pb
+from gymnasium import spaces
+
+from .arm import SoftArm
+from .config import ConfigSource, EnvConfig, load_config
+from .kinematics import ArmKinematics
+from .sim import PhysicsClient
+from .task import PointToPointTask
+from .vsa import VSABank
+
+# Observation slots, in order: name -> width. README documents each one.
+OBS_LAYOUT: tuple[tuple[str, int], ...] = (
+    ("joint_angle_rad", 3),
+    ("joint_speed_rad_per_s", 3),
+    ("stiffness_fraction", 3),
+    ("target_angle_rad", 3),
+)
+
+
+def obs_slices(layout: tuple[tuple[str, int], ...] = OBS_LAYOUT) -> dict[str, slice]:
+    """name -> slice of the flat observation."""
+    out, start = {}, 0
+    for name, width in layout:
+        out[name] = slice(start, start + width)
+        start += width
+    return out
+
+
+class SoftArmHRCEnv(gym.Env):
+    """Point-to-point motion of the 3-DOF SoftArm with antagonistic VSA joints.
+
+    Action (Box [-1, 1]^6): per joint a torque command u_tau and a stiffness command u_s.
+    tau_desired = u_tau * max_torque_nm; stiffness fraction = s_min + (u_s + 1)/2 (1 - s_min).
+    Finite out-of-range actions are clipped to [-1, 1]; NaN/inf or a wrong shape raise.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 100}
+
+    def __init__(self, config: ConfigSource = None, render_mode: str | None = None,
+                 overrides: dict | None = None) -> None:
+        super().__init__()
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode={render_mode!r} is not one of "
+                             f"{self.metadata['render_modes']}")
+        self.config: EnvConfig = load_config(config, overrides)
+        cfg = self.config
+        self.render_mode = render_mode
+        self.metadata = {**type(self).metadata, "render_fps": round(1.0 / cfg.sim.control_dt_s)}
+        self.dt = cfg.sim.control_dt_s
+        self.substeps = cfg.sim.substeps
+        self.max_episode_steps = cfg.max_episode_steps
+
+        self.kinematics = ArmKinematics(cfg.arm, cfg.sim.gravity_m_per_s2)
+        self.vsa = VSABank(cfg.arm.joints)
+        self._lag = self.vsa.lag_factor(cfg.sim.physics_dt_s)
+        self.task = PointToPointTask(cfg.task, cfg.reward, self.kinematics, self._holdable)
+
+        self.sim = PhysicsClient(cfg.sim.physics_dt_s, cfg.sim.gravity_m_per_s2,
+                                 cfg.sim.solver_iterations, gui=(render_mode == "human"))
+        self.arm = SoftArm(self.sim, cfg.arm)
+
+        self.obs_slices = obs_slices()
+        low, high = self._observation_bounds()
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2 * 3,), dtype=np.float32)
+
+        self._q = np.zeros(3)
+        self._qdot = np.zeros(3)
+        self._distance = 0.0
+        self._steps = 0
+        self._view = None
+
+    # ------------------------------------------------------------------ spaces
+    def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        k = self.kinematics
+        slack = 0.2
+        speed = self.config.sim.blowup_joint_speed_rad_per_s
+        bounds = {
+            "joint_angle_rad": (k.lower_limit_rad - slack, k.upper_limit_rad + slack),
+            "joint_speed_rad_per_s": (np.full(3, -speed), np.full(3, speed)),
+            "stiffness_fraction": (np.zeros(3), np.ones(3)),
+            "target_angle_rad": (k.lower_limit_rad, k.upper_limit_rad),
+        }
+        low = np.concatenate([bounds[name][0] for name, _ in OBS_LAYOUT]).astype(np.float32)
+        high = np.concatenate([bounds[name][1] for name, _ in OBS_LAYOUT]).astype(np.float32)
+        return low, high
+
+    def _holdable(self, q: np.ndarray) -> np.ndarray:
+        """Whether q (N, 3) can be held against gravity at full stiffness, with 20 % margin."""
+        lo, hi = self.vsa.torque_range_nm(self.vsa.max_pressure_pa, q)
+        g = self.kinematics.gravity_torque(q)
+        return np.all((g >= 0.8 * lo) & (g <= 0.8 * hi), axis=-1)
+
+    # ------------------------------------------------------------------ action
+    def check_action(self, action: Any) -> np.ndarray:
+        """The action as a float array of shape (6,), clipped to [-1, 1].
+
+        Raises ValueError for a wrong shape or non-finite entries.
+        """
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action has non-finite entries at {np.flatnonzero(~np.isfinite(a)).tolist()}: {a}")
+        return np.clip(a, -1.0, 1.0)
+
+    def decode_action(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(desired torque (3,) N*m, desired stiffness (3,) N*m/rad) from a clipped action."""
+        s_min = self.config.arm.min_stiffness_fraction
+        torque = action[:3] * self.vsa.max_torque_nm
+        fraction = s_min + 0.5 * (action[3:] + 1.0) * (1.0 - s_min)
+        return torque, fraction * self.vsa.max_stiffness_nm_per_rad
+
+    def encode_action(self, torque_nm: np.ndarray, stiffness_fraction: np.ndarray) -> np.ndarray:
+        """Inverse of decode_action (clipped to [-1, 1])."""
+        s_min = self.config.arm.min_stiffness_fraction
+        u_tau = np.asarray(torque_nm) / self.vsa.max_torque_nm
+        u_s = 2.0 * (np.asarray(stiffness_fraction) - s_min) / (1.0 - s_min) - 1.0 if s_min < 1 else np.ones(3)
+        return np.clip(np.concatenate([u_tau, u_s]), -1.0, 1.0).astype(np.float32)
+
+    # ------------------------------------------------------------------ gym API
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        start, _target = self.task.sample(self.np_random)
+        self.arm.reset(start)
+        self.vsa.reset(1.0, start, self.kinematics.gravity_torque(start))
+        self._q, self._qdot = self.arm.joint_state()
+        self._distance = self.task.distance_rad(self._q)
+        self._steps = 0
+        info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(),
+                "distance_to_target_rad": self._distance}
+        return self._observation(), info
+
+    def step(self, action):
+        a = self.check_action(action)
+        torque_cmd, stiffness_cmd = self.decode_action(a)
+        alloc = self.vsa.allocate(torque_cmd, stiffness_cmd, self._q)
+        self.vsa.command(alloc)
+
+        impulse_ns, peak_force_n, blowup = self._run_substeps()
+        self._steps += 1
+
+        q, qdot = self._q, self._qdot
+        info: dict[str, Any] = {
+            "impulse_ns": impulse_ns,
+            "peak_contact_force_n": peak_force_n,
+            "torque_command_nm": alloc.torque_nm,
+            "stiffness_command_nm_per_rad": alloc.stiffness_nm_per_rad,
+            "torque_saturated": alloc.torque_saturated,
+            "stiffness_nm_per_rad": self.vsa.stiffness_nm_per_rad.copy(),
+            "pressures_pa": np.stack([self.vsa.p1_pa, self.vsa.p2_pa]),
+        }
+        terminated = truncated = False
+        if blowup:
+            truncated = True
+            info["truncation_reason"] = "physics_blowup"
+            terms = {"reward_progress": 0.0, "reward_success": 0.0,
+                     "reward_impact": self.task.reward_terms(0.0, 0.0, False, impulse_ns)["reward_impact"]}
+            success = False
+        else:
+            distance = self.task.distance_rad(q)
+            success = self.task.is_success(q, qdot)
+            terms = self.task.reward_terms(self._distance, distance, success, impulse_ns)
+            self._distance = distance
+            terminated = success
+            if not terminated and self._steps >= self.max_episode_steps:
+                truncated = True
+                info["truncation_reason"] = "time_limit"
+        info.update(terms)
+        info["is_success"] = success
+        info["distance_to_target_rad"] = self._distance
+        reward = float(sum(terms.values()))
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), reward, terminated, truncated, info
+
+    def _run_substeps(self) -> tuple[float, float, bool]:
+        """Advance one control step; returns (impulse N*s, peak force N, blew up)."""
+        dt = self.sim.physics_dt_s
+        limit = self.config.sim.blowup_joint_speed_rad_per_s
+        q, qdot = self._q, self._qdot
+        impulse, peak = 0.0, 0.0
+        for _ in range(self.substeps):
+            self.vsa.step_pressures(self._lag)
+            self.arm.apply_torques(self.vsa.torque(q, qdot))
+            self.sim.step()
+            q, qdot = self.arm.joint_state()
+            contacts = self.arm.contacts()
+            if contacts:
+                force = sum(c[3] for c in contacts)
+                impulse += force * dt
+                peak = max(peak, force)
+            if not (np.all(np.isfinite(q)) and np.all(np.abs(qdot) <= limit)):
+                self._q, self._qdot = np.nan_to_num(q), np.nan_to_num(qdot)
+                return impulse, peak, True
+        self._q, self._qdot = q, qdot
+        return impulse, peak, False
+
+    def _observation(self) -> np.ndarray:
+        parts = {
+            "joint_angle_rad": self._q,
+            "joint_speed_rad_per_s": self._qdot,
+            "stiffness_fraction": self.vsa.stiffness_fraction,
+            "target_angle_rad": self.task.target_rad,
+        }
+        obs = np.concatenate([parts[name] for name, _ in OBS_LAYOUT]).astype(np.float32)
+        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        rc = self.config.render
+        cid = self.sim.id
+        if self._view is None:
+            view = pb.computeViewMatrixFromYawPitchRoll(
+                list(rc.camera_target_m), rc.camera_distance_m, rc.camera_yaw_deg,
+                rc.camera_pitch_deg, 0.0, 2, physicsClientId=cid)
+            proj = pb.computeProjectionMatrixFOV(50.0, rc.width_px / rc.height_px, 0.05, 10.0,
+                                                 physicsClientId=cid)
+            self._view = (view, proj)
+        _, _, rgba, _, _ = pb.getCameraImage(rc.width_px, rc.height_px, self._view[0], self._view[1],
+                                             renderer=pb.ER_TINY_RENDERER, physicsClientId=cid)
+        return np.reshape(np.asarray(rgba, dtype=np.uint8), (rc.height_px, rc.width_px, 4))[..., :3].copy()
+
+    def close(self) -> None:
+        if getattr(self, "sim", None) is not None:
+            self.sim.close()

@@ -1,0 +1,90 @@
+"""Forward kinematics, link primitives and gravity torque of the SoftArm, in pure numpy.
+
+Geometry (all in the world frame, metres): a fixed column from the floor to height h;
+joint 1 (yaw, about z) at its top; joint 2 (shoulder pitch) at the same point; joint 3
+(elbow pitch) at the end of the upper arm. A pitch angle q > 0 raises the link. At q = 0
+the arm points straight along +x, horizontally.
+
+The same capsules (segment + radius) are used by pybullet (URDF), by the depth tables of
+the perception layer and by the controllers' models, so all three see one arm.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import ArmConfig
+
+
+@dataclass(frozen=True)
+class Capsules:
+    """Arm primitives for N configurations: segment ends p0, p1 (N, S, 3) and radii (S,).
+
+    A sphere is a capsule of zero length.
+    """
+
+    p0: np.ndarray
+    p1: np.ndarray
+    radius_m: np.ndarray
+    names: tuple[str, ...]
+
+
+class ArmKinematics:
+    """Kinematic and static model of the 3-DOF arm, vectorised over configurations."""
+
+    def __init__(self, cfg: ArmConfig, gravity_m_per_s2: float = 9.81) -> None:
+        self.cfg = cfg
+        j1, j2, j3 = cfg.joints
+        self.base_height_m = cfg.base_height_m
+        self.upper_arm_m = j2.link_length_m
+        self.forearm_m = j3.link_length_m
+        self.mass_kg = np.array([j.link_mass_kg for j in cfg.joints])
+        self.gravity_m_per_s2 = gravity_m_per_s2
+        self.lower_limit_rad = np.array([j.lower_limit_rad for j in cfg.joints])
+        self.upper_limit_rad = np.array([j.upper_limit_rad for j in cfg.joints])
+        self.radius_m = np.array(
+            [cfg.base_radius_m, j1.link_radius_m, j2.link_radius_m, j3.link_radius_m])
+        self.link_names = ("column", j1.name, j2.name, j3.name)
+
+    def points(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """Shoulder, elbow and tip positions (..., 3) for joint angles q (..., 3) in rad."""
+        q = np.asarray(q, dtype=float)
+        yaw, pitch2 = q[..., 0], q[..., 1]
+        pitch3 = pitch2 + q[..., 2]
+        cy, sy = np.cos(yaw), np.sin(yaw)
+        d2 = np.stack([cy * np.cos(pitch2), sy * np.cos(pitch2), np.sin(pitch2)], axis=-1)
+        d3 = np.stack([cy * np.cos(pitch3), sy * np.cos(pitch3), np.sin(pitch3)], axis=-1)
+        shoulder = np.zeros(q.shape[:-1] + (3,))
+        shoulder[..., 2] = self.base_height_m
+        elbow = shoulder + self.upper_arm_m * d2
+        tip = elbow + self.forearm_m * d3
+        return {"shoulder": shoulder, "elbow": elbow, "tip": tip}
+
+    def capsules(self, q: np.ndarray) -> Capsules:
+        """The arm's primitives for configurations q (N, 3): column, yaw housing, links."""
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        pts = self.points(q)
+        n = q.shape[0]
+        floor = np.zeros((n, 3))
+        p0 = np.stack([floor, pts["shoulder"], pts["shoulder"], pts["elbow"]], axis=1)
+        p1 = np.stack([pts["shoulder"], pts["shoulder"], pts["elbow"], pts["tip"]], axis=1)
+        return Capsules(p0=p0, p1=p1, radius_m=self.radius_m, names=self.link_names)
+
+    def lowest_point_m(self, q: np.ndarray) -> np.ndarray:
+        """Lowest height (N,) of the moving links' surfaces (m), for floor clearance."""
+        caps = self.capsules(q)
+        z = np.minimum(caps.p0[:, 1:, 2], caps.p1[:, 1:, 2]) - caps.radius_m[1:]
+        return z.min(axis=1)
+
+    def gravity_torque(self, q: np.ndarray) -> np.ndarray:
+        """Joint torques (..., 3) in N*m that hold the arm still against gravity at q."""
+        q = np.asarray(q, dtype=float)
+        g = self.gravity_m_per_s2
+        m2, m3 = self.mass_kg[1], self.mass_kg[2]
+        c2 = np.cos(q[..., 1])
+        c23 = np.cos(q[..., 1] + q[..., 2])
+        tau3 = g * m3 * 0.5 * self.forearm_m * c23
+        tau2 = g * (m2 * 0.5 * self.upper_arm_m * c2 + m3 * self.upper_arm_m * c2) + tau3
+        return np.stack([np.zeros_like(tau2), tau2, tau3], axis=-1)

@@ -1,0 +1,71 @@
+"""Point-to-point task in joint space: sampling, success, and the reward terms."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from .config import RewardConfig, TaskConfig
+from .kinematics import ArmKinematics
+
+Feasible = Callable[[np.ndarray], np.ndarray]
+
+
+class PointToPointTask:
+    """Start and target drawn inside the joint limits, above the floor, holdable.
+
+    `holdable(q (N, 3)) -> (N,) bool` says whether the actuators can hold q against
+    gravity; the env passes the VSA model's answer.
+    """
+
+    def __init__(self, cfg: TaskConfig, reward_cfg: RewardConfig, kinematics: ArmKinematics,
+                 holdable: Feasible) -> None:
+        self.cfg = cfg
+        self.reward_cfg = reward_cfg
+        self.kin = kinematics
+        self.holdable = holdable
+        self.low = kinematics.lower_limit_rad + cfg.limit_margin_rad
+        self.high = kinematics.upper_limit_rad - cfg.limit_margin_rad
+        self.target_rad = np.zeros(3)
+
+    def _valid(self, q: np.ndarray) -> np.ndarray:
+        return (self.kin.lowest_point_m(q) >= self.cfg.min_clearance_above_floor_m) & self.holdable(q)
+
+    def sample_configuration(self, rng: np.random.Generator, n: int = 1) -> np.ndarray:
+        """n valid configurations (n, 3), drawn uniformly and rejected until valid."""
+        out = np.empty((0, 3))
+        for _ in range(1000):
+            q = rng.uniform(self.low, self.high, size=(max(4 * n, 16), 3))
+            out = np.concatenate([out, q[self._valid(q)]])
+            if len(out) >= n:
+                return out[:n]
+        raise RuntimeError("could not sample valid configurations: check joint limits and "
+                           "task.min_clearance_above_floor_m")
+
+    def sample(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """(start, target), at least min_start_target_distance_rad apart."""
+        for _ in range(1000):
+            start, target = self.sample_configuration(rng, 2)
+            if np.linalg.norm(target - start) >= self.cfg.min_start_target_distance_rad:
+                self.target_rad = target
+                return start, target
+        raise RuntimeError("could not sample start/target far enough apart: "
+                           "lower task.min_start_target_distance_rad")
+
+    def distance_rad(self, q: np.ndarray) -> float:
+        return float(np.linalg.norm(self.target_rad - q))
+
+    def is_success(self, q: np.ndarray, qdot: np.ndarray) -> bool:
+        return (self.distance_rad(q) <= self.cfg.success_tolerance_rad
+                and float(np.linalg.norm(qdot)) <= self.cfg.success_max_speed_rad_per_s)
+
+    def reward_terms(self, previous_distance_rad: float, distance_rad: float, success: bool,
+                     impulse_ns: float) -> dict[str, float]:
+        """Named reward terms; the reward is their sum."""
+        w = self.reward_cfg
+        return {
+            "reward_progress": w.progress_weight_per_rad * (previous_distance_rad - distance_rad),
+            "reward_success": w.success_bonus if success else 0.0,
+            "reward_impact": -w.impulse_weight_per_ns * impulse_ns,
+        }

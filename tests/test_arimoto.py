@@ -1,0 +1,41 @@
+import numpy as np
+
+from agents import ArimotoPolicy
+from softarm_env.config import EnvConfig
+from softarm_env.control import ArimotoController
+from softarm_env.kinematics import ArmKinematics
+
+
+def test_gravity_model_matches_finite_difference_of_potential():
+    kin = ArmKinematics(EnvConfig().arm)
+    q = np.array([0.3, 0.4, -0.7])
+
+    def potential(q):
+        pts = kin.points(q)
+        m = kin.mass_kg
+        com2 = 0.5 * (pts["shoulder"] + pts["elbow"])
+        com3 = 0.5 * (pts["elbow"] + pts["tip"])
+        return kin.gravity_m_per_s2 * (m[1] * com2[2] + m[2] * com3[2])
+
+    eps = 1e-6
+    grad = [(potential(q + eps * e) - potential(q - eps * e)) / (2 * eps) for e in np.eye(3)]
+    np.testing.assert_allclose(kin.gravity_torque(q), grad, atol=1e-6)
+
+
+def test_pd_law():
+    c = ArimotoController(np.array([2.0, 3.0, 4.0]), np.array([1.0, 1.0, 1.0]))
+    tau = c.torque(np.zeros(3), np.array([1.0, 0.0, 0.0]), np.array([1.0, 1.0, -1.0]))
+    np.testing.assert_allclose(tau, [1.0, 3.0, -4.0])
+
+
+def test_step_response_settles_at_reachable_targets(make_env):
+    env = make_env()
+    policy = ArimotoPolicy(env)
+    for seed in range(4):
+        obs, info = env.reset(seed=seed)
+        for t in range(env.unwrapped.max_episode_steps):
+            obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+            if terminated or truncated:
+                break
+        assert terminated and info["is_success"], f"seed {seed}: {info['distance_to_target_rad']}"
+        assert info["distance_to_target_rad"] <= env.unwrapped.config.task.success_tolerance_rad

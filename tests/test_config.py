@@ -1,0 +1,62 @@
+from pathlib import Path
+
+import pytest
+
+from softarm_env.config import ConfigError, EnvConfig, load_config
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_default_yaml_equals_dataclass_defaults():
+    assert load_config(ROOT / "configs" / "default.yaml") == EnvConfig()
+
+
+def test_dict_overrides_nested_and_joint_list():
+    cfg = load_config({"sim": {"physics_dt_s": 0.002}, "arm": {"joints": [{}, {"link_mass_kg": 2.0}]}})
+    assert cfg.sim.physics_dt_s == 0.002 and cfg.sim.substeps == 5
+    assert cfg.arm.joints[1].link_mass_kg == 2.0
+    assert cfg.arm.joints[1].name == EnvConfig().arm.joints[1].name  # other fields kept
+    assert cfg.arm.joints[2] == EnvConfig().arm.joints[2]
+
+
+def test_unknown_key_is_named():
+    with pytest.raises(ConfigError, match="physics_dt"):
+        load_config({"sim": {"physics_dt": 0.001}})
+    with pytest.raises(ConfigError, match="bogus"):
+        load_config({"bogus": {}})
+
+
+def test_out_of_range_names_key_and_range():
+    with pytest.raises(ConfigError, match=r"task\.success_tolerance_rad.*\[0\.0001, 1\.0\]"):
+        load_config({"task": {"success_tolerance_rad": 5.0}})
+    with pytest.raises(ConfigError, match=r"arm\.joints\[2\]\.link_mass_kg"):
+        load_config({"arm": {"joints": [{}, {}, {"link_mass_kg": -1.0}]}})
+    with pytest.raises(ConfigError, match="nan"):
+        load_config({"sim": {"gravity_m_per_s2": float("nan")}})
+
+
+def test_control_period_must_be_whole_number_of_physics_steps():
+    with pytest.raises(ConfigError, match="whole multiple"):
+        load_config({"sim": {"physics_dt_s": 0.003, "control_dt_s": 0.01}})
+
+
+def test_wrong_types_and_files(tmp_path):
+    with pytest.raises(ConfigError, match="must be a number"):
+        load_config({"sim": {"physics_dt_s": "fast"}})
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_config(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("sim: [1, 2\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_config(bad)
+    with pytest.raises(ConfigError, match="choose one of"):
+        load_config({"task": {"action_mode": "telepathic"}})
+
+
+def test_gym_make_takes_path_and_dict(make_env, tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text("task:\n  time_limit_s: 0.5\n")
+    env = make_env(config=str(path))
+    assert env.unwrapped.config.task.time_limit_s == 0.5
+    env2 = make_env(config={"reward": {"success_bonus": 3.0}})
+    assert env2.unwrapped.config.reward.success_bonus == 3.0
