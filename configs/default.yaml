@@ -1,5 +1,6 @@
 # Default configuration of SoftArmHRC-v0. Keys match softarm_env/config.py (units in the names).
 # Joint numbers are plausible values for the UNIPI SoftArm, not measurements: see README.
+# Body-part force limits and spring constants: ISO/TS 15066 figures from secondary sources, TO VERIFY.
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
@@ -93,4 +94,106 @@ render:
   camera_distance_m: 1.6
   camera_yaw_deg: 45.0
   camera_pitch_deg: -25.0
+perception:
+  enabled: true
+  cameras:
+  - position_m:
+    - 1.5
+    - -1.2
+    - 1.3
+    look_at_m:
+    - 0.25
+    - 0.0
+    - 0.35
+    up:
+    - 0.0
+    - 0.0
+    - 1.0
+    vertical_fov_deg: 50.0
+    width_px: 64
+    height_px: 48
+    near_m: 0.1
+    far_m: 5.0
+    max_range_m: 4.0
+    frame_rate_hz: 30.0
+    noise_std_base_m: 0.003
+    noise_std_per_m2: 0.002
+    dropout_probability: 0.005
+    latency_frames: 1
+  grid_resolution_rad:
+  - 0.0873
+  - 0.0873
+  - 0.0873
+  margin_m: 0.05
+  neighbourhood_radius_rad: 0.35
+  cache_dir: ''
+people:
+  scenario: empty
+  scenarios_file: ''
+  body_parts:
+  - name: hand
+    shape: capsule
+    radius_m: 0.04
+    length_m: 0.1
+    half_extents_m:
+    - 0.1
+    - 0.1
+    - 0.1
+    region: hand_fingers
+    contact_stiffness_n_per_m: 75000.0
+    contact_damping_ns_per_m: 100.0
+    quasi_static_force_limit_n: 140.0
+    transient_force_limit_n: 280.0
+  - name: forearm
+    shape: capsule
+    radius_m: 0.04
+    length_m: 0.26
+    half_extents_m:
+    - 0.1
+    - 0.1
+    - 0.1
+    region: lower_arm_wrist
+    contact_stiffness_n_per_m: 40000.0
+    contact_damping_ns_per_m: 100.0
+    quasi_static_force_limit_n: 160.0
+    transient_force_limit_n: 320.0
+  - name: upper_arm
+    shape: capsule
+    radius_m: 0.05
+    length_m: 0.28
+    half_extents_m:
+    - 0.1
+    - 0.1
+    - 0.1
+    region: upper_arm_elbow
+    contact_stiffness_n_per_m: 30000.0
+    contact_damping_ns_per_m: 100.0
+    quasi_static_force_limit_n: 150.0
+    transient_force_limit_n: 300.0
+  - name: head
+    shape: sphere
+    radius_m: 0.1
+    length_m: 0.0
+    half_extents_m:
+    - 0.1
+    - 0.1
+    - 0.1
+    region: skull_forehead
+    contact_stiffness_n_per_m: 150000.0
+    contact_damping_ns_per_m: 200.0
+    quasi_static_force_limit_n: 130.0
+    transient_force_limit_n: 130.0
+  - name: torso
+    shape: box
+    radius_m: 0.04
+    length_m: 0.1
+    half_extents_m:
+    - 0.12
+    - 0.2
+    - 0.3
+    region: chest
+    contact_stiffness_n_per_m: 25000.0
+    contact_damping_ns_per_m: 150.0
+    quasi_static_force_limit_n: 140.0
+    transient_force_limit_n: 280.0
 

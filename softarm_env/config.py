@@ -184,6 +184,94 @@ class RenderConfig:
     camera_pitch_deg: float = _f(-25.0, -90.0, 90.0)
 
 
+# --------------------------------------------------------------------------- sensing
+@dataclass(frozen=True)
+class CameraConfig:
+    """A fixed depth camera in the spirit of a PMD time-of-flight sensor."""
+
+    position_m: tuple[float, ...] = _f((1.5, -1.2, 1.3), -20.0, 20.0)
+    look_at_m: tuple[float, ...] = _f((0.25, 0.0, 0.35), -20.0, 20.0)
+    up: tuple[float, ...] = _f((0.0, 0.0, 1.0), -1.0, 1.0)
+    vertical_fov_deg: float = _f(50.0, 5.0, 150.0)
+    width_px: int = _f(64, 8, 1024)
+    height_px: int = _f(48, 8, 1024)
+    near_m: float = _f(0.1, 0.01, 10.0)
+    far_m: float = _f(5.0, 0.1, 60.0)
+    max_range_m: float = _f(4.0, 0.1, 60.0)
+    frame_rate_hz: float = _f(30.0, 0.1, 1000.0)
+    # noise std = noise_std_base_m + noise_std_per_m2 * depth^2 (m)
+    noise_std_base_m: float = _f(0.003, 0.0, 1.0)
+    noise_std_per_m2: float = _f(0.002, 0.0, 1.0)
+    dropout_probability: float = _f(0.005, 0.0, 1.0)
+    latency_frames: int = _f(1, 0, 100)
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """Cameras, the C-space grid and the C-obstacle from depth maps."""
+
+    enabled: bool = True
+    cameras: tuple[CameraConfig, ...] = field(default_factory=lambda: (CameraConfig(),))
+    grid_resolution_rad: tuple[float, ...] = _f((0.0873, 0.0873, 0.0873), 0.005, 1.0)
+    margin_m: float = _f(0.05, 0.0, 1.0)
+    neighbourhood_radius_rad: float = _f(0.35, 0.0, 3.0)
+    # "" = $SOFTARM_HRC_CACHE, else ~/.cache/softarm-hrc
+    cache_dir: str = ""
+
+
+@dataclass(frozen=True)
+class BodyPartConfig:
+    """A person's body part: a primitive, its ISO/TS 15066 region and contact model.
+
+    Force limits and spring constants are ISO/TS 15066 Annex A figures gathered from
+    secondary sources: TO VERIFY against the standard before relying on them.
+    """
+
+    name: str = "hand"
+    shape: str = _f("capsule", choices=("capsule", "sphere", "box"))
+    radius_m: float = _f(0.04, 0.005, 1.0)
+    length_m: float = _f(0.1, 0.0, 2.0)
+    half_extents_m: tuple[float, ...] = _f((0.1, 0.1, 0.1), 0.001, 2.0)
+    region: str = "hand_fingers"
+    contact_stiffness_n_per_m: float = _f(75e3, 1.0, 1e9)
+    contact_damping_ns_per_m: float = _f(100.0, 0.0, 1e7)
+    quasi_static_force_limit_n: float = _f(140.0, 1.0, 1e5)
+    transient_force_limit_n: float = _f(280.0, 1.0, 1e5)
+
+
+def _default_body_parts() -> tuple[BodyPartConfig, ...]:
+    return (
+        BodyPartConfig(name="hand", shape="capsule", radius_m=0.04, length_m=0.10, region="hand_fingers",
+                       contact_stiffness_n_per_m=75e3, contact_damping_ns_per_m=100.0,
+                       quasi_static_force_limit_n=140.0, transient_force_limit_n=280.0),
+        BodyPartConfig(name="forearm", shape="capsule", radius_m=0.04, length_m=0.26, region="lower_arm_wrist",
+                       contact_stiffness_n_per_m=40e3, contact_damping_ns_per_m=100.0,
+                       quasi_static_force_limit_n=160.0, transient_force_limit_n=320.0),
+        BodyPartConfig(name="upper_arm", shape="capsule", radius_m=0.05, length_m=0.28, region="upper_arm_elbow",
+                       contact_stiffness_n_per_m=30e3, contact_damping_ns_per_m=100.0,
+                       quasi_static_force_limit_n=150.0, transient_force_limit_n=300.0),
+        BodyPartConfig(name="head", shape="sphere", radius_m=0.10, length_m=0.0, region="skull_forehead",
+                       contact_stiffness_n_per_m=150e3, contact_damping_ns_per_m=200.0,
+                       quasi_static_force_limit_n=130.0, transient_force_limit_n=130.0),
+        BodyPartConfig(name="torso", shape="box", half_extents_m=(0.12, 0.2, 0.3), region="chest",
+                       contact_stiffness_n_per_m=25e3, contact_damping_ns_per_m=150.0,
+                       quasi_static_force_limit_n=140.0, transient_force_limit_n=280.0),
+    )
+
+
+@dataclass(frozen=True)
+class PeopleConfig:
+    """Which scenario (people and their scripted motions) populates the workspace.
+
+    `scenario` names an entry of the built-in scenario library (softarm_env/scenarios.yaml)
+    or of `scenarios_file` if given.
+    """
+
+    scenario: str = "empty"
+    scenarios_file: str = ""
+    body_parts: tuple[BodyPartConfig, ...] = field(default_factory=_default_body_parts)
+
+
 @dataclass(frozen=True)
 class EnvConfig:
     sim: SimConfig = field(default_factory=SimConfig)
@@ -192,6 +280,8 @@ class EnvConfig:
     task: TaskConfig = field(default_factory=TaskConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
     render: RenderConfig = field(default_factory=RenderConfig)
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
+    people: PeopleConfig = field(default_factory=PeopleConfig)
 
     @property
     def max_episode_steps(self) -> int:
@@ -264,7 +354,7 @@ def _build(cls: type, data: Mapping, path: str, base: Any = None) -> Any:
         if dataclasses.is_dataclass(tp) and isinstance(raw, Mapping):
             values[name] = _build(tp, raw, key_path, base=current)
         elif get_origin(tp) is tuple and dataclasses.is_dataclass(get_args(tp)[0]):
-            values[name] = _build_joint_list(get_args(tp)[0], raw, current, key_path)
+            values[name] = _build_list(get_args(tp)[0], raw, current, key_path)
         else:
             values[name] = _coerce(raw, tp, f.metadata, key_path)
         _check_range(values[name], f.metadata, key_path)
@@ -273,8 +363,9 @@ def _build(cls: type, data: Mapping, path: str, base: Any = None) -> Any:
     return obj
 
 
-def _build_joint_list(item_cls: type, raw: Any, current: tuple, path: str) -> tuple:
-    """A list of dataclasses; entry i of `raw` overrides item i, later items are kept."""
+def _build_list(item_cls: type, raw: Any, current: tuple, path: str) -> tuple:
+    """A list of dataclasses replaces the current list; entry i is built on top of the
+    current item i (or the defaults where there is none)."""
     if not isinstance(raw, (list, tuple)):
         raise ConfigError(f"{path} must be a list, got {raw!r}")
     items = []
@@ -283,7 +374,7 @@ def _build_joint_list(item_cls: type, raw: Any, current: tuple, path: str) -> tu
         if not isinstance(entry, Mapping):
             raise ConfigError(f"{path}[{i}] must be a mapping, got {entry!r}")
         items.append(_build(item_cls, entry, f"{path}[{i}]", base=base))
-    return tuple(items) + tuple(current[len(items):])
+    return tuple(items)
 
 
 def _validate(obj: Any, path: str) -> None:
@@ -309,6 +400,22 @@ def _validate(obj: Any, path: str) -> None:
         for name in ("kp_nm_per_rad", "kd_nms_per_rad"):
             if len(getattr(obj, name)) != 3:
                 raise ConfigError(f"{p}{name} = {getattr(obj, name)} needs 3 values (one per joint)")
+    if isinstance(obj, CameraConfig):
+        for name in ("position_m", "look_at_m", "up"):
+            if len(getattr(obj, name)) != 3:
+                raise ConfigError(f"{p}{name} = {getattr(obj, name)} needs 3 values (x, y, z)")
+        if not obj.near_m < obj.max_range_m <= obj.far_m:
+            raise ConfigError(f"{p}: need near_m < max_range_m <= far_m, got {obj.near_m}, "
+                              f"{obj.max_range_m}, {obj.far_m}")
+        if obj.width_px * obj.height_px > 65535:
+            raise ConfigError(f"{p}: {obj.width_px}x{obj.height_px} has more than 65535 pixels")
+    if isinstance(obj, PerceptionConfig):
+        if len(obj.grid_resolution_rad) != 3:
+            raise ConfigError(f"{p}grid_resolution_rad = {obj.grid_resolution_rad} needs 3 values")
+        if obj.enabled and not obj.cameras:
+            raise ConfigError(f"{p}cameras is empty; give at least one camera or set enabled: false")
+    if isinstance(obj, BodyPartConfig) and len(obj.half_extents_m) != 3:
+        raise ConfigError(f"{p}half_extents_m = {obj.half_extents_m} needs 3 values")
     if isinstance(obj, RenderConfig) and len(obj.camera_target_m) != 3:
         raise ConfigError(f"{p}camera_target_m = {obj.camera_target_m} needs 3 values (x, y, z)")
 

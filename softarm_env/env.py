@@ -17,6 +17,9 @@ from gymnasium import spaces
 from .arm import SoftArm
 from .config import ConfigSource, EnvConfig, load_config
 from .kinematics import ArmKinematics
+from .motions import load_scenario
+from .people import People
+from .perceive import Percept, Perception
 from .sim import PhysicsClient
 from .task import PointToPointTask
 from .vsa import VSABank
@@ -27,6 +30,8 @@ OBS_LAYOUT: tuple[tuple[str, int], ...] = (
     ("joint_speed_rad_per_s", 3),
     ("stiffness_fraction", 3),
     ("target_angle_rad", 3),
+    ("d_min_m", 1),
+    ("cartesian_distance_m", 1),
 )
 
 
@@ -71,6 +76,12 @@ class SoftArmHRCEnv(gym.Env):
         self.sim = PhysicsClient(cfg.sim.physics_dt_s, cfg.sim.gravity_m_per_s2,
                                  cfg.sim.solver_iterations, gui=(render_mode == "human"))
         self.arm = SoftArm(self.sim, cfg.arm)
+        self.scenario = load_scenario(cfg.people.scenario, cfg.people.scenarios_file)
+        self.people = People(self.sim, self.scenario, cfg.people.body_parts)
+        self.perception = (Perception(self.sim, cfg.perception, self.kinematics)
+                           if cfg.perception.enabled else None)
+        self.max_range_m = (self.perception.max_range_m if self.perception else
+                            max((c.max_range_m for c in cfg.perception.cameras), default=4.0))
 
         self.obs_slices = obs_slices()
         low, high = self._observation_bounds()
@@ -81,6 +92,8 @@ class SoftArmHRCEnv(gym.Env):
         self._qdot = np.zeros(3)
         self._distance = 0.0
         self._steps = 0
+        self._time_s = 0.0
+        self._percept: Percept | None = None
         self._view = None
 
     # ------------------------------------------------------------------ spaces
@@ -93,6 +106,8 @@ class SoftArmHRCEnv(gym.Env):
             "joint_speed_rad_per_s": (np.full(3, -speed), np.full(3, speed)),
             "stiffness_fraction": (np.zeros(3), np.ones(3)),
             "target_angle_rad": (k.lower_limit_rad, k.upper_limit_rad),
+            "d_min_m": (np.array([-self.max_range_m]), np.array([self.max_range_m])),
+            "cartesian_distance_m": (np.zeros(1), np.array([self.max_range_m])),
         }
         low = np.concatenate([bounds[name][0] for name, _ in OBS_LAYOUT]).astype(np.float32)
         high = np.concatenate([bounds[name][1] for name, _ in OBS_LAYOUT]).astype(np.float32)
@@ -140,9 +155,30 @@ class SoftArmHRCEnv(gym.Env):
         self._q, self._qdot = self.arm.joint_state()
         self._distance = self.task.distance_rad(self._q)
         self._steps = 0
+        self._time_s = 0.0
+        self.people.reset(self.np_random)
+        if self.perception is not None:
+            self.perception.reset(self.np_random)
+            self.perception.maybe_capture(0.0, self.people.body_ids)
+        self._perceive()
         info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(),
-                "distance_to_target_rad": self._distance}
+                "distance_to_target_rad": self._distance, **self._percept_info()}
         return self._observation(), info
+
+    def _perceive(self) -> None:
+        """Capture due camera frames and evaluate the C-obstacle near the current q."""
+        if self.perception is None:
+            self._percept = None
+            return
+        self.perception.maybe_capture(self._time_s, self.people.body_ids)
+        self._percept = self.perception.percept(self._q)
+
+    def _percept_info(self) -> dict[str, Any]:
+        p = self._percept
+        if p is None:
+            return {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0}
+        return {"d_min_m": p.d_min_m, "cartesian_distance_m": p.cartesian_distance_m,
+                "c_obstacle_cells_near": int(p.near.in_obstacle.sum()), "frame_time_s": p.frame_time_s}
 
     def step(self, action):
         a = self.check_action(action)
@@ -152,6 +188,8 @@ class SoftArmHRCEnv(gym.Env):
 
         impulse_ns, peak_force_n, blowup = self._run_substeps()
         self._steps += 1
+        if not blowup:
+            self._perceive()
 
         q, qdot = self._q, self._qdot
         info: dict[str, Any] = {
@@ -162,6 +200,7 @@ class SoftArmHRCEnv(gym.Env):
             "torque_saturated": alloc.torque_saturated,
             "stiffness_nm_per_rad": self.vsa.stiffness_nm_per_rad.copy(),
             "pressures_pa": np.stack([self.vsa.p1_pa, self.vsa.p2_pa]),
+            **self._percept_info(),
         }
         terminated = truncated = False
         if blowup:
@@ -193,7 +232,11 @@ class SoftArmHRCEnv(gym.Env):
         limit = self.config.sim.blowup_joint_speed_rad_per_s
         q, qdot = self._q, self._qdot
         impulse, peak = 0.0, 0.0
+        people = self.people if self.people.moving else None
         for _ in range(self.substeps):
+            self._time_s += dt
+            if people is not None:
+                people.update(self._time_s)
             self.vsa.step_pressures(self._lag)
             self.arm.apply_torques(self.vsa.torque(q, qdot))
             self.sim.step()
@@ -215,9 +258,13 @@ class SoftArmHRCEnv(gym.Env):
             "joint_speed_rad_per_s": self._qdot,
             "stiffness_fraction": self.vsa.stiffness_fraction,
             "target_angle_rad": self.task.target_rad,
+            "d_min_m": [self._percept.d_min_m if self._percept else np.inf],
+            "cartesian_distance_m": [self._percept.cartesian_distance_m if self._percept else np.inf],
         }
-        obs = np.concatenate([parts[name] for name, _ in OBS_LAYOUT]).astype(np.float32)
-        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+        obs = np.concatenate([np.asarray(parts[name], dtype=np.float64) for name, _ in OBS_LAYOUT])
+        obs = np.clip(np.nan_to_num(obs, posinf=self.max_range_m, neginf=-self.max_range_m),
+                      self.observation_space.low, self.observation_space.high)
+        return obs.astype(np.float32)
 
     def render(self):
         if self.render_mode != "rgb_array":

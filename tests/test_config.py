@@ -12,11 +12,18 @@ def test_default_yaml_equals_dataclass_defaults():
 
 
 def test_dict_overrides_nested_and_joint_list():
-    cfg = load_config({"sim": {"physics_dt_s": 0.002}, "arm": {"joints": [{}, {"link_mass_kg": 2.0}]}})
+    cfg = load_config({"sim": {"physics_dt_s": 0.002}, "arm": {"joints": [{}, {"link_mass_kg": 2.0}, {}]}})
     assert cfg.sim.physics_dt_s == 0.002 and cfg.sim.substeps == 5
     assert cfg.arm.joints[1].link_mass_kg == 2.0
     assert cfg.arm.joints[1].name == EnvConfig().arm.joints[1].name  # other fields kept
     assert cfg.arm.joints[2] == EnvConfig().arm.joints[2]
+
+
+def test_a_list_replaces_the_list():
+    with pytest.raises(ConfigError, match="SoftArm has 3"):
+        load_config({"arm": {"joints": [{}]}})
+    cfg = load_config({"perception": {"cameras": [{}, {"position_m": [1.5, 1.2, 1.3]}]}})
+    assert len(cfg.perception.cameras) == 2 and cfg.perception.cameras[1].width_px == 64
 
 
 def test_unknown_key_is_named():

@@ -1,0 +1,140 @@
+"""Scripted, seeded motions of people (pure numpy) and their scenario data classes.
+
+A motion maps time t (s) to a displacement (3,) in metres of the moving point (the
+person's wrist, or the whole person) from its start.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import yaml
+
+from .config import ConfigError, _build
+
+PART_NAMES = ("hand", "forearm", "upper_arm", "head", "torso")
+
+
+
+@dataclass(frozen=True)
+class MotionConfig:
+    kind: str = field(default="static", metadata={"choices": ("static", "approach", "pass_through",
+                                                              "reach_and_retreat", "random_waypoints")})
+    moves: str = field(default="hand", metadata={"choices": ("hand", "body")})
+    end_m: tuple[float, ...] = (0.0, 0.0, 0.0)
+    speed_m_per_s: float = field(default=0.5, metadata={"range": (0.0, 10.0)})
+    start_delay_s: float = field(default=0.0, metadata={"range": (0.0, 3600.0)})
+    hold_s: float = field(default=1.0, metadata={"range": (0.0, 3600.0)})
+    n_waypoints: int = field(default=5, metadata={"range": (1, 1000)})
+    box_low_m: tuple[float, ...] = (0.0, -0.5, 0.2)
+    box_high_m: tuple[float, ...] = (0.6, 0.5, 0.8)
+
+
+@dataclass(frozen=True)
+class PersonConfig:
+    parts: tuple[str, ...] = ("hand", "forearm")
+    shoulder_m: tuple[float, ...] = (0.4, -0.8, 0.6)
+    wrist_m: tuple[float, ...] = (0.4, -0.4, 0.45)
+    motion: MotionConfig = field(default_factory=MotionConfig)
+
+
+@dataclass(frozen=True)
+class FixedBodyConfig:
+    """A static box (table, wall) in the workspace."""
+
+    position_m: tuple[float, ...] = (0.5, 0.0, 0.1)
+    half_extents_m: tuple[float, ...] = (0.1, 0.1, 0.1)
+    contact_stiffness_n_per_m: float = field(default=75e3, metadata={"range": (1.0, 1e9)})
+    contact_damping_ns_per_m: float = field(default=100.0, metadata={"range": (0.0, 1e7)})
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    people: tuple[PersonConfig, ...] = ()
+    fixed_bodies: tuple[FixedBodyConfig, ...] = ()
+
+
+def load_scenario(name: str, scenarios_file: str = "") -> ScenarioConfig:
+    """The named scenario from the built-in library or from `scenarios_file`."""
+    if scenarios_file:
+        path = Path(scenarios_file)
+        if not path.is_file():
+            raise ConfigError(f"people.scenarios_file {scenarios_file!r} does not exist")
+        text = path.read_text(encoding="utf-8")
+    else:
+        text = resources.files("softarm_env").joinpath("scenarios.yaml").read_text(encoding="utf-8")
+    library: Mapping[str, Any] = yaml.safe_load(text) or {}
+    if name not in library:
+        raise ConfigError(f"people.scenario = {name!r} is not in the scenario library; "
+                          f"known: {sorted(library)}")
+    scenario = _build(ScenarioConfig, library[name] or {}, f"scenario {name!r}")
+    for i, person in enumerate(scenario.people):
+        bad = [p for p in person.parts if p not in PART_NAMES]
+        if bad:
+            raise ConfigError(f"scenario {name!r}.people[{i}].parts has unknown {bad}; known {list(PART_NAMES)}")
+    return scenario
+
+
+class MotionScript:
+    """Position of the moving point over time for one person (seeded at reset)."""
+
+    def __init__(self, cfg: MotionConfig, start_m: np.ndarray, rng: np.random.Generator) -> None:
+        self.cfg = cfg
+        self.start = np.asarray(start_m, float)
+        end = np.asarray(cfg.end_m, float)
+        if cfg.kind == "random_waypoints":
+            pts = rng.uniform(cfg.box_low_m, cfg.box_high_m, size=(cfg.n_waypoints, 3))
+            self.path = np.vstack([self.start, pts])
+        elif cfg.kind == "reach_and_retreat":
+            self.path = np.vstack([self.start, end, end, self.start])
+        elif cfg.kind in ("approach", "pass_through"):
+            self.path = np.vstack([self.start, end])
+        else:
+            self.path = self.start[None, :]
+        seg = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
+        speed = max(cfg.speed_m_per_s, 1e-9)
+        durations = seg / speed
+        if cfg.kind == "reach_and_retreat":
+            durations[1] = cfg.hold_s
+        self.knots_s = np.concatenate([[0.0], np.cumsum(durations)])
+        self.moving = cfg.kind != "static" and cfg.speed_m_per_s > 0
+
+    def position(self, t_s: float) -> np.ndarray:
+        """Moving point (3,) at time t_s (m)."""
+        t = t_s - self.cfg.start_delay_s
+        if not self.moving or t <= 0.0:
+            return self.path[0].copy()
+        if self.cfg.kind == "pass_through" and t > self.knots_s[-1]:
+            direction = self.path[-1] - self.path[0]
+            direction = direction / max(np.linalg.norm(direction), 1e-12)
+            return self.path[-1] + direction * self.cfg.speed_m_per_s * (t - self.knots_s[-1])
+        if t >= self.knots_s[-1]:
+            return self.path[-1].copy()
+        i = int(np.searchsorted(self.knots_s, t, side="right") - 1)
+        span = self.knots_s[i + 1] - self.knots_s[i]
+        alpha = 0.0 if span <= 0 else (t - self.knots_s[i]) / span
+        return self.path[i] + alpha * (self.path[i + 1] - self.path[i])
+
+
+def arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float,
+              forearm_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """(elbow, wrist) positions (3,) of a person's arm reaching from shoulder towards
+    wrist, the elbow hanging down; a wrist beyond reach is pulled back within reach."""
+    UPPER_ARM_M, FOREARM_M = upper_arm_m, forearm_m
+    v = wrist - shoulder
+    dist = float(np.linalg.norm(v))
+    u = v / max(dist, 1e-9)
+    reach = UPPER_ARM_M + FOREARM_M - 1e-6
+    dist = float(np.clip(dist, abs(UPPER_ARM_M - FOREARM_M) + 1e-6, reach))
+    a = (UPPER_ARM_M**2 - FOREARM_M**2 + dist**2) / (2 * dist)
+    h = np.sqrt(max(UPPER_ARM_M**2 - a * a, 0.0))
+    down = np.array([0.0, 0.0, -1.0]) - u[2] * u
+    n = np.linalg.norm(down)
+    down = down / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
+    elbow = shoulder + a * u + h * down
+    wrist_reached = shoulder + dist * u
+    return elbow, wrist_reached

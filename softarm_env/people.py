@@ -1,0 +1,133 @@
+"""People in the pybullet world: body parts as static primitive bodies, posed kinematically
+by their scripted motions at every physics substep, with a soft contact per body part so
+contacts with the arm give meaningful forces."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+from .config import BodyPartConfig
+from .motions import MotionScript, PersonConfig, ScenarioConfig, arm_chain
+from .sim import PhysicsClient
+
+_COLOUR = [0.95, 0.75, 0.6, 1.0]
+
+
+def _quat_z_to(direction: np.ndarray) -> list[float]:
+    """Quaternion (x, y, z, w) turning the local z axis onto `direction` (scalar math:
+    this runs for every body part at every physics substep)."""
+    x, y, z = (float(v) for v in direction)
+    n = math.sqrt(x * x + y * y + z * z) or 1e-12
+    x, y, z = x / n, y / n, z / n
+    # rotation axis z_hat x d = (-y, x, 0); half-angle form q = (axis * s, 1 + z) normalised
+    w = 1.0 + z
+    if w < 1e-9:
+        return [1.0, 0.0, 0.0, 0.0]
+    norm = math.sqrt(y * y + x * x + w * w)
+    return [-y / norm, x / norm, 0.0, w / norm]
+
+
+@dataclass
+class PartBody:
+    body_id: int
+    part: BodyPartConfig
+    person: int
+
+
+class People:
+    """All people of a scenario, plus its fixed bodies."""
+
+    def __init__(self, sim: PhysicsClient, scenario: ScenarioConfig,
+                 body_parts: tuple[BodyPartConfig, ...]) -> None:
+        self.sim = sim
+        self.scenario = scenario
+        self.part_cfg = {p.name: p for p in body_parts}
+        self.parts: list[PartBody] = []
+        self.fixed_body_ids: list[int] = []
+        for i, person in enumerate(scenario.people):
+            for name in person.parts:
+                self.parts.append(PartBody(self._create(self.part_cfg[name]), self.part_cfg[name], i))
+        for fixed in scenario.fixed_bodies:
+            shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(fixed.half_extents_m), physicsClientId=sim.id)
+            visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=list(fixed.half_extents_m),
+                                          rgbaColor=[0.5, 0.35, 0.2, 1], physicsClientId=sim.id)
+            body = pb.createMultiBody(0.0, shape, visual, basePosition=list(fixed.position_m), physicsClientId=sim.id)
+            pb.changeDynamics(body, -1, contactStiffness=fixed.contact_stiffness_n_per_m,
+                              contactDamping=fixed.contact_damping_ns_per_m, physicsClientId=sim.id)
+            self.fixed_body_ids.append(body)
+        self.body_ids = [p.body_id for p in self.parts]
+        self.part_of_body = {p.body_id: p for p in self.parts}
+        self.scripts: list[MotionScript] = []
+        self.moving = False
+
+    def _create(self, part: BodyPartConfig) -> int:
+        cid = self.sim.id
+        if part.shape == "capsule":
+            col = pb.createCollisionShape(pb.GEOM_CAPSULE, radius=part.radius_m, height=part.length_m, physicsClientId=cid)
+            vis = pb.createVisualShape(pb.GEOM_CAPSULE, radius=part.radius_m, length=part.length_m,
+                                       rgbaColor=_COLOUR, physicsClientId=cid)
+        elif part.shape == "sphere":
+            col = pb.createCollisionShape(pb.GEOM_SPHERE, radius=part.radius_m, physicsClientId=cid)
+            vis = pb.createVisualShape(pb.GEOM_SPHERE, radius=part.radius_m, rgbaColor=_COLOUR, physicsClientId=cid)
+        else:
+            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(part.half_extents_m), physicsClientId=cid)
+            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=list(part.half_extents_m),
+                                       rgbaColor=_COLOUR, physicsClientId=cid)
+        body = pb.createMultiBody(0.0, col, vis, basePosition=[0, 0, -10], physicsClientId=cid)
+        pb.changeDynamics(body, -1, contactStiffness=part.contact_stiffness_n_per_m,
+                          contactDamping=part.contact_damping_ns_per_m, lateralFriction=0.5,
+                          physicsClientId=cid)
+        return body
+
+    # ------------------------------------------------------------------ motion
+    def reset(self, rng: np.random.Generator) -> None:
+        """New seeded motions; people placed at their t = 0 pose."""
+        self.scripts = []
+        for person in self.scenario.people:
+            start = person.wrist_m if person.motion.moves == "hand" else person.shoulder_m
+            self.scripts.append(MotionScript(person.motion, np.asarray(start, float), rng))
+        self.moving = any(s.moving for s in self.scripts)
+        self.update(0.0)
+
+    def part_poses(self, t_s: float) -> list[tuple[list[float], list[float]]]:
+        """World (position, quaternion) of every part body at time t_s, in self.parts order."""
+        poses = []
+        for i, (person, script) in enumerate(zip(self.scenario.people, self.scripts)):
+            poses.extend(self._person_poses(person, script.position(t_s)))
+        return poses
+
+    def _person_poses(self, person: PersonConfig, point: np.ndarray):
+        shoulder = np.asarray(person.shoulder_m, float)
+        wrist = np.asarray(person.wrist_m, float)
+        if person.motion.moves == "hand":
+            wrist = point
+        else:
+            offset = point - shoulder
+            shoulder, wrist = shoulder + offset, wrist + offset
+        cfg = self.part_cfg
+        elbow, wrist = arm_chain(shoulder, wrist, cfg["upper_arm"].length_m, cfg["forearm"].length_m)
+        fore_dir = wrist - elbow
+        fore_dir = fore_dir / max(np.linalg.norm(fore_dir), 1e-12)
+        hand_len = cfg["hand"].length_m + cfg["hand"].radius_m
+        facing = -shoulder[:2] / max(np.linalg.norm(shoulder[:2]), 1e-9)
+        yaw = float(np.arctan2(facing[1], facing[0]))
+        side = np.array([-facing[1], facing[0], 0.0])
+        torso_c = shoulder + np.array([0.0, 0.0, -0.3]) - 0.2 * side - 0.05 * np.append(facing, 0.0)
+        geometry = {
+            "upper_arm": (0.5 * (shoulder + elbow), _quat_z_to(elbow - shoulder)),
+            "forearm": (0.5 * (elbow + wrist), _quat_z_to(wrist - elbow)),
+            "hand": (wrist + 0.5 * hand_len * fore_dir, _quat_z_to(fore_dir)),
+            "torso": (torso_c, list(pb.getQuaternionFromEuler([0.0, 0.0, yaw]))),
+            "head": (torso_c + np.array([0.0, 0.0, 0.45]), [0.0, 0.0, 0.0, 1.0]),
+        }
+        return [(list(map(float, geometry[name][0])), geometry[name][1]) for name in person.parts]
+
+    def update(self, t_s: float) -> None:
+        """Pose every part for time t_s."""
+        cid = self.sim.id
+        for part, (pos, quat) in zip(self.parts, self.part_poses(t_s)):
+            pb.resetBasePositionAndOrientation(part.body_id, pos, quat, physicsClientId=cid)

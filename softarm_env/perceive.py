@@ -1,0 +1,79 @@
+"""The sensing pipeline of one env: cameras -> O_DM frames -> C-obstacle and distances.
+
+Owns the pybullet-side cameras and the pure-numpy perception objects; builds or loads the
+cached depth tables at construction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .camera import DepthCamera
+from .config import PerceptionConfig
+from .kinematics import ArmKinematics
+from .perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
+from .perception.depth_table import MOVING_LINKS, inflation_m
+from .perception.distance import combined_cartesian_distance_m
+from .sim import PhysicsClient
+
+
+@dataclass(frozen=True)
+class Percept:
+    """What perception says at the current configuration."""
+
+    near: NeighbourhoodResult      # cells within the neighbourhood radius of q
+    d_min_m: float                 # depth-space distance estimate at q's cell (m)
+    cartesian_distance_m: float    # back-projected distance estimate (m)
+    frame_time_s: float            # capture time of the frames in use (s)
+
+
+class Perception:
+    def __init__(self, sim: PhysicsClient, cfg: PerceptionConfig, kin: ArmKinematics,
+                 progress: bool = True) -> None:
+        self.cfg = cfg
+        self.kin = kin
+        self.cameras = [DepthCamera(sim, c) for c in cfg.cameras]
+        self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
+        self.tables, self.table_paths = [], []
+        for cam in self.cameras:
+            grow = inflation_m(kin, cam.model, self.grid, cfg.margin_m)
+            table, path = load_or_build_table(kin, cam.model, self.grid, grow, cfg.cache_dir or None, progress)
+            self.tables.append(table)
+            self.table_paths.append(path)
+        self.cobstacle = CObstacleMap(self.tables, cfg.margin_m)
+        self.frame_period_s = [1.0 / c.frame_rate_hz for c in cfg.cameras]
+        self.max_range_m = max(c.max_range_m for c in cfg.cameras)
+        self._next_frame_s = [0.0] * len(self.cameras)
+        self.obstacle_frames = [np.full((c.height_px, c.width_px), np.inf) for c in cfg.cameras]
+        self.depth_frames = [f.copy() for f in self.obstacle_frames]
+        self.frame_time_s = 0.0
+
+    def reset(self, rng: np.random.Generator) -> None:
+        for cam, seed in zip(self.cameras, rng.integers(0, 2**63 - 1, size=len(self.cameras))):
+            cam.reset(np.random.default_rng(int(seed)))
+        self._next_frame_s = [0.0] * len(self.cameras)
+
+    def maybe_capture(self, t_s: float, obstacle_ids: list[int]) -> bool:
+        """Capture the cameras whose next frame is due at time t_s; True if any did."""
+        new = False
+        for i, cam in enumerate(self.cameras):
+            if t_s + 1e-9 >= self._next_frame_s[i]:
+                self.depth_frames[i], self.obstacle_frames[i] = cam.capture(obstacle_ids)
+                period = self.frame_period_s[i]
+                self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
+                new = True
+        if new:
+            self.cobstacle.set_frames(self.obstacle_frames)
+            self.frame_time_s = t_s
+        return new
+
+    def percept(self, q: np.ndarray) -> Percept:
+        near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad)
+        caps = self.kin.capsules(q)
+        links = list(MOVING_LINKS)
+        cart = combined_cartesian_distance_m([c.model for c in self.cameras], self.obstacle_frames,
+                                             caps.p0[0, links], caps.p1[0, links], caps.radius_m[links])
+        return Percept(near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart,
+                       frame_time_s=self.frame_time_s)

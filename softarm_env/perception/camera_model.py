@@ -1,0 +1,82 @@
+"""Pinhole camera geometry shared by the simulated sensor and the depth tables.
+
+Depth is z-depth: the distance along the optical axis, in metres. Pixel (row, col) has
+row 0 at the top of the image, as pybullet's getCameraImage returns it. Pixel rays are
+scaled so their forward component is 1: a point at ray parameter t has depth t.
+
+Sample points follow pybullet's TinyRenderer, measured here: pixel (row, col) samples
+normalised image coordinates x = 2 col / W - 1, y = 1 - 2 (row + 1) / H (half a pixel
+off the pixel centre in both axes).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PinholeCamera:
+    position_m: tuple[float, float, float]
+    look_at_m: tuple[float, float, float]
+    up: tuple[float, float, float]
+    vertical_fov_deg: float
+    width_px: int
+    height_px: int
+    near_m: float
+    far_m: float
+
+    @property
+    def n_pixels(self) -> int:
+        return self.width_px * self.height_px
+
+    @property
+    def aspect(self) -> float:
+        return self.width_px / self.height_px
+
+    def axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(forward, right, image-up) unit vectors in the world frame."""
+        eye = np.asarray(self.position_m, float)
+        forward = np.asarray(self.look_at_m, float) - eye
+        forward /= np.linalg.norm(forward)
+        right = np.cross(forward, np.asarray(self.up, float))
+        right /= np.linalg.norm(right)
+        up = np.cross(right, forward)
+        return forward, right, up
+
+    def ray_directions(self) -> np.ndarray:
+        """World directions (H*W, 3) of the pixel samples, forward component 1, row-major
+        (computed once; do not modify)."""
+        return self._rays
+
+    @cached_property
+    def _rays(self) -> np.ndarray:
+        forward, right, up = self.axes()
+        tan_v = np.tan(np.radians(self.vertical_fov_deg) / 2.0)
+        cols = (2.0 * np.arange(self.width_px) / self.width_px - 1.0) * tan_v * self.aspect
+        rows = (1.0 - 2.0 * (np.arange(self.height_px) + 1.0) / self.height_px) * tan_v
+        x, y = np.meshgrid(cols, rows)
+        return (forward[None, :] + x.reshape(-1, 1) * right[None, :] + y.reshape(-1, 1) * up[None, :])
+
+    def project(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(row, col, depth) of world points (..., 3); row/col are fractional pixel coords."""
+        forward, right, up = self.axes()
+        rel = np.asarray(points_m, float) - np.asarray(self.position_m, float)
+        depth = rel @ forward
+        tan_v = np.tan(np.radians(self.vertical_fov_deg) / 2.0)
+        x = (rel @ right) / depth / (tan_v * self.aspect)
+        y = (rel @ up) / depth / tan_v
+        col = (x + 1.0) * 0.5 * self.width_px
+        row = (1.0 - y) * 0.5 * self.height_px - 1.0
+        return row, col, depth
+
+    def pixel_footprint_m(self, depth_m: float) -> float:
+        """Side of one pixel's footprint at a given depth (m)."""
+        return 2.0 * depth_m * np.tan(np.radians(self.vertical_fov_deg) / 2.0) / self.height_px
+
+    def key(self) -> dict:
+        """Everything that changes the depth a pixel sees (for cache keys)."""
+        return {k: getattr(self, k) for k in ("position_m", "look_at_m", "up", "vertical_fov_deg",
+                                              "width_px", "height_px", "near_m", "far_m")}

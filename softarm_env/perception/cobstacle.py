@@ -1,0 +1,151 @@
+"""C-obstacle (condition (2) of the paper) and minimum-distance estimate from depth maps.
+
+A cell q is in the C-obstacle of one camera iff some pixel has both an obstacle depth O
+and an arm depth, and the arm's far side reaches the obstacle's surface minus the margin:
+
+    M_back(q)(x, y) >= O(x, y) - eps
+
+(the obstacle's grey area fills every depth behind its surface). The distance estimate is
+d_min(q) = min over pixels of O(x, y) - M_front(q)(x, y) (m; +inf if nothing overlaps).
+
+With several cameras a cell is in the C-obstacle only if every camera that sees the whole
+arm there says so; a cell no camera sees whole is in it if any camera says so.
+Obstacle frames are (H, W) or flat float arrays in metres, +inf (or NaN) where no
+obstacle was measured.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from .depth_table import ManipulatorDepthTable
+
+
+def _ranges(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Concatenated indices of [starts[i], ends[i]) and the segment id of each."""
+    lengths = np.maximum(ends - starts, 0)
+    total = int(lengths.sum())
+    seg = np.repeat(np.arange(len(starts)), lengths)
+    if total == 0:
+        return np.empty(0, dtype=np.int64), seg
+    first = np.cumsum(lengths) - lengths
+    return np.repeat(starts - first, lengths) + np.arange(total), seg
+
+
+@dataclass(frozen=True)
+class NeighbourhoodResult:
+    """Cells near q: flat indices (K,), C-obstacle membership (K,), d_min (K,) in m."""
+
+    cells: np.ndarray
+    in_obstacle: np.ndarray
+    d_min_m: np.ndarray
+
+
+class CObstacleMap:
+    """C-obstacle queries on the latest obstacle depth frames of one or more cameras."""
+
+    def __init__(self, tables: Sequence[ManipulatorDepthTable], margin_m: float) -> None:
+        if not tables:
+            raise ValueError("CObstacleMap needs at least one depth table")
+        grid = tables[0].grid
+        if any(t.grid.key() != grid.key() for t in tables):
+            raise ValueError("all depth tables must share one C-space grid")
+        self.tables = list(tables)
+        self.grid = grid
+        self.margin_m = float(margin_m)
+        self._frames = [np.full(t.camera.n_pixels, np.inf, dtype=np.float32) for t in tables]
+        self._full_view = np.stack([t.full_view for t in tables])  # (n_cams, N)
+
+    def set_frames(self, obstacle_depths: Sequence[np.ndarray]) -> None:
+        """New obstacle depth maps O_DM, one per camera (m, +inf/NaN = nothing seen)."""
+        if len(obstacle_depths) != len(self.tables):
+            raise ValueError(f"got {len(obstacle_depths)} frames for {len(self.tables)} cameras")
+        for i, (t, frame) in enumerate(zip(self.tables, obstacle_depths)):
+            flat = np.asarray(frame, dtype=np.float32).reshape(-1)
+            if flat.shape[0] != t.camera.n_pixels:
+                raise ValueError(f"frame {i} has {flat.shape[0]} pixels; camera has {t.camera.n_pixels}")
+            self._frames[i] = np.where(np.isnan(flat), np.inf, flat)
+
+    # ------------------------------------------------------------------ per camera
+    def _camera_full_map(self, i: int) -> np.ndarray:
+        t, frame = self.tables[i], self._frames[i]
+        pixels = np.flatnonzero(np.isfinite(frame))
+        mask = np.zeros(self.grid.n_cells, dtype=bool)
+        if pixels.size == 0 or t.n_entries == 0:
+            return mask
+        threshold_mm = np.clip(np.ceil((frame[pixels].astype(np.float64) - self.margin_m) * 1000.0), 0, 65535)
+        limit = (pixels.astype(np.int64) << 16) + (65535 - threshold_mm.astype(np.int64))
+        ends = np.searchsorted(t.pm_key, limit, side="right")
+        idx, _ = _ranges(t.pixel_offsets[pixels], ends)
+        mask[t.pm_cell[idx]] = True
+        return mask
+
+    def _camera_d_min_full(self, i: int) -> np.ndarray:
+        t, frame = self.tables[i], self._frames[i]
+        out = np.full(self.grid.n_cells, np.inf)
+        if t.n_entries == 0:
+            return out
+        values = frame[t.pixel] - t.front_m
+        counts = np.diff(t.cell_offsets)
+        nonempty = np.flatnonzero(counts > 0)
+        out[nonempty] = np.minimum.reduceat(values, t.cell_offsets[nonempty])
+        return out
+
+    def _camera_cells(self, i: int, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t, frame = self.tables[i], self._frames[i]
+        idx, seg = _ranges(t.cell_offsets[cells], t.cell_offsets[cells + 1])
+        obstacle = frame[t.pixel[idx]]
+        hit = t.back_m[idx] >= obstacle - self.margin_m
+        in_obs = np.bincount(seg[hit], minlength=len(cells)) > 0
+        d_min = np.full(len(cells), np.inf)
+        lengths = t.cell_offsets[cells + 1] - t.cell_offsets[cells]
+        nonempty = np.flatnonzero(lengths > 0)
+        if nonempty.size:  # segments are contiguous in idx, in cell order
+            starts = (np.cumsum(lengths) - lengths)[nonempty]
+            d_min[nonempty] = np.minimum.reduceat(obstacle - t.front_m[idx], starts)
+        return in_obs, d_min
+
+    # ------------------------------------------------------------------ combined
+    def _combine(self, per_camera: np.ndarray, full_view: np.ndarray, d_min: np.ndarray):
+        """per_camera, full_view, d_min: (n_cams, K) -> combined (K,), (K,)."""
+        seen = full_view.any(axis=0)
+        all_seeing = np.all(per_camera | ~full_view, axis=0)
+        in_obs = np.where(seen, all_seeing, per_camera.any(axis=0))
+        d_seen = np.max(np.where(full_view, d_min, -np.inf), axis=0)
+        return in_obs, np.where(seen, d_seen, d_min.min(axis=0))
+
+    def full_map(self) -> np.ndarray:
+        """C-obstacle over the whole grid: bool (n_cells,)."""
+        per = np.stack([self._camera_full_map(i) for i in range(len(self.tables))])
+        if len(self.tables) == 1:
+            return per[0]
+        seen = self._full_view.any(axis=0)
+        return np.where(seen, np.all(per | ~self._full_view, axis=0), per.any(axis=0))
+
+    def d_min_full(self) -> np.ndarray:
+        """d_min over the whole grid (n_cells,), m."""
+        per = np.stack([self._camera_d_min_full(i) for i in range(len(self.tables))])
+        if len(self.tables) == 1:
+            return per[0]
+        return self._combine(np.zeros_like(per, dtype=bool), self._full_view, per)[1]
+
+    def query_cells(self, cells: np.ndarray) -> NeighbourhoodResult:
+        cells = np.asarray(cells, dtype=np.int64)
+        results = [self._camera_cells(i, cells) for i in range(len(self.tables))]
+        per = np.stack([r[0] for r in results])
+        d = np.stack([r[1] for r in results])
+        if len(self.tables) == 1:
+            return NeighbourhoodResult(cells, per[0], d[0])
+        in_obs, d_min = self._combine(per, self._full_view[:, cells], d)
+        return NeighbourhoodResult(cells, in_obs, d_min)
+
+    def neighbourhood(self, q: np.ndarray, radius_rad: float) -> NeighbourhoodResult:
+        """C-obstacle membership and d_min of the cells within radius_rad of q."""
+        return self.query_cells(self.grid.neighbourhood(q, radius_rad))
+
+    def d_min_at(self, q: np.ndarray) -> float:
+        """d_min (m) of the cell nearest to q."""
+        return float(self.query_cells(np.array([self.grid.nearest_cell(q)])).d_min_m[0])

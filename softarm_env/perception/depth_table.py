@@ -1,0 +1,232 @@
+"""Manipulator depth table M_DM(q): the arm's depth map for every C-space grid cell.
+
+Built off-line once per (arm geometry, camera, grid) by exact ray-capsule intersection
+of the arm's moving links (upper arm and forearm; the column and the yaw housing do not
+move, so no motion can steer them away). Only covered pixels are stored, cell-major
+(for neighbourhood queries) and pixel-major sorted by far-side depth (for the full map).
+Depths are stored in millimetres: near side rounded down, far side up (conservative).
+
+Cached on disk as .npz under a key hashing geometry, camera and grid; written atomically;
+a missing, corrupt or mismatched file is rebuilt with a warning.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from ..kinematics import ArmKinematics
+from .camera_model import PinholeCamera
+from .grid import CSpaceGrid
+from .raycast import ray_capsule_interval
+
+FORMAT_VERSION = 1
+MOVING_LINKS = (2, 3)  # indices into ArmKinematics.capsules(): upper arm, forearm
+_ARRAYS = ("cell_offsets", "pixel", "front_mm", "back_mm", "full_view", "pixel_offsets",
+           "pm_cell", "pm_back_mm")
+
+
+class CacheWarning(UserWarning):
+    """A cached depth table was missing, corrupt or stale and is being rebuilt."""
+
+
+@dataclass
+class ManipulatorDepthTable:
+    """Compact M_DM over a grid for one camera. E = number of stored (cell, pixel) pairs.
+
+    cell_offsets (N+1,) int64; pixel, front_mm, back_mm (E,) uint16, cell-major;
+    full_view (N,) bool: the whole arm projects inside the image in that cell;
+    pixel_offsets (P+1,) int64; pm_cell (E,) uint32, pm_back_mm (E,) uint16: pixel-major,
+    far-side depth descending within each pixel.
+    """
+
+    camera: PinholeCamera
+    grid: CSpaceGrid
+    cell_offsets: np.ndarray
+    pixel: np.ndarray
+    front_mm: np.ndarray
+    back_mm: np.ndarray
+    full_view: np.ndarray
+    pixel_offsets: np.ndarray
+    pm_cell: np.ndarray
+    pm_back_mm: np.ndarray
+
+    def __post_init__(self) -> None:
+        # entry -> its cell, and pixel-major search keys: pixel * 2^16 + (65535 - back)
+        counts = np.diff(self.cell_offsets)
+        self.entry_cell = np.repeat(np.arange(self.grid.n_cells, dtype=np.int64), counts)
+        pm_pixel = np.repeat(np.arange(self.camera.n_pixels, dtype=np.int64), np.diff(self.pixel_offsets))
+        self.pm_key = (pm_pixel << 16) + (65535 - self.pm_back_mm.astype(np.int64))
+        self.front_m = self.front_mm.astype(np.float32) / 1000.0
+        self.back_m = self.back_mm.astype(np.float32) / 1000.0
+
+    @property
+    def n_entries(self) -> int:
+        return int(self.pixel.shape[0])
+
+    @property
+    def nbytes(self) -> int:
+        return int(sum(getattr(self, name).nbytes for name in _ARRAYS))
+
+    def depth_maps(self, cell: int) -> tuple[np.ndarray, np.ndarray]:
+        """Dense (near side, far side) depth maps (H, W) of one cell, +inf where no arm."""
+        a, b = self.cell_offsets[cell], self.cell_offsets[cell + 1]
+        front = np.full(self.camera.n_pixels, np.inf, dtype=np.float32)
+        back = np.full(self.camera.n_pixels, np.inf, dtype=np.float32)
+        front[self.pixel[a:b]] = self.front_m[a:b]
+        back[self.pixel[a:b]] = self.back_m[a:b]
+        shape = (self.camera.height_px, self.camera.width_px)
+        return front.reshape(shape), back.reshape(shape)
+
+
+def table_key(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_m: float) -> dict:
+    """Everything the table depends on."""
+    return {
+        "format": FORMAT_VERSION,
+        "grow_m": round(float(grow_m), 9),
+        "arm": {"base_height_m": kin.base_height_m, "upper_arm_m": kin.upper_arm_m,
+                "forearm_m": kin.forearm_m, "radius_m": kin.radius_m[list(MOVING_LINKS)].tolist()},
+        "camera": camera.key(),
+        "grid": grid.key(),
+    }
+
+
+def key_digest(key: dict) -> str:
+    return hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:20]
+
+
+def inflation_m(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, margin_m: float) -> float:
+    """How much the table grows the arm's capsules (m): the margin, plus half a pixel
+    diagonal at the arm's farthest depth, so that an obstacle within the margin of the arm
+    shares at least one pixel ray with the grown arm (pixel rays sample the image only at
+    pixel centres; without growth a small contact can fall between them)."""
+    pts = kin.points(grid.cells())
+    depth = max(float(camera.project(pts[k])[2].max()) for k in ("elbow", "tip"))
+    return margin_m + camera.pixel_footprint_m(depth) * np.sqrt(2.0) / 2.0
+
+
+def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_m: float = 0.0,
+                chunk_cells: int = 128, progress: bool = True) -> ManipulatorDepthTable:
+    """Ray-cast the arm's moving capsules, grown by grow_m, in every grid cell (progress
+    bar on stderr)."""
+    dirs = camera.ray_directions()
+    origin = np.asarray(camera.position_m, float)
+    cells = grid.cells()
+    n = grid.n_cells
+    counts = np.zeros(n, dtype=np.int64)
+    pix_parts, front_parts, back_parts = [], [], []
+    full_view = np.zeros(n, dtype=bool)
+    limit_mm = 65535
+    for start in tqdm(range(0, n, chunk_cells), desc="M_DM table", unit="chunk",
+                      disable=not progress, leave=False):
+        q = cells[start:start + chunk_cells]
+        caps = kin.capsules(q)
+        front = np.full((q.shape[0], camera.n_pixels), np.inf)
+        back = np.full((q.shape[0], camera.n_pixels), -np.inf)
+        for link in MOVING_LINKS:
+            f, b = ray_capsule_interval(origin, dirs, caps.p0[:, link], caps.p1[:, link],
+                                        float(caps.radius_m[link]) + grow_m)
+            front, back = np.minimum(front, f), np.maximum(back, b)
+        hit = np.isfinite(front) & (back > camera.near_m) & (front < camera.far_m)
+        rows, pix = np.nonzero(hit)
+        counts[start:start + q.shape[0]] = np.bincount(rows, minlength=q.shape[0])
+        pix_parts.append(pix.astype(np.uint16))
+        f_mm = np.floor(np.clip(front[rows, pix], camera.near_m, camera.far_m) * 1000.0)
+        b_mm = np.ceil(np.clip(back[rows, pix], camera.near_m, camera.far_m) * 1000.0)
+        front_parts.append(np.clip(f_mm, 0, limit_mm).astype(np.uint16))
+        back_parts.append(np.clip(b_mm, 0, limit_mm).astype(np.uint16))
+        full_view[start:start + q.shape[0]] = _fully_in_view(kin, camera, q)
+    cell_offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    pixel = np.concatenate(pix_parts) if pix_parts else np.empty(0, np.uint16)
+    front_mm = np.concatenate(front_parts) if front_parts else np.empty(0, np.uint16)
+    back_mm = np.concatenate(back_parts) if back_parts else np.empty(0, np.uint16)
+    entry_cell = np.repeat(np.arange(n, dtype=np.int64), counts)
+    order = np.lexsort((-back_mm.astype(np.int64), pixel))
+    pixel_counts = np.bincount(pixel, minlength=camera.n_pixels)
+    return ManipulatorDepthTable(
+        camera=camera, grid=grid, cell_offsets=cell_offsets, pixel=pixel, front_mm=front_mm,
+        back_mm=back_mm, full_view=full_view,
+        pixel_offsets=np.concatenate([[0], np.cumsum(pixel_counts)]).astype(np.int64),
+        pm_cell=entry_cell[order].astype(np.uint32), pm_back_mm=back_mm[order])
+
+
+def _fully_in_view(kin: ArmKinematics, camera: PinholeCamera, q: np.ndarray) -> np.ndarray:
+    """Whether shoulder, elbow and tip of each q (C, 3) project inside the image."""
+    pts = kin.points(q)
+    stacked = np.stack([pts["shoulder"], pts["elbow"], pts["tip"]], axis=1)
+    row, col, depth = camera.project(stacked)
+    inside = ((row >= 0) & (row <= camera.height_px - 1) & (col >= 0) & (col <= camera.width_px - 1)
+              & (depth > camera.near_m) & (depth < camera.far_m))
+    return inside.all(axis=1)
+
+
+def save_table(table: ManipulatorDepthTable, path: Path, key: dict) -> None:
+    """Write atomically: a temporary file in the same folder, then rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, key_json=np.array(json.dumps(key, sort_keys=True)),
+                     **{name: getattr(table, name) for name in _ARRAYS})
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def load_table(path: Path, key: dict, camera: PinholeCamera, grid: CSpaceGrid) -> ManipulatorDepthTable:
+    """Load and check a cached table; raises ValueError if it is stale or inconsistent."""
+    with np.load(path, allow_pickle=False) as data:
+        stored_key = json.loads(str(data["key_json"]))
+        if stored_key != json.loads(json.dumps(key, sort_keys=True)):
+            raise ValueError("key mismatch (arm, camera or grid changed)")
+        arrays = {name: data[name] for name in _ARRAYS}  # reading checks each member's CRC
+    n, p = grid.n_cells, camera.n_pixels
+    e = arrays["pixel"].shape[0]
+    checks = [
+        arrays["cell_offsets"].shape == (n + 1,), arrays["pixel_offsets"].shape == (p + 1,),
+        arrays["full_view"].shape == (n,),
+        all(arrays[k].shape == (e,) for k in ("front_mm", "back_mm", "pm_cell", "pm_back_mm")),
+        e == 0 or (int(arrays["cell_offsets"][-1]) == e and int(arrays["pixel_offsets"][-1]) == e),
+        e == 0 or (int(arrays["pixel"].max()) < p and int(arrays["pm_cell"].max()) < n),
+        bool(np.all(np.diff(arrays["cell_offsets"]) >= 0)),
+        bool(np.all(arrays["back_mm"] >= arrays["front_mm"])),
+    ]
+    if not all(checks):
+        raise ValueError("arrays are inconsistent")
+    return ManipulatorDepthTable(camera=camera, grid=grid, **arrays)
+
+
+def default_cache_dir() -> Path:
+    env = os.environ.get("SOFTARM_HRC_CACHE")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "softarm-hrc"
+
+
+def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_m: float,
+                        cache_dir: str | os.PathLike | None = None,
+                        progress: bool = True) -> tuple[ManipulatorDepthTable, Path]:
+    """The cached table for (arm, camera, grid, growth), built and stored if missing or bad."""
+    key = table_key(kin, camera, grid, grow_m)
+    folder = Path(cache_dir) if cache_dir else default_cache_dir()
+    path = folder / f"mdm_{key_digest(key)}.npz"
+    if path.exists():
+        try:
+            return load_table(path, key, camera, grid), path
+        except Exception as exc:  # corrupt zip, bad CRC, wrong arrays, stale key
+            warnings.warn(f"depth table cache {path} is unusable ({exc}); rebuilding it",
+                          CacheWarning, stacklevel=2)
+    table = build_table(kin, camera, grid, grow_m, progress=progress)
+    save_table(table, path, key)
+    return table, path

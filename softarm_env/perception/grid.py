@@ -1,0 +1,60 @@
+"""The discretised C-space: a regular grid of configurations over the joint limits."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class CSpaceGrid:
+    """Cell centres on a regular grid; cell index = ravel of per-joint indices (C order).
+
+    `resolution_rad` (3,) is the requested spacing; each axis gets the whole number of
+    cells that covers [lower, upper] at no more than that spacing, ends included.
+    """
+
+    def __init__(self, lower_rad: np.ndarray, upper_rad: np.ndarray, resolution_rad: np.ndarray) -> None:
+        self.lower_rad = np.asarray(lower_rad, float)
+        self.upper_rad = np.asarray(upper_rad, float)
+        span = self.upper_rad - self.lower_rad
+        self.shape = tuple(int(n) for n in np.ceil(span / np.asarray(resolution_rad, float) - 1e-9) + 1)
+        self.axes = [np.linspace(lo, hi, n) for lo, hi, n in zip(self.lower_rad, self.upper_rad, self.shape)]
+        self.step_rad = span / (np.array(self.shape) - 1)
+        self.n_cells = int(np.prod(self.shape))
+
+    def cells(self) -> np.ndarray:
+        """All cell centres (n_cells, 3), rad."""
+        mesh = np.meshgrid(*self.axes, indexing="ij")
+        return np.stack([m.ravel() for m in mesh], axis=-1)
+
+    def nearest_index(self, q: np.ndarray) -> np.ndarray:
+        """Per-joint index (3,) of the cell nearest to q (clipped to the grid)."""
+        idx = np.rint((np.asarray(q, float) - self.lower_rad) / self.step_rad).astype(int)
+        return np.clip(idx, 0, np.array(self.shape) - 1)
+
+    def nearest_cell(self, q: np.ndarray) -> int:
+        return int(np.ravel_multi_index(tuple(self.nearest_index(q)), self.shape))
+
+    def neighbourhood(self, q: np.ndarray, radius_rad: float) -> np.ndarray:
+        """Flat indices of the cells whose centre lies within radius_rad of q (joint-space
+        Euclidean norm), sorted."""
+        q = np.asarray(q, float)
+        lo = np.maximum(np.ceil((q - radius_rad - self.lower_rad) / self.step_rad - 1e-9), 0).astype(int)
+        hi = np.minimum(np.floor((q + radius_rad - self.lower_rad) / self.step_rad + 1e-9),
+                        np.array(self.shape) - 1).astype(int)
+        if np.any(hi < lo):
+            return np.empty(0, dtype=np.int64)
+        ranges = [np.arange(a, b + 1) for a, b in zip(lo, hi)]
+        mesh = np.meshgrid(*ranges, indexing="ij")
+        idx = np.stack([m.ravel() for m in mesh], axis=-1)
+        centres = self.lower_rad + idx * self.step_rad
+        inside = np.sum((centres - q) ** 2, axis=1) <= radius_rad**2
+        return np.ravel_multi_index(tuple(idx[inside].T), self.shape).astype(np.int64)
+
+    def centres(self, flat_index: np.ndarray) -> np.ndarray:
+        """Cell centres (K, 3) of flat indices (K,)."""
+        idx = np.stack(np.unravel_index(np.asarray(flat_index), self.shape), axis=-1)
+        return self.lower_rad + idx * self.step_rad
+
+    def key(self) -> dict:
+        return {"lower_rad": self.lower_rad.tolist(), "upper_rad": self.upper_rad.tolist(),
+                "shape": list(self.shape)}

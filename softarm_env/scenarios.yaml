@@ -1,0 +1,54 @@
+# Scenario library: people in the workspace and their scripted motions (data, not code).
+# Positions in metres in the world frame (arm base at the origin, arm along +x at q = 0).
+# A person has `parts` (any of hand, forearm, upper_arm, head, torso), a shoulder
+# position (where the person's arm chain starts), a wrist position, and a motion that
+# moves either the wrist ("hand": the rest stays, elbow by inverse kinematics) or the whole
+# person rigidly ("body"). Motion kinds: static, approach (start -> end at speed, then stop),
+# pass_through (start -> end -> beyond at constant speed), reach_and_retreat (start -> end,
+# hold, back), random_waypoints (seeded waypoints in a box at speed).
+# `fixed_bodies` are static boxes (a table, a wall) that can clamp the arm.
+empty:
+  people: []
+
+static_hand:
+  people:
+    - parts: [hand, forearm]
+      shoulder_m: [0.45, -0.75, 0.55]
+      wrist_m: [0.42, -0.28, 0.42]
+      motion: {kind: static}
+
+hand_approach_slow:
+  people:
+    - parts: [hand, forearm, upper_arm]
+      shoulder_m: [0.45, -0.8, 0.6]
+      wrist_m: [0.45, -0.6, 0.45]
+      motion: {kind: approach, moves: hand, end_m: [0.45, -0.05, 0.45], speed_m_per_s: 0.1}
+
+hand_approach_fast:
+  people:
+    - parts: [hand, forearm, upper_arm]
+      shoulder_m: [0.45, -0.8, 0.6]
+      wrist_m: [0.45, -0.6, 0.45]
+      motion: {kind: approach, moves: hand, end_m: [0.45, 0.05, 0.45], speed_m_per_s: 1.5}
+
+person_pass_through:
+  people:
+    - parts: [hand, forearm, upper_arm, head, torso]
+      shoulder_m: [0.6, -1.2, 1.35]
+      wrist_m: [0.55, -0.75, 1.0]
+      motion: {kind: pass_through, moves: body, end_m: [0.6, 0.8, 1.35], speed_m_per_s: 0.5}
+
+reach_and_retreat:
+  people:
+    - parts: [hand, forearm, upper_arm, head, torso]
+      shoulder_m: [0.3, -0.75, 1.35]
+      wrist_m: [0.3, -0.6, 1.0]
+      motion: {kind: reach_and_retreat, moves: hand, end_m: [0.35, -0.15, 0.6], speed_m_per_s: 0.5, hold_s: 1.0}
+
+random_waypoints:
+  people:
+    - parts: [hand, forearm, upper_arm]
+      shoulder_m: [0.4, -0.85, 0.8]
+      wrist_m: [0.4, -0.5, 0.5]
+      motion: {kind: random_waypoints, moves: hand, speed_m_per_s: 0.4, n_waypoints: 6,
+               box_low_m: [0.1, -0.55, 0.2], box_high_m: [0.65, 0.1, 0.8]}
