@@ -75,5 +75,11 @@ class Perception:
         links = list(MOVING_LINKS)
         cart = combined_cartesian_distance_m([c.model for c in self.cameras], self.obstacle_frames,
                                              caps.p0[0, links], caps.p1[0, links], caps.radius_m[links])
-        return Percept(near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart,
+        nearest = self.grid.nearest_cell(q)
+        pos = int(np.searchsorted(near.cells, nearest))  # the nearest cell is always near
+        if pos < len(near.cells) and near.cells[pos] == nearest:
+            d_min = float(near.d_min_m[pos])
+        else:
+            d_min = self.cobstacle.d_min_at(q)
+        return Percept(near=near, d_min_m=d_min, cartesian_distance_m=cart,
                        frame_time_s=self.frame_time_s)

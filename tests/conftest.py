@@ -1,3 +1,9 @@
+import os
+import tempfile
+
+# Depth tables built by the tests go to a throw-away cache, never the user's.
+os.environ.setdefault("SOFTARM_HRC_CACHE", tempfile.mkdtemp(prefix="softarm-hrc-test-cache-"))
+
 import gymnasium as gym
 import numpy as np
 import pybullet as pb

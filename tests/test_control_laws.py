@@ -1,0 +1,86 @@
+"""Behaviour of the C-force and stiffness laws (pure numpy; no simulator)."""
+
+import numpy as np
+import pytest
+
+from softarm_env.control.cforce import CForce, CForceParams, cluster_centres, static_cforce
+from softarm_env.control.stiffness import PRESETS, StiffnessParams, stiffness_fraction
+
+P = CForceParams()
+Q = np.array([0.0, 0.5, 0.0])
+
+
+def blob(centre, n=5, spread=0.03, seed=0):
+    return np.asarray(centre) + np.random.default_rng(seed).uniform(-spread, spread, size=(n, 3))
+
+
+def test_no_cforce_beyond_influence_radius():
+    far = Q + np.array([P.influence_radius_rad + 0.01, 0.0, 0.0])
+    np.testing.assert_array_equal(static_cforce(Q, far[None], P), np.zeros(3))
+    for variant in CForce.VARIANTS:
+        law = CForce(variant, P, 0.01)
+        law(Q, np.zeros(3), far[None])
+        np.testing.assert_array_equal(law(Q, np.zeros(3), (far + 0.001)[None]), np.zeros(3))
+
+
+def test_cforce_pushes_away_and_grows_when_closer():
+    obstacle = Q + np.array([0.1, 0.0, 0.0])
+    f = static_cforce(Q, obstacle[None], P)
+    assert f[0] < 0 and abs(f[1]) < 1e-12 and abs(f[2]) < 1e-12
+    closer = static_cforce(Q, (Q + np.array([0.05, 0, 0]))[None], P)
+    assert np.linalg.norm(closer) > np.linalg.norm(f)
+
+
+@pytest.mark.parametrize("variant", ["md", "pd", "cog"])
+def test_velocity_terms_only_for_a_moving_obstacle(variant):
+    cells = blob(Q + np.array([0.15, 0.0, 0.0]))
+    static_law, moving_law = CForce(variant, P, 0.01), CForce(variant, P, 0.01)
+    static_law(Q, np.zeros(3), cells)
+    moving_law(Q, np.zeros(3), cells)
+    still = static_law(Q, np.zeros(3), cells)
+    np.testing.assert_allclose(still, static_cforce(Q, cells, P), atol=1e-12)
+    approaching = cells - np.array([0.02, 0.0, 0.0])  # moved towards q
+    moved = moving_law(Q, np.zeros(3), approaching)
+    extra = moved - static_cforce(Q, approaching, P)
+    assert extra[0] < 0  # the added term pushes away from the approaching obstacle
+
+
+def test_clusters():
+    cells = np.vstack([blob([0, 0, 0], seed=1), blob([1, 1, 1], seed=2)])
+    centres = cluster_centres(cells, 0.2)
+    assert len(centres) == 2
+
+
+def test_v_vst_softens_with_speed_and_is_stiff_when_clamped():
+    p = PRESETS["v_vst"]
+    slow = stiffness_fraction(p, np.array([0.1, 0.1, 0.1]), np.zeros(3))
+    fast = stiffness_fraction(p, np.array([1.2, 1.3, 1.4]), np.zeros(3))
+    assert np.all(fast < slow) and np.all(slow == p.max_fraction)
+    clamped = stiffness_fraction(p, np.zeros(3), np.array([5.0, 5.0, 5.0]))
+    np.testing.assert_array_equal(clamped, p.max_fraction)  # the flaw the paper points out
+
+
+def test_cf_vst_full_when_nothing_near_and_softer_with_force():
+    for name, low in (("cf_vsta", 0.68), ("cf_vstb", 0.30)):
+        p = PRESETS[name]
+        np.testing.assert_array_equal(stiffness_fraction(p, np.ones(3), np.zeros(3)), 1.0)
+        forces = [0.6, 1.0, 3.0, 100.0]
+        fracs = [stiffness_fraction(p, np.zeros(3), np.full(3, f))[0] for f in forces]
+        assert all(a > b for a, b in zip(fracs[:-2], fracs[1:-1])) and fracs[-1] == low
+
+
+def test_every_reference_stays_in_range():
+    rng = np.random.default_rng(0)
+    for policy in ("max", "min", "v_vst", "cf_vst", "combined"):
+        p = StiffnessParams(policy=policy, min_fraction=0.3, max_fraction=0.9)
+        for _ in range(200):
+            s = stiffness_fraction(p, rng.normal(0, 3, 3), rng.normal(0, 3, 3))
+            assert np.all((s >= 0.3) & (s <= 0.9))
+
+
+def test_combined_law_uses_vision_weight():
+    p = StiffnessParams(policy="combined", min_fraction=0.3)
+    qdot = np.full(3, 0.8)
+    without = stiffness_fraction(p, qdot, np.zeros(3))
+    with_force = stiffness_fraction(p, qdot, np.full(3, 0.5))
+    assert np.all(with_force < without)

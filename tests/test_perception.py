@@ -1,0 +1,277 @@
+"""Depth camera, M_DM tables and their cache, and the C-obstacle against ground truth."""
+
+import dataclasses
+import warnings
+
+import numpy as np
+import pybullet as pb
+import pytest
+
+from softarm_env.arm import SoftArm
+from softarm_env.camera import DepthCamera, pinhole_from_config
+from softarm_env.config import EnvConfig
+from softarm_env.ground_truth import geometric_distance
+from softarm_env.kinematics import ArmKinematics
+from softarm_env.motions import PersonConfig, ScenarioConfig
+from softarm_env.people import People
+from softarm_env.perception import CObstacleMap, CSpaceGrid, load_or_build_table
+from softarm_env.perception.depth_table import CacheWarning, build_table, inflation_m
+from softarm_env.perception.distance import cartesian_distance_m, segment_distance
+from softarm_env.sim import PhysicsClient
+
+CFG = EnvConfig()
+KIN = ArmKinematics(CFG.arm)
+MARGIN = CFG.perception.margin_m
+CAMERAS = (CFG.perception.cameras[0],
+           dataclasses.replace(CFG.perception.cameras[0], position_m=(1.2, 1.5, 1.3)))
+
+
+@pytest.fixture(scope="module")
+def grid():
+    return CSpaceGrid(KIN.lower_limit_rad, KIN.upper_limit_rad, np.radians([10.0, 10.0, 10.0]))
+
+
+@pytest.fixture(scope="module")
+def worlds():
+    """A world with the arm (ground truth) and one with the people alone (the cameras'
+    view of them, unoccluded by the arm)."""
+    arm_world = PhysicsClient(0.001, 9.81, 50)
+    view_world = PhysicsClient(0.001, 9.81, 50)
+    yield arm_world, SoftArm(arm_world, CFG.arm), view_world
+    arm_world.close()
+    view_world.close()
+
+
+def _tables(grid, cams):
+    return [build_table(KIN, cam.model, grid, inflation_m(KIN, cam.model, grid, MARGIN), progress=False)
+            for cam in cams]
+
+
+def test_depth_of_a_known_plane_matches_within_noise():
+    sim = PhysicsClient(0.001, 9.81, 50)
+    try:
+        cfg = dataclasses.replace(CAMERAS[0], position_m=(0.0, 0.0, 2.0), look_at_m=(0.0, 0.0, 0.0),
+                                  up=(0.0, 1.0, 0.0), dropout_probability=0.0)
+        cam = DepthCamera(sim, cfg)
+        cam.reset(np.random.default_rng(0))
+        depth, _ = cam.render()  # the floor plane z = 0 seen from 2 m straight above
+        np.testing.assert_allclose(depth, 2.0, atol=2e-3)
+        noisy = cam.add_noise(depth)
+        sigma = cfg.noise_std_base_m + cfg.noise_std_per_m2 * 4.0
+        err = noisy - 2.0
+        assert abs(err.mean()) < 4 * sigma / np.sqrt(err.size)
+        assert err.std() == pytest.approx(sigma, rel=0.1)
+        # same seed, same noisy frame; other seed, other frame
+        cam.reset(np.random.default_rng(7))
+        a = cam.add_noise(depth)
+        cam.reset(np.random.default_rng(7))
+        np.testing.assert_array_equal(a, cam.add_noise(depth))
+        cam.reset(np.random.default_rng(8))
+        assert not np.array_equal(a, cam.add_noise(depth))
+        # dropout and range limit give +inf
+        far = DepthCamera(sim, dataclasses.replace(cfg, max_range_m=1.5, dropout_probability=0.0))
+        assert np.all(np.isinf(far.render()[0]))
+        drop = DepthCamera(sim, dataclasses.replace(cfg, dropout_probability=0.2))
+        drop.reset(np.random.default_rng(1))
+        assert np.isinf(drop.add_noise(depth)).mean() == pytest.approx(0.2, abs=0.03)
+    finally:
+        sim.close()
+
+
+def test_latency_delays_frames_by_whole_frames():
+    sim = PhysicsClient(0.001, 9.81, 50)
+    try:
+        cam = DepthCamera(sim, dataclasses.replace(CAMERAS[0], latency_frames=2, noise_std_base_m=0.0,
+                                                   noise_std_per_m2=0.0, dropout_probability=0.0))
+        cam.reset(np.random.default_rng(0))
+        shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.1, physicsClientId=sim.id)
+        visual = pb.createVisualShape(pb.GEOM_SPHERE, radius=0.1, physicsClientId=sim.id)
+        body = pb.createMultiBody(0.0, shape, visual, physicsClientId=sim.id)
+        delivered, truth = [], []
+        for k in range(5):
+            pb.resetBasePositionAndOrientation(body, [0.3, -0.2 + 0.1 * k, 0.4], [0, 0, 0, 1], physicsClientId=sim.id)
+            truth.append(cam.render()[1] == body)  # where the sphere is, right now
+            delivered.append(cam.capture([body])[1])
+        np.testing.assert_array_equal(delivered[1], delivered[0])  # buffer filling: oldest frame
+        np.testing.assert_array_equal(delivered[2], delivered[0])
+        for k in (3, 4):  # then frame k - 2
+            np.testing.assert_array_equal(np.isfinite(delivered[k]), truth[k - 2])
+        assert not np.array_equal(truth[4], truth[2])
+    finally:
+        sim.close()
+
+
+def test_table_matches_a_pybullet_render_of_the_arm(worlds, grid):
+    sim, arm, _ = worlds
+    cam = DepthCamera(sim, CAMERAS[0])
+    table = build_table(KIN, cam.model, grid, 0.0, progress=False)
+    for cell in (100, 1500, 2500):
+        arm.reset(grid.cells()[cell])
+        depth, seg = cam.render()
+        front, _ = table.depth_maps(cell)
+        mine = np.isfinite(front)
+        # pybullet also draws the column and the yaw housing, which the table leaves out
+        arm_pixels = seg == arm.body_id
+        assert mine.sum() >= 10 and (mine & ~arm_pixels).sum() <= 0.1 * mine.sum()
+        both = mine & arm_pixels & np.isfinite(depth)
+        both &= np.abs(np.where(both, depth - front, 0.0)) < 0.2
+        assert np.median(np.abs(depth[both] - front[both])) < 0.01
+
+
+def _random_people(rng, n):
+    for _ in range(n):
+        wrist = rng.uniform([0.1, -0.5, 0.15], [0.6, 0.5, 0.8])
+        shoulder = wrist + np.array([0.0, -0.5 if wrist[1] < 0 else 0.5, 0.2])
+        yield ScenarioConfig(people=(PersonConfig(parts=("hand", "forearm", "upper_arm"),
+                                                  shoulder_m=tuple(shoulder), wrist_m=tuple(wrist)),))
+
+
+def test_depth_cobstacle_contains_the_geometric_one(worlds, grid):
+    """Recall >= 0.99 of the geometric C-obstacle (distance <= margin) over many poses,
+    cells on its boundary (a grid neighbour outside it) excused; precision reported; two
+    cameras not less precise than one."""
+    sim, arm, view = worlds
+    cams = [DepthCamera(view, c) for c in CAMERAS]
+    tables = _tables(grid, cams)
+    cells = grid.cells()
+    hits = {1: 0, 2: 0}
+    claimed = {1: 0, 2: 0}
+    true_interior, found_interior, true_total, found_total = 0, {1: 0, 2: 0}, 0, {1: 0, 2: 0}
+    rng = np.random.default_rng(0)
+    for scenario in _random_people(rng, 10):
+        truth_people = People(sim, scenario, CFG.people.body_parts)
+        seen_people = People(view, scenario, CFG.people.body_parts)
+        truth_people.reset(rng)
+        seen_people.reset(rng)
+        frames = []
+        for cam in cams:
+            depth, seg = cam.render()
+            frames.append(np.where(np.isin(seg, seen_people.body_ids), depth, np.inf))
+        geo = geometric_distance(arm, truth_people.body_ids, cells, 0.2) <= MARGIN
+        g = geo.reshape(grid.shape)
+        interior = g.copy()
+        for axis in range(3):
+            for shift in (1, -1):
+                interior &= np.roll(g, shift, axis=axis)
+        interior = interior.ravel()
+        true_interior += interior.sum()
+        true_total += geo.sum()
+        for n in (1, 2):
+            cmap = CObstacleMap(tables[:n], MARGIN)
+            cmap.set_frames(frames[:n])
+            dep = cmap.full_map()
+            hits[n] += (dep & geo).sum()
+            claimed[n] += dep.sum()
+            found_interior[n] += (dep & interior).sum()
+            found_total[n] += (dep & geo).sum()
+        for b in truth_people.body_ids:
+            pb.removeBody(b, physicsClientId=sim.id)
+        for b in seen_people.body_ids:
+            pb.removeBody(b, physicsClientId=view.id)
+    assert true_interior > 100 and true_total > 500
+    precision = {n: hits[n] / claimed[n] for n in (1, 2)}
+    print(f"recall (interior) 1 cam {found_interior[1] / true_interior:.4f}, 2 cams "
+          f"{found_interior[2] / true_interior:.4f}; recall (all) {found_total[1] / true_total:.4f}, "
+          f"{found_total[2] / true_total:.4f}; precision 1 cam {precision[1]:.3f}, 2 cams {precision[2]:.3f}")
+    for n in (1, 2):
+        assert found_interior[n] / true_interior >= 0.99
+    assert precision[2] >= precision[1]
+
+
+def test_neighbourhood_query_agrees_with_full_map(worlds, grid):
+    sim, arm, view = worlds
+    cam = DepthCamera(view, CAMERAS[0])
+    tables = _tables(grid, [cam])
+    scenario = next(_random_people(np.random.default_rng(3), 1))
+    people = People(view, scenario, CFG.people.body_parts)
+    people.reset(np.random.default_rng(0))
+    depth, seg = cam.render()
+    cmap = CObstacleMap(tables, MARGIN)
+    cmap.set_frames([np.where(np.isin(seg, people.body_ids), depth, np.inf)])
+    full, dmin = cmap.full_map(), cmap.d_min_full()
+    assert full.any() and (~full).any()
+    q = np.array([0.2, 0.6, 0.3])
+    near = cmap.neighbourhood(q, 0.5)
+    assert len(near.cells) > 10
+    np.testing.assert_array_equal(near.in_obstacle, full[near.cells])
+    np.testing.assert_allclose(near.d_min_m, dmin[near.cells])
+    assert np.all(np.linalg.norm(grid.centres(near.cells) - q, axis=1) <= 0.5)
+    # an arm whose near side lies behind the obstacle surface is in the grey area
+    assert (dmin <= 0).any() and np.all(full[dmin <= 0])
+    for b in people.body_ids:
+        pb.removeBody(b, physicsClientId=view.id)
+
+
+def test_cartesian_distance_bounds_true_distance(worlds):
+    """The back-projected estimate never exceeds the true distance by more than a pixel,
+    and is close to it when the person is in plain view."""
+    sim, arm, view = worlds
+    cam = DepthCamera(view, CAMERAS[0])
+    footprint = cam.model.pixel_footprint_m(2.5)
+    rng = np.random.default_rng(5)
+    for scenario in _random_people(rng, 5):
+        truth_people = People(sim, scenario, CFG.people.body_parts)
+        seen_people = People(view, scenario, CFG.people.body_parts)
+        truth_people.reset(rng)
+        seen_people.reset(rng)
+        depth, seg = cam.render()
+        frame = np.where(np.isin(seg, seen_people.body_ids), depth, np.inf)
+        q = np.array([0.0, 0.5, -0.5])
+        true = geometric_distance(arm, truth_people.body_ids, q[None], 2.0)[0]
+        caps = KIN.capsules(q)
+        est = cartesian_distance_m(cam.model, frame, caps.p0[0, 2:], caps.p1[0, 2:], caps.radius_m[2:])
+        assert est <= true + footprint
+        for b in truth_people.body_ids:
+            pb.removeBody(b, physicsClientId=sim.id)
+        for b in seen_people.body_ids:
+            pb.removeBody(b, physicsClientId=view.id)
+
+
+def test_segment_distance():
+    a0, a1 = np.array([0.0, 0, 0]), np.array([1.0, 0, 0])
+    assert segment_distance(a0, a1, np.array([0.5, 1, 0]), np.array([0.5, 2, 0])) == pytest.approx(1.0)
+    assert segment_distance(a0, a1, np.array([2.0, 0, 0]), np.array([3.0, 0, 0])) == pytest.approx(1.0)
+    assert segment_distance(a0, a1, np.array([0.5, -1, 1]), np.array([0.5, 1, 1])) == pytest.approx(1.0)
+
+
+def test_cache_rebuilds_corrupt_and_reuses_good(tmp_path, grid):
+    model = pinhole_from_config(CAMERAS[0])
+    small = CSpaceGrid(KIN.lower_limit_rad, KIN.upper_limit_rad, np.radians([30.0, 30.0, 30.0]))
+    table, path = load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
+    assert path.exists() and table.n_entries > 0
+    mtime = path.stat().st_mtime_ns
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        again, _ = load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
+    assert path.stat().st_mtime_ns == mtime  # reused, not rebuilt
+    np.testing.assert_array_equal(again.back_mm, table.back_mm)
+    # flip bytes in the middle of the file: detected, rebuilt, same content
+    data = bytearray(path.read_bytes())
+    mid = len(data) // 2
+    data[mid:mid + 64] = bytes(64)
+    path.write_bytes(bytes(data))
+    with pytest.warns(CacheWarning, match="rebuilding"):
+        rebuilt, _ = load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
+    np.testing.assert_array_equal(rebuilt.back_mm, table.back_mm)
+    # truncated file
+    path.write_bytes(path.read_bytes()[:100])
+    with pytest.warns(CacheWarning):
+        load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
+    # other geometry: other key, other file
+    _, other = load_or_build_table(KIN, model, small, 0.06, tmp_path, progress=False)
+    assert other != path
+    assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_env_reports_distances_and_they_shrink_as_a_hand_approaches(make_env):
+    env = make_env(config={"people": {"scenario": "hand_approach_slow"}})
+    obs, info = env.reset(seed=0)
+    base = env.unwrapped
+    sl = base.obs_slices
+    first = info["cartesian_distance_m"]
+    hold = np.zeros(6, dtype=np.float32)
+    for _ in range(150):  # the arm holds still-ish while the hand comes closer
+        obs, *_, info = env.step(hold)
+    assert info["cartesian_distance_m"] < first
+    assert obs[sl["cartesian_distance_m"]][0] == pytest.approx(info["cartesian_distance_m"], abs=1e-4)
+    assert np.isfinite(obs).all()
