@@ -64,9 +64,9 @@ def test_cf_vst_full_when_nothing_near_and_softer_with_force():
     for name, low in (("cf_vsta", 0.68), ("cf_vstb", 0.30)):
         p = PRESETS[name]
         np.testing.assert_array_equal(stiffness_fraction(p, np.ones(3), np.zeros(3)), 1.0)
-        forces = [0.6, 1.0, 3.0, 100.0]
+        forces = [0.6, 0.65, 0.7, 100.0]
         fracs = [stiffness_fraction(p, np.zeros(3), np.full(3, f))[0] for f in forces]
-        assert all(a > b for a, b in zip(fracs[:-2], fracs[1:-1])) and fracs[-1] == low
+        assert fracs[0] > fracs[1] > fracs[2] > fracs[3] == low
 
 
 def test_every_reference_stays_in_range():

@@ -114,7 +114,9 @@ def test_table_matches_a_pybullet_render_of_the_arm(worlds, grid):
         arm_pixels = seg == arm.body_id
         assert mine.sum() >= 10 and (mine & ~arm_pixels).sum() <= 0.1 * mine.sum()
         both = mine & arm_pixels & np.isfinite(depth)
-        both &= np.abs(np.where(both, depth - front, 0.0)) < 0.2
+        gap = np.zeros_like(depth)
+        np.subtract(depth, front, out=gap, where=both)
+        both &= np.abs(gap) < 0.2
         assert np.median(np.abs(depth[both] - front[both])) < 0.01
 
 
