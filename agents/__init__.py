@@ -1,5 +1,5 @@
 """Policies users run on the SoftArm environments: baselines with an SB3-style predict()."""
 
-from .baselines import ArimotoPolicy
+from .baselines import ArimotoPolicy, BaselinePolicy
 
-__all__ = ["ArimotoPolicy"]
+__all__ = ["ArimotoPolicy", "BaselinePolicy"]

@@ -159,8 +159,74 @@ class TaskConfig:
     min_start_target_distance_rad: float = _f(0.4, 0.0, 5.0)
     # Lowest point of the arm (capsule surfaces) allowed at start and target (m above floor).
     min_clearance_above_floor_m: float = _f(0.05, 0.0, 1.0)
-    # "absolute": the action is the actuator command.
-    action_mode: str = _f("absolute", choices=("absolute",))
+    # Fixed start / target (3 angles, rad); empty = drawn at random at every reset.
+    start_rad: tuple[float, ...] = _f((), -math.pi, math.pi)
+    target_rad: tuple[float, ...] = _f((), -math.pi, math.pi)
+
+
+@dataclass(frozen=True)
+class CForceConfig:
+    """Repulsive C-force F_R (method.md section 4). f(d) = 1/d^2 - 1/rho^2 inside rho.
+
+    The sum over cells is weighted by the cell volume (rad^3), so the force does not
+    depend on the grid resolution: F_RS = K_S * sum_i f(d_i) u_i * cell volume, with K_S
+    (static_gain_nm_rad) in N*m per rad (f in rad^-2 times volume in rad^3).
+    """
+
+    variant: str = _f("md", choices=("none", "static", "md", "pd", "cog"))
+    influence_radius_rad: float = _f(0.35, 0.01, 3.0)
+    static_gain_nm_rad: float = _f(0.5, 0.0, 1e6)
+    velocity_gain_nms_per_rad: float = _f(2.0, 0.0, 1e6)
+    derivative_gain_s: float = _f(0.05, 0.0, 100.0)
+    min_distance_rad: float = _f(0.03, 1e-4, 1.0)
+    cluster_link_rad: float = _f(0.1, 1e-3, 3.0)
+
+
+@dataclass(frozen=True)
+class StiffnessConfig:
+    """Stiffness reference per joint as a fraction of the maximum (method.md section 5)."""
+
+    policy: str = _f("cf_vst", choices=("max", "min", "v_vst", "cf_vst", "combined"))
+    max_fraction: float = _f(1.0, 0.01, 1.0)
+    min_fraction: float = _f(0.68, 0.01, 1.0)
+    k1_rad_per_s: float = _f(1.0, 0.0, 1e3)   # V-VST: full stiffness below this joint speed
+    k2_nm: float = _f(0.5, 0.0, 1e3)          # CF-VST: full stiffness below this C-force
+    nu_rad_per_s_per_nm: float = _f(1.0, 0.0, 1e3)  # combined law: weight of vision
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """The baseline controller (Arimoto + C-force + stiffness law) and how actions use it.
+
+    action_mode "absolute": the action is the actuator command. "residual": the action
+    times residual_scale is added to the baseline's command (both in normalised action
+    units), then clipped; the zero action is exactly the baseline.
+    """
+
+    action_mode: str = _f("residual", choices=("absolute", "residual"))
+    residual_scale: float = _f(0.3, 0.0, 2.0)
+    cforce: CForceConfig = field(default_factory=CForceConfig)
+    stiffness: StiffnessConfig = field(default_factory=StiffnessConfig)
+
+
+@dataclass(frozen=True)
+class ImpactConfig:
+    """Impact metrics and the safety cost info["cost"] (safety-gymnasium convention).
+
+    cost "limit_exceeded": 1 in a step where any body part's contact force exceeds its
+    limit, else 0; "limit_ratio": the largest force / limit ratio of the step.
+    """
+
+    cost: str = _f("limit_exceeded", choices=("limit_exceeded", "limit_ratio"))
+    force_limit: str = _f("transient", choices=("transient", "quasi_static"))
+    impulse_window_s: float = _f(3.0, 0.0, 3600.0)
+
+
+@dataclass(frozen=True)
+class ObservationConfig:
+    """include_depth_image: a Dict observation {"state", "depth"} with camera 0's depth."""
+
+    include_depth_image: bool = False
 
 
 @dataclass(frozen=True)
@@ -282,6 +348,9 @@ class EnvConfig:
     render: RenderConfig = field(default_factory=RenderConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     people: PeopleConfig = field(default_factory=PeopleConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    impact: ImpactConfig = field(default_factory=ImpactConfig)
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
 
     @property
     def max_episode_steps(self) -> int:
@@ -416,6 +485,12 @@ def _validate(obj: Any, path: str) -> None:
             raise ConfigError(f"{p}cameras is empty; give at least one camera or set enabled: false")
     if isinstance(obj, BodyPartConfig) and len(obj.half_extents_m) != 3:
         raise ConfigError(f"{p}half_extents_m = {obj.half_extents_m} needs 3 values")
+    if isinstance(obj, TaskConfig):
+        for name in ("start_rad", "target_rad"):
+            if len(getattr(obj, name)) not in (0, 3):
+                raise ConfigError(f"{p}{name} = {getattr(obj, name)} needs 3 values or none")
+    if isinstance(obj, StiffnessConfig) and obj.min_fraction > obj.max_fraction:
+        raise ConfigError(f"{p}min_fraction = {obj.min_fraction} exceeds max_fraction = {obj.max_fraction}")
     if isinstance(obj, RenderConfig) and len(obj.camera_target_m) != 3:
         raise ConfigError(f"{p}camera_target_m = {obj.camera_target_m} needs 3 values (x, y, z)")
 
@@ -460,3 +535,16 @@ def config_to_dict(cfg: Any) -> Any:
     if isinstance(cfg, tuple):
         return [config_to_dict(v) for v in cfg]
     return cfg
+
+
+def default_yaml() -> str:
+    """The defaults as YAML; `python -m softarm_env.config > configs/default.yaml`."""
+    header = ("# Default configuration of SoftArmHRC-v0. Keys match softarm_env/config.py (units in the names).\n"
+              "# Generated by `python -m softarm_env.config`; a test checks it equals the dataclass defaults.\n"
+              "# Joint numbers are plausible values for the UNIPI SoftArm, not measurements: see README.\n"
+              "# Body-part force limits and spring constants: ISO/TS 15066 figures from secondary sources, TO VERIFY.\n")
+    return header + yaml.safe_dump(config_to_dict(EnvConfig()), sort_keys=False)
+
+
+if __name__ == "__main__":
+    print(default_yaml(), end="")

@@ -16,6 +16,8 @@ from gymnasium import spaces
 
 from .arm import SoftArm
 from .config import ConfigSource, EnvConfig, load_config
+from .control import ArimotoController, BaselineController, Command
+from .impact import ImpactMonitor
 from .kinematics import ArmKinematics
 from .motions import load_scenario
 from .people import People
@@ -32,7 +34,10 @@ OBS_LAYOUT: tuple[tuple[str, int], ...] = (
     ("target_angle_rad", 3),
     ("d_min_m", 1),
     ("cartesian_distance_m", 1),
+    ("cforce_nm", 3),
+    ("base_action", 6),
 )
+CFORCE_OBS_LIMIT_NM = 100.0  # the C-force slot is clipped to +-this
 
 
 def obs_slices(layout: tuple[tuple[str, int], ...] = OBS_LAYOUT) -> dict[str, slice]:
@@ -45,11 +50,14 @@ def obs_slices(layout: tuple[tuple[str, int], ...] = OBS_LAYOUT) -> dict[str, sl
 
 
 class SoftArmHRCEnv(gym.Env):
-    """Point-to-point motion of the 3-DOF SoftArm with antagonistic VSA joints.
+    """Point-to-point motion of the 3-DOF SoftArm with antagonistic VSA joints among people.
 
-    Action (Box [-1, 1]^6): per joint a torque command u_tau and a stiffness command u_s.
-    tau_desired = u_tau * max_torque_nm; stiffness fraction = s_min + (u_s + 1)/2 (1 - s_min).
-    Finite out-of-range actions are clipped to [-1, 1]; NaN/inf or a wrong shape raise.
+    Action (Box [-1, 1]^6): per joint a torque command u_tau and a stiffness command u_s,
+    in "normalised command" units: tau = u_tau * max_torque_nm; stiffness fraction =
+    s_min + (u_s + 1)/2 (1 - s_min). In "residual" mode (default) the command is
+    clip(base + beta * action) with base the baseline controller's command; in "absolute"
+    mode it is the action. Finite out-of-range actions are clipped to [-1, 1]; NaN/inf or
+    a wrong shape raise ValueError.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 100}
@@ -83,9 +91,32 @@ class SoftArmHRCEnv(gym.Env):
         self.max_range_m = (self.perception.max_range_m if self.perception else
                             max((c.max_range_m for c in cfg.perception.cameras), default=4.0))
 
+        ctrl = cfg.controller
+        self.residual = ctrl.action_mode == "residual"
+        self.residual_scale = ctrl.residual_scale
+        self.base_controller = BaselineController(
+            ArimotoController(cfg.arimoto.kp_nm_per_rad, cfg.arimoto.kd_nms_per_rad,
+                              self.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None),
+            ctrl.cforce, ctrl.stiffness, self.dt, self.cell_volume_rad3)
+        self.impact = ImpactMonitor(cfg.impact, {b: p.part for b, p in self.people.part_of_body.items()},
+                                    cfg.sim.physics_dt_s,
+                                    set(self.people.body_ids) | set(self.people.fixed_body_ids))
+
         self.obs_slices = obs_slices()
         low, high = self._observation_bounds()
-        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        state_space = spaces.Box(low, high, dtype=np.float32)
+        self.dict_observation = cfg.observation.include_depth_image
+        if self.dict_observation:
+            if self.perception is None:
+                raise ValueError("observation.include_depth_image needs perception.enabled: true")
+            cam = cfg.perception.cameras[0]
+            self.observation_space = spaces.Dict({
+                "state": state_space,
+                "depth": spaces.Box(0.0, self.max_range_m, shape=(1, cam.height_px, cam.width_px), dtype=np.float32),
+            })
+        else:
+            self.observation_space = state_space
+        self._state_space = state_space
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2 * 3,), dtype=np.float32)
 
         self._q = np.zeros(3)
@@ -94,8 +125,24 @@ class SoftArmHRCEnv(gym.Env):
         self._steps = 0
         self._time_s = 0.0
         self._percept: Percept | None = None
+        self._base: Command | None = None
+        self._base_action = np.zeros(6)
         self._view = None
 
+    @property
+    def cell_volume_rad3(self) -> float:
+        """Volume of one C-space grid cell (rad^3), weighting the C-force sum."""
+        if self.perception is not None:
+            return float(np.prod(self.perception.grid.step_rad))
+        return float(np.prod(self.config.perception.grid_resolution_rad))
+
+    def obstacle_cells_near(self, q: np.ndarray | None = None) -> np.ndarray:
+        """Centres (K, 3) in rad of the C-obstacle cells near the current q, from the latest
+        depth frames (the CObstacleSource the controllers read). Empty without perception."""
+        if self._percept is None:
+            return np.empty((0, 3))
+        near = self._percept.near
+        return self.perception.grid.centres(near.cells[near.in_obstacle])
     # ------------------------------------------------------------------ spaces
     def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         k = self.kinematics
@@ -108,6 +155,8 @@ class SoftArmHRCEnv(gym.Env):
             "target_angle_rad": (k.lower_limit_rad, k.upper_limit_rad),
             "d_min_m": (np.array([-self.max_range_m]), np.array([self.max_range_m])),
             "cartesian_distance_m": (np.zeros(1), np.array([self.max_range_m])),
+            "cforce_nm": (np.full(3, -CFORCE_OBS_LIMIT_NM), np.full(3, CFORCE_OBS_LIMIT_NM)),
+            "base_action": (-np.ones(6), np.ones(6)),
         }
         low = np.concatenate([bounds[name][0] for name, _ in OBS_LAYOUT]).astype(np.float32)
         high = np.concatenate([bounds[name][1] for name, _ in OBS_LAYOUT]).astype(np.float32)
@@ -144,7 +193,7 @@ class SoftArmHRCEnv(gym.Env):
         s_min = self.config.arm.min_stiffness_fraction
         u_tau = np.asarray(torque_nm) / self.vsa.max_torque_nm
         u_s = 2.0 * (np.asarray(stiffness_fraction) - s_min) / (1.0 - s_min) - 1.0 if s_min < 1 else np.ones(3)
-        return np.clip(np.concatenate([u_tau, u_s]), -1.0, 1.0).astype(np.float32)
+        return np.clip(np.concatenate([u_tau, u_s]), -1.0, 1.0)
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -159,11 +208,19 @@ class SoftArmHRCEnv(gym.Env):
         self.people.reset(self.np_random)
         if self.perception is not None:
             self.perception.reset(self.np_random)
-            self.perception.maybe_capture(0.0, self.people.body_ids)
+        self.impact.reset()
+        self.base_controller.reset()
         self._perceive()
+        self._update_base_command()
         info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(),
                 "distance_to_target_rad": self._distance, **self._percept_info()}
         return self._observation(), info
+
+    def _update_base_command(self) -> None:
+        """The baseline controller's command for the present state and percept."""
+        self._base = self.base_controller.command(self._q, self._qdot, self.task.target_rad,
+                                                  self.obstacle_cells_near())
+        self._base_action = self.encode_action(self._base.torque_nm, self._base.stiffness_fraction)
 
     def _perceive(self) -> None:
         """Capture due camera frames and evaluate the C-obstacle near the current q."""
@@ -182,19 +239,30 @@ class SoftArmHRCEnv(gym.Env):
 
     def step(self, action):
         a = self.check_action(action)
+        base_action = self._base_action
+        if self.residual:
+            a = np.clip(base_action + self.residual_scale * a, -1.0, 1.0)
         torque_cmd, stiffness_cmd = self.decode_action(a)
         alloc = self.vsa.allocate(torque_cmd, stiffness_cmd, self._q)
         self.vsa.command(alloc)
 
-        impulse_ns, peak_force_n, blowup = self._run_substeps()
+        blowup = self._run_substeps()
+        impact = self.impact.end_step()
+        impulse_ns = impact["impulse_ns"]
         self._steps += 1
+        base = self._base
         if not blowup:
             self._perceive()
+            self._update_base_command()
 
         q, qdot = self._q, self._qdot
         info: dict[str, Any] = {
-            "impulse_ns": impulse_ns,
-            "peak_contact_force_n": peak_force_n,
+            **impact,
+            "base_action": base_action.copy(),
+            "final_action": a.copy(),
+            "cforce_nm": base.cforce_nm.copy(),
+            "base_torque_nm": base.torque_nm.copy(),
+            "base_stiffness_fraction": base.stiffness_fraction.copy(),
             "torque_command_nm": alloc.torque_nm,
             "stiffness_command_nm_per_rad": alloc.stiffness_nm_per_rad,
             "torque_saturated": alloc.torque_saturated,
@@ -219,6 +287,8 @@ class SoftArmHRCEnv(gym.Env):
                 truncated = True
                 info["truncation_reason"] = "time_limit"
         info.update(terms)
+        if terminated or truncated:
+            info["episode_impact"] = self.impact.episode.as_dict()
         info["is_success"] = success
         info["distance_to_target_rad"] = self._distance
         reward = float(sum(terms.values()))
@@ -226,12 +296,13 @@ class SoftArmHRCEnv(gym.Env):
             self.render()
         return self._observation(), reward, terminated, truncated, info
 
-    def _run_substeps(self) -> tuple[float, float, bool]:
-        """Advance one control step; returns (impulse N*s, peak force N, blew up)."""
+    def _run_substeps(self) -> bool:
+        """Advance one control step, feeding contacts to the impact monitor; True if the
+        physics blew up."""
         dt = self.sim.physics_dt_s
         limit = self.config.sim.blowup_joint_speed_rad_per_s
         q, qdot = self._q, self._qdot
-        impulse, peak = 0.0, 0.0
+        impact = self.impact
         people = self.people if self.people.moving else None
         for _ in range(self.substeps):
             self._time_s += dt
@@ -243,14 +314,12 @@ class SoftArmHRCEnv(gym.Env):
             q, qdot = self.arm.joint_state()
             contacts = self.arm.contacts()
             if contacts:
-                force = sum(c[3] for c in contacts)
-                impulse += force * dt
-                peak = max(peak, force)
+                impact.add_substep(self._time_s, contacts)
             if not (np.all(np.isfinite(q)) and np.all(np.abs(qdot) <= limit)):
                 self._q, self._qdot = np.nan_to_num(q), np.nan_to_num(qdot)
-                return impulse, peak, True
+                return True
         self._q, self._qdot = q, qdot
-        return impulse, peak, False
+        return False
 
     def _observation(self) -> np.ndarray:
         parts = {
@@ -260,11 +329,17 @@ class SoftArmHRCEnv(gym.Env):
             "target_angle_rad": self.task.target_rad,
             "d_min_m": [self._percept.d_min_m if self._percept else np.inf],
             "cartesian_distance_m": [self._percept.cartesian_distance_m if self._percept else np.inf],
+            "cforce_nm": self._base.cforce_nm,
+            "base_action": self._base_action,
         }
         obs = np.concatenate([np.asarray(parts[name], dtype=np.float64) for name, _ in OBS_LAYOUT])
         obs = np.clip(np.nan_to_num(obs, posinf=self.max_range_m, neginf=-self.max_range_m),
-                      self.observation_space.low, self.observation_space.high)
-        return obs.astype(np.float32)
+                      self._state_space.low, self._state_space.high).astype(np.float32)
+        if not self.dict_observation:
+            return obs
+        depth = self.perception.depth_frames[0]
+        depth = np.clip(np.nan_to_num(depth, posinf=self.max_range_m), 0.0, self.max_range_m)
+        return {"state": obs, "depth": depth[None].astype(np.float32)}
 
     def render(self):
         if self.render_mode != "rgb_array":

@@ -44,9 +44,17 @@ class PointToPointTask:
                            "task.min_clearance_above_floor_m")
 
     def sample(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-        """(start, target), at least min_start_target_distance_rad apart."""
+        """(start, target), at least min_start_target_distance_rad apart; a fixed start or
+        target from the config is used as given."""
+        fixed_start = np.asarray(self.cfg.start_rad, float) if self.cfg.start_rad else None
+        fixed_target = np.asarray(self.cfg.target_rad, float) if self.cfg.target_rad else None
+        if fixed_start is not None and fixed_target is not None:
+            self.target_rad = fixed_target
+            return fixed_start.copy(), fixed_target.copy()
         for _ in range(1000):
             start, target = self.sample_configuration(rng, 2)
+            start = fixed_start.copy() if fixed_start is not None else start
+            target = fixed_target.copy() if fixed_target is not None else target
             if np.linalg.norm(target - start) >= self.cfg.min_start_target_distance_rad:
                 self.target_rad = target
                 return start, target

@@ -57,7 +57,7 @@ def test_wrong_types_and_files(tmp_path):
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_config(bad)
     with pytest.raises(ConfigError, match="choose one of"):
-        load_config({"task": {"action_mode": "telepathic"}})
+        load_config({"controller": {"action_mode": "telepathic"}})
 
 
 def test_gym_make_takes_path_and_dict(make_env, tmp_path):

@@ -1,5 +1,10 @@
-"""Controllers: pure numpy, never pybullet or gymnasium; inputs are joint state and models."""
+"""Controllers: pure numpy, never pybullet or gymnasium; inputs are joint state, models and
+the C-obstacle cells near q."""
 
 from .arimoto import ArimotoController
+from .baseline import BaselineController, CObstacleSource, Command
+from .cforce import CForce, static_cforce
+from .stiffness import PRESETS, preset, stiffness_fraction
 
-__all__ = ["ArimotoController"]
+__all__ = ["ArimotoController", "BaselineController", "CForce", "CObstacleSource", "Command",
+           "PRESETS", "preset", "static_cforce", "stiffness_fraction"]

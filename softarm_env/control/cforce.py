@@ -5,29 +5,21 @@ cells near q as centres (K, 3) in rad, from any source (depth maps in the arm en
 analytic shape in a 2-D C-space simulation). Outputs are joint torques (3,) in N*m.
 
 f(d) = 1/d^2 - 1/rho^2 inside the influence radius rho, 0 beyond (continuous at rho);
-distances below `min_distance_rad` are clamped there to keep f finite.
+distances below `min_distance_rad` are clamped there to keep f finite. The sum is weighted
+by the cell volume so the force does not depend on the grid resolution.
 The velocity terms of MD and PD compare the present obstacle cells with the previous
 ones at the *present* q, so they respond to obstacle motion only (zero for a static one).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-
-@dataclass(frozen=True)
-class CForceParams:
-    influence_radius_rad: float = 0.35
-    static_gain: float = 0.02          # K_S, N*m*rad^2
-    velocity_gain: float = 1.0         # K of COG/MD, N*m*s/rad
-    derivative_gain_s: float = 0.05    # K_D of PD, s
-    min_distance_rad: float = 0.02
+from ..config import CForceConfig
 
 
-def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceParams) -> np.ndarray:
-    """F_RS(q) = K_S sum_i f(d_i) u_i over obstacle cells within the influence radius."""
+def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
+    """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
     if len(cells) == 0:
         return np.zeros(3)
     diff = np.asarray(q, float)[None, :] - np.asarray(cells, float)
@@ -35,67 +27,10 @@ def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceParams) -> np.ndarr
     inside = d < p.influence_radius_rad
     if not inside.any():
         return np.zeros(3)
-    d_in = np.maximum(d[inside], p.min_distance_rad)
     u = diff[inside] / np.maximum(d[inside], 1e-12)[:, None]
+    d_in = np.maximum(d[inside], p.min_distance_rad)
     f = 1.0 / d_in**2 - 1.0 / p.influence_radius_rad**2
-    return p.static_gain * (f[:, None] * u).sum(axis=0)
-
-
-def _within(q: np.ndarray, cells: np.ndarray, radius: float) -> np.ndarray:
-    if len(cells) == 0:
-        return np.empty((0, 3))
-    return cells[np.linalg.norm(cells - q, axis=1) < radius]
-
-
-class CForce:
-    """A C-force variant with the memory its velocity term needs.
-
-    variant: "static" (F_RS), "md" (mean distance), "pd" (derivative of F_RS), "cog"
-    (cluster centres' velocities relative to the arm).
-    """
-
-    VARIANTS = ("static", "md", "pd", "cog")
-
-    def __init__(self, variant: str, params: CForceParams, dt_s: float) -> None:
-        if variant not in self.VARIANTS:
-            raise ValueError(f"C-force variant {variant!r} is not one of {self.VARIANTS}")
-        self.variant, self.p, self.dt_s = variant, params, dt_s
-        self.reset()
-
-    def reset(self) -> None:
-        self._previous_cells: np.ndarray | None = None
-        self._previous_centres: np.ndarray | None = None
-
-    def __call__(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray) -> np.ndarray:
-        q = np.asarray(q, float)
-        cells = _within(q, np.asarray(cells, float).reshape(-1, 3), self.p.influence_radius_rad)
-        force = static_cforce(q, cells, self.p)
-        prev = self._previous_cells
-        if self.variant == "md" and prev is not None and len(cells) and len(prev):
-            u = (q - cells) / np.maximum(np.linalg.norm(q - cells, axis=1), 1e-12)[:, None]
-            direction = u.mean(axis=0)
-            d_now = np.linalg.norm(q - cells, axis=1).mean()
-            d_before = np.linalg.norm(q - prev, axis=1).mean()
-            force = force + self.p.velocity_gain * (-(d_now - d_before) / self.dt_s) * direction
-        elif self.variant == "pd" and prev is not None:
-            force = force + self.p.derivative_gain_s * (force - static_cforce(q, prev, self.p)) / self.dt_s
-        elif self.variant == "cog":
-            force = force + self._cog_term(q, np.asarray(qdot, float), cells)
-        self._previous_cells = cells
-        return force
-
-    def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray) -> np.ndarray:
-        centres = cluster_centres(cells, self.p.influence_radius_rad / 4.0)
-        prev, self._previous_centres = self._previous_centres, centres
-        if prev is None or len(prev) == 0 or len(centres) == 0:
-            return np.zeros(3)
-        # each cluster's velocity from the nearest previous centre
-        nearest = prev[np.argmin(np.linalg.norm(centres[:, None] - prev[None], axis=2), axis=1)]
-        velocity = (centres - nearest) / self.dt_s
-        rel = velocity - qdot[None, :]
-        away = q - centres
-        unit = away / np.maximum(np.linalg.norm(away, axis=1), 1e-12)[:, None]
-        return self.p.velocity_gain * (np.sum(rel * unit, axis=1)[:, None] * unit).sum(axis=0)
+    return p.static_gain_nm_rad * cell_volume_rad3 * (f[:, None] * u).sum(axis=0)
 
 
 def cluster_centres(cells: np.ndarray, link_rad: float) -> np.ndarray:
@@ -117,3 +52,59 @@ def cluster_centres(cells: np.ndarray, link_rad: float) -> np.ndarray:
             frontier = new
         current += 1
     return np.stack([cells[label == k].mean(axis=0) for k in range(current)])
+
+
+class CForce:
+    """A C-force variant with the memory its velocity term needs.
+
+    variant: "none" (no C-force), "static" (F_RS), "md" (mean distance), "pd" (derivative
+    of F_RS), "cog" (cluster centres' velocities relative to the arm). dt_s is the period
+    between calls (the control period).
+    """
+
+    def __init__(self, cfg: CForceConfig, dt_s: float, cell_volume_rad3: float) -> None:
+        self.cfg, self.dt_s, self.cell_volume_rad3 = cfg, dt_s, cell_volume_rad3
+        self.reset()
+
+    def reset(self) -> None:
+        self._previous_cells: np.ndarray | None = None
+        self._previous_centres: np.ndarray | None = None
+
+    def _static(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
+        return static_cforce(q, cells, self.cfg, self.cell_volume_rad3)
+
+    def __call__(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray) -> np.ndarray:
+        """C-force (3,) in N*m at q given the obstacle cells (K, 3) near q."""
+        cfg = self.cfg
+        if cfg.variant == "none":
+            return np.zeros(3)
+        q = np.asarray(q, float)
+        cells = np.asarray(cells, float).reshape(-1, 3)
+        if len(cells):
+            cells = cells[np.linalg.norm(cells - q, axis=1) < cfg.influence_radius_rad]
+        force = self._static(q, cells)
+        prev = self._previous_cells
+        if cfg.variant == "md" and prev is not None and len(cells) and len(prev):
+            away = q - cells
+            direction = (away / np.maximum(np.linalg.norm(away, axis=1), 1e-12)[:, None]).mean(axis=0)
+            d_now = np.linalg.norm(away, axis=1).mean()
+            d_before = np.linalg.norm(q - prev, axis=1).mean()
+            force = force + cfg.velocity_gain_nms_per_rad * (-(d_now - d_before) / self.dt_s) * direction
+        elif cfg.variant == "pd" and prev is not None:
+            force = force + cfg.derivative_gain_s * (force - self._static(q, prev)) / self.dt_s
+        elif cfg.variant == "cog":
+            force = force + self._cog_term(q, np.asarray(qdot, float), cells)
+        self._previous_cells = cells
+        return force
+
+    def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray) -> np.ndarray:
+        centres = cluster_centres(cells, self.cfg.cluster_link_rad)
+        prev, self._previous_centres = self._previous_centres, centres
+        if prev is None or len(prev) == 0 or len(centres) == 0:
+            return np.zeros(3)
+        # each cluster's velocity from the nearest previous centre
+        nearest = prev[np.argmin(np.linalg.norm(centres[:, None] - prev[None], axis=2), axis=1)]
+        rel = (centres - nearest) / self.dt_s - qdot[None, :]
+        away = q - centres
+        unit = away / np.maximum(np.linalg.norm(away, axis=1), 1e-12)[:, None]
+        return self.cfg.velocity_gain_nms_per_rad * (np.sum(rel * unit, axis=1)[:, None] * unit).sum(axis=0)

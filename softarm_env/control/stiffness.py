@@ -7,36 +7,32 @@ given to the vision system. Every reference is clipped to [min_fraction, max_fra
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
 
 import numpy as np
 
+from ..config import StiffnessConfig
 
-@dataclass(frozen=True)
-class StiffnessParams:
-    policy: str = "cf_vst"
-    max_fraction: float = 1.0
-    min_fraction: float = 0.68
-    k1_rad_per_s: float = 1.0     # V-VST: full stiffness below this joint speed
-    k2_nm: float = 0.5            # CF-VST: full stiffness below this C-force
-    nu_rad_per_s_per_nm: float = 1.0
-
-
-PRESETS = {
-    "max": StiffnessParams(policy="max", min_fraction=1.0),
-    "min": StiffnessParams(policy="min", max_fraction=0.68, min_fraction=0.68),
-    "v_vst": StiffnessParams(policy="v_vst"),
-    "cf_vsta": StiffnessParams(policy="cf_vst", min_fraction=0.68),
-    "cf_vstb": StiffnessParams(policy="cf_vst", min_fraction=0.30),
-    "combined": StiffnessParams(policy="combined"),
+# The paper's methods (Table I): MAX 100 %, MIN 68 %, V-VST and CF-VSTa 100-68 %, CF-VSTb 100-30 %.
+PRESETS: dict[str, StiffnessConfig] = {
+    "max": StiffnessConfig(policy="max", max_fraction=1.0, min_fraction=1.0),
+    "min": StiffnessConfig(policy="min", max_fraction=0.68, min_fraction=0.68),
+    "v_vst": StiffnessConfig(policy="v_vst", max_fraction=1.0, min_fraction=0.68),
+    "cf_vsta": StiffnessConfig(policy="cf_vst", max_fraction=1.0, min_fraction=0.68),
+    "cf_vstb": StiffnessConfig(policy="cf_vst", max_fraction=1.0, min_fraction=0.30),
+    "combined": StiffnessConfig(policy="combined", max_fraction=1.0, min_fraction=0.30),
 }
-POLICIES = ("max", "min", "v_vst", "cf_vst", "combined")
 
 
-def stiffness_fraction(p: StiffnessParams, qdot: np.ndarray, cforce_nm: np.ndarray) -> np.ndarray:
+def preset(name: str, **changes) -> StiffnessConfig:
+    """A named preset (keys of PRESETS), optionally with some fields changed."""
+    if name not in PRESETS:
+        raise ValueError(f"stiffness preset {name!r} is not one of {sorted(PRESETS)}")
+    return dataclasses.replace(PRESETS[name], **changes)
+
+
+def stiffness_fraction(p: StiffnessConfig, qdot: np.ndarray, cforce_nm: np.ndarray) -> np.ndarray:
     """Stiffness fraction (3,) for joint speeds qdot (rad/s) and C-force (N*m)."""
-    if p.policy not in POLICIES:
-        raise ValueError(f"stiffness policy {p.policy!r} is not one of {POLICIES}")
     speed = np.abs(np.asarray(qdot, float))
     force = np.abs(np.asarray(cforce_nm, float))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -48,7 +44,9 @@ def stiffness_fraction(p: StiffnessParams, qdot: np.ndarray, cforce_nm: np.ndarr
             ref = np.where(speed > 0, p.k1_rad_per_s / speed, np.inf)
         elif p.policy == "cf_vst":
             ref = np.where(force > 0, p.k2_nm / force, np.inf)
-        else:
+        elif p.policy == "combined":
             num = p.k1_rad_per_s - p.nu_rad_per_s_per_nm * force
             ref = np.where(speed > 0, num / speed, np.where(num > 0, np.inf, -np.inf))
+        else:
+            raise ValueError(f"stiffness policy {p.policy!r} is unknown")
     return np.clip(ref, p.min_fraction, p.max_fraction)
