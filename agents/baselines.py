@@ -54,8 +54,10 @@ class BaselinePolicy:
         self.name = f"{cforce_cfg.variant}+{stiffness if isinstance(stiffness, str) else stiffness_cfg.policy}"
         self.controller = BaselineController(
             ArimotoController(cfg.arimoto.kp_nm_per_rad, cfg.arimoto.kd_nms_per_rad,
-                              base.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None),
-            cforce_cfg, stiffness_cfg, base.dt, base.cell_volume_rad3)
+                              base.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None,
+                              cfg.arimoto.max_error_rad),
+            cforce_cfg, stiffness_cfg, base.dt, base.cell_volume_rad3,
+            cfg.arimoto.scale_kp_with_stiffness)
 
     def reset(self) -> None:
         self.controller.reset()

@@ -72,7 +72,9 @@ arimoto:
   - 1.5
   - 2.0
   - 0.5
+  max_error_rad: 0.3
   gravity_compensation: true
+  scale_kp_with_stiffness: true
 task:
   time_limit_s: 5.0
   success_tolerance_rad: 0.05
@@ -80,6 +82,7 @@ task:
   limit_margin_rad: 0.1
   min_start_target_distance_rad: 0.4
   min_clearance_above_floor_m: 0.05
+  terminate_on_success: true
   start_rad: []
   target_rad: []
 reward:
@@ -102,6 +105,29 @@ perception:
   - position_m:
     - 1.5
     - -1.2
+    - 1.3
+    look_at_m:
+    - 0.25
+    - 0.0
+    - 0.35
+    up:
+    - 0.0
+    - 0.0
+    - 1.0
+    vertical_fov_deg: 50.0
+    width_px: 64
+    height_px: 48
+    near_m: 0.1
+    far_m: 5.0
+    max_range_m: 4.0
+    frame_rate_hz: 30.0
+    noise_std_base_m: 0.003
+    noise_std_per_m2: 0.002
+    dropout_probability: 0.005
+    latency_frames: 1
+  - position_m:
+    - 1.2
+    - 1.5
     - 1.3
     look_at_m:
     - 0.25
@@ -204,7 +230,7 @@ controller:
   cforce:
     variant: md
     influence_radius_rad: 0.35
-    static_gain_nm_rad: 0.5
+    static_gain_nm_rad: 4.0
     velocity_gain_nms_per_rad: 2.0
     derivative_gain_s: 0.05
     min_distance_rad: 0.03

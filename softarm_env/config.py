@@ -139,11 +139,21 @@ class ArmConfig:
 # --------------------------------------------------------------------------- control
 @dataclass(frozen=True)
 class ArimotoConfig:
-    """Joint PD plus gravity compensation: tau = Kp (q_d - q) - Kd qdot + g(q)."""
+    """Joint PD plus gravity compensation: tau = Kp sat(q_d - q) - Kd qdot + g(q).
+
+    sat clips each joint error to +-max_error_rad (0 = no clipping): far from the target
+    the drive is at most Kp * max_error_rad, which bounds the approach speed and lets the
+    C-force dominate near an obstacle.
+    """
 
     kp_nm_per_rad: tuple[float, ...] = _f((6.0, 10.0, 4.0), 0.0, 1e4)
     kd_nms_per_rad: tuple[float, ...] = _f((1.5, 2.0, 0.5), 0.0, 1e3)
+    max_error_rad: float = _f(0.3, 0.0, 10.0)
     gravity_compensation: bool = True
+    # Scale Kp by the commanded stiffness fraction, as when the proportional action is
+    # realised by shifting the muscles' equilibrium (tau = sigma (q_eq - q)): a softer
+    # joint then also pushes back less, in free motion and in contact.
+    scale_kp_with_stiffness: bool = True
 
 
 # --------------------------------------------------------------------------- task
@@ -159,6 +169,8 @@ class TaskConfig:
     min_start_target_distance_rad: float = _f(0.4, 0.0, 5.0)
     # Lowest point of the arm (capsule surfaces) allowed at start and target (m above floor).
     min_clearance_above_floor_m: float = _f(0.05, 0.0, 1.0)
+    # False: success is reported in info but the episode goes on (holding tasks).
+    terminate_on_success: bool = True
     # Fixed start / target (3 angles, rad); empty = drawn at random at every reset.
     start_rad: tuple[float, ...] = _f((), -math.pi, math.pi)
     target_rad: tuple[float, ...] = _f((), -math.pi, math.pi)
@@ -175,7 +187,7 @@ class CForceConfig:
 
     variant: str = _f("md", choices=("none", "static", "md", "pd", "cog"))
     influence_radius_rad: float = _f(0.35, 0.01, 3.0)
-    static_gain_nm_rad: float = _f(0.5, 0.0, 1e6)
+    static_gain_nm_rad: float = _f(4.0, 0.0, 1e6)
     velocity_gain_nms_per_rad: float = _f(2.0, 0.0, 1e6)
     derivative_gain_s: float = _f(0.05, 0.0, 100.0)
     min_distance_rad: float = _f(0.03, 1e-4, 1.0)
@@ -277,7 +289,10 @@ class PerceptionConfig:
     """Cameras, the C-space grid and the C-obstacle from depth maps."""
 
     enabled: bool = True
-    cameras: tuple[CameraConfig, ...] = field(default_factory=lambda: (CameraConfig(),))
+    # Two cameras on either side of the workspace (one is the paper's set-up; a second one
+    # shrinks the grey areas, the paper's future work, and avoids most stuck states).
+    cameras: tuple[CameraConfig, ...] = field(default_factory=lambda: (
+        CameraConfig(), CameraConfig(position_m=(1.2, 1.5, 1.3))))
     grid_resolution_rad: tuple[float, ...] = _f((0.0873, 0.0873, 0.0873), 0.005, 1.0)
     margin_m: float = _f(0.05, 0.0, 1.0)
     neighbourhood_radius_rad: float = _f(0.35, 0.0, 3.0)
@@ -303,6 +318,9 @@ class BodyPartConfig:
     contact_damping_ns_per_m: float = _f(100.0, 0.0, 1e7)
     quasi_static_force_limit_n: float = _f(140.0, 1.0, 1e5)
     transient_force_limit_n: float = _f(280.0, 1.0, 1e5)
+
+
+BODY_PART_NAMES = ("hand", "forearm", "upper_arm", "head", "torso")
 
 
 def _default_body_parts() -> tuple[BodyPartConfig, ...]:
@@ -483,6 +501,10 @@ def _validate(obj: Any, path: str) -> None:
             raise ConfigError(f"{p}grid_resolution_rad = {obj.grid_resolution_rad} needs 3 values")
         if obj.enabled and not obj.cameras:
             raise ConfigError(f"{p}cameras is empty; give at least one camera or set enabled: false")
+    if isinstance(obj, PeopleConfig):
+        names = [b.name for b in obj.body_parts]
+        if sorted(names) != sorted(BODY_PART_NAMES):
+            raise ConfigError(f"{p}body_parts names {names} must be exactly {list(BODY_PART_NAMES)}")
     if isinstance(obj, BodyPartConfig) and len(obj.half_extents_m) != 3:
         raise ConfigError(f"{p}half_extents_m = {obj.half_extents_m} needs 3 values")
     if isinstance(obj, TaskConfig):

@@ -96,8 +96,10 @@ class SoftArmHRCEnv(gym.Env):
         self.residual_scale = ctrl.residual_scale
         self.base_controller = BaselineController(
             ArimotoController(cfg.arimoto.kp_nm_per_rad, cfg.arimoto.kd_nms_per_rad,
-                              self.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None),
-            ctrl.cforce, ctrl.stiffness, self.dt, self.cell_volume_rad3)
+                              self.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None,
+                              cfg.arimoto.max_error_rad),
+            ctrl.cforce, ctrl.stiffness, self.dt, self.cell_volume_rad3,
+            cfg.arimoto.scale_kp_with_stiffness)
         self.impact = ImpactMonitor(cfg.impact, {b: p.part for b, p in self.people.part_of_body.items()},
                                     cfg.sim.physics_dt_s,
                                     set(self.people.body_ids) | set(self.people.fixed_body_ids))
@@ -282,7 +284,7 @@ class SoftArmHRCEnv(gym.Env):
             success = self.task.is_success(q, qdot)
             terms = self.task.reward_terms(self._distance, distance, success, impulse_ns)
             self._distance = distance
-            terminated = success
+            terminated = success and self.config.task.terminate_on_success
             if not terminated and self._steps >= self.max_episode_steps:
                 truncated = True
                 info["truncation_reason"] = "time_limit"

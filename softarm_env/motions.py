@@ -14,9 +14,8 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
+from .config import BODY_PART_NAMES as PART_NAMES
 from .config import ConfigError, _build
-
-PART_NAMES = ("hand", "forearm", "upper_arm", "head", "torso")
 
 
 

@@ -6,30 +6,45 @@
 # person rigidly ("body"). Motion kinds: static, approach (start -> end at speed, then stop),
 # pass_through (start -> end -> beyond at constant speed), reach_and_retreat (start -> end,
 # hold, back), random_waypoints (seeded waypoints in a box at speed).
-# `fixed_bodies` are static boxes (a table, a wall) that can clamp the arm.
+# `fixed_bodies` are static boxes (a table, a wall) that can clamp the arm or a hand.
 empty:
   people: []
 
+# A forearm and hand held up from below, beside the path of a yaw sweep at q = (., 0.5, 0.3).
 static_hand:
   people:
     - parts: [hand, forearm]
-      shoulder_m: [0.45, -0.75, 0.55]
-      wrist_m: [0.42, -0.28, 0.42]
+      shoulder_m: [0.45, 0.0, 0.05]
+      wrist_m: [0.45, 0.0, 0.42]
       motion: {kind: static}
 
+# A hand and forearm coming from the -y side towards the arm held at q = (0, 0.3, 0),
+# stopping where the forearm was; slow (the C-force has time to act) and fast.
 hand_approach_slow:
   people:
-    - parts: [hand, forearm, upper_arm]
-      shoulder_m: [0.45, -0.8, 0.6]
-      wrist_m: [0.45, -0.6, 0.45]
-      motion: {kind: approach, moves: hand, end_m: [0.45, -0.05, 0.45], speed_m_per_s: 0.1}
+    - parts: [hand, forearm]
+      shoulder_m: [0.5, -1.0, 0.45]
+      wrist_m: [0.5, -0.6, 0.42]
+      motion: {kind: approach, moves: body, end_m: [0.5, -0.38, 0.45], speed_m_per_s: 0.1, start_delay_s: 0.2}
 
 hand_approach_fast:
   people:
-    - parts: [hand, forearm, upper_arm]
-      shoulder_m: [0.45, -0.8, 0.6]
-      wrist_m: [0.45, -0.6, 0.45]
-      motion: {kind: approach, moves: hand, end_m: [0.45, 0.05, 0.45], speed_m_per_s: 1.5}
+    - parts: [hand, forearm]
+      shoulder_m: [0.5, -1.0, 0.45]
+      wrist_m: [0.5, -0.6, 0.42]
+      motion: {kind: approach, moves: body, end_m: [0.5, -0.38, 0.45], speed_m_per_s: 1.5, start_delay_s: 0.2}
+
+# A hand lying on a table under the arm: moving from q = (0, 0.6, 0) to (0, -0.2, 0), the
+# arm clamps the hand against the table.
+hand_clamp:
+  people:
+    - parts: [hand]
+      shoulder_m: [0.45, -0.64, 0.24]
+      wrist_m: [0.45, -0.1, 0.24]
+      motion: {kind: static}
+  fixed_bodies:
+    - position_m: [0.45, 0.0, 0.1]
+      half_extents_m: [0.12, 0.2, 0.1]
 
 person_pass_through:
   people:

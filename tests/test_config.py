@@ -26,6 +26,11 @@ def test_a_list_replaces_the_list():
     assert len(cfg.perception.cameras) == 2 and cfg.perception.cameras[1].width_px == 64
 
 
+def test_body_parts_must_all_be_named():
+    with pytest.raises(ConfigError, match="body_parts names"):
+        load_config({"people": {"body_parts": [{"name": "hand"}]}})
+
+
 def test_unknown_key_is_named():
     with pytest.raises(ConfigError, match="physics_dt"):
         load_config({"sim": {"physics_dt": 0.001}})

@@ -30,11 +30,15 @@ class Command:
 
 
 class BaselineController:
+    """tau = Arimoto(q, qdot, target; Kp scaled by the stiffness fraction if asked) + F_R,
+    stiffness fraction from the stiffness law on (qdot, F_R)."""
+
     def __init__(self, arimoto: ArimotoController, cforce: CForceConfig, stiffness: StiffnessConfig,
-                 dt_s: float, cell_volume_rad3: float) -> None:
+                 dt_s: float, cell_volume_rad3: float, scale_kp_with_stiffness: bool = True) -> None:
         self.arimoto = arimoto
         self.cforce = CForce(cforce, dt_s, cell_volume_rad3)
         self.stiffness = stiffness
+        self.scale_kp_with_stiffness = scale_kp_with_stiffness
 
     def reset(self) -> None:
         self.cforce.reset()
@@ -42,5 +46,6 @@ class BaselineController:
     def command(self, q: np.ndarray, qdot: np.ndarray, q_target: np.ndarray,
                 obstacle_cells: np.ndarray) -> Command:
         f = self.cforce(q, qdot, obstacle_cells)
-        tau = self.arimoto.torque(q, qdot, q_target) + f
-        return Command(torque_nm=tau, stiffness_fraction=stiffness_fraction(self.stiffness, qdot, f), cforce_nm=f)
+        s = stiffness_fraction(self.stiffness, qdot, f)
+        tau = self.arimoto.torque(q, qdot, q_target, s if self.scale_kp_with_stiffness else 1.0) + f
+        return Command(torque_nm=tau, stiffness_fraction=s, cforce_nm=f)

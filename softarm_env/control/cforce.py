@@ -1,8 +1,8 @@
 """Repulsive C-forces in joint space (method.md section 4); pure numpy.
 
-Inputs are the configuration q (3,) in rad, the arm's joint speeds, and the C-obstacle
-cells near q as centres (K, 3) in rad, from any source (depth maps in the arm env, an
-analytic shape in a 2-D C-space simulation). Outputs are joint torques (3,) in N*m.
+Inputs are the configuration q (N,) in rad, the joint speeds, and the C-obstacle cells
+near q as centres (K, N) in rad, from any source (depth maps in the 3-DOF arm env, an
+analytic shape in a 2-D C-space simulation). Outputs are joint torques (N,) in N*m.
 
 f(d) = 1/d^2 - 1/rho^2 inside the influence radius rho, 0 beyond (continuous at rho);
 distances below `min_distance_rad` are clamped there to keep f finite. The sum is weighted
@@ -20,13 +20,14 @@ from ..config import CForceConfig
 
 def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
     """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
+    q = np.asarray(q, float)
     if len(cells) == 0:
-        return np.zeros(3)
-    diff = np.asarray(q, float)[None, :] - np.asarray(cells, float)
+        return np.zeros_like(q)
+    diff = q[None, :] - np.asarray(cells, float)
     d = np.linalg.norm(diff, axis=1)
     inside = d < p.influence_radius_rad
     if not inside.any():
-        return np.zeros(3)
+        return np.zeros_like(q)
     u = diff[inside] / np.maximum(d[inside], 1e-12)[:, None]
     d_in = np.maximum(d[inside], p.min_distance_rad)
     f = 1.0 / d_in**2 - 1.0 / p.influence_radius_rad**2
@@ -34,10 +35,10 @@ def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume
 
 
 def cluster_centres(cells: np.ndarray, link_rad: float) -> np.ndarray:
-    """Centres of gravity (M, 3) of clusters of cells closer than link_rad (single link)."""
+    """Centres of gravity (M, N) of clusters of cells (K, N) closer than link_rad (single link)."""
     n = len(cells)
     if n == 0:
-        return np.empty((0, 3))
+        return np.empty((0, cells.shape[1] if cells.ndim == 2 else 3))
     adjacent = np.linalg.norm(cells[:, None] - cells[None], axis=2) <= link_rad
     label = -np.ones(n, dtype=int)
     current = 0
@@ -76,10 +77,10 @@ class CForce:
     def __call__(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray) -> np.ndarray:
         """C-force (3,) in N*m at q given the obstacle cells (K, 3) near q."""
         cfg = self.cfg
-        if cfg.variant == "none":
-            return np.zeros(3)
         q = np.asarray(q, float)
-        cells = np.asarray(cells, float).reshape(-1, 3)
+        if cfg.variant == "none":
+            return np.zeros_like(q)
+        cells = np.asarray(cells, float).reshape(-1, q.shape[0])
         if len(cells):
             cells = cells[np.linalg.norm(cells - q, axis=1) < cfg.influence_radius_rad]
         force = self._static(q, cells)
@@ -101,7 +102,7 @@ class CForce:
         centres = cluster_centres(cells, self.cfg.cluster_link_rad)
         prev, self._previous_centres = self._previous_centres, centres
         if prev is None or len(prev) == 0 or len(centres) == 0:
-            return np.zeros(3)
+            return np.zeros_like(q)
         # each cluster's velocity from the nearest previous centre
         nearest = prev[np.argmin(np.linalg.norm(centres[:, None] - prev[None], axis=2), axis=1)]
         rel = (centres - nearest) / self.dt_s - qdot[None, :]

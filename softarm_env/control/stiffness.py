@@ -32,14 +32,14 @@ def preset(name: str, **changes) -> StiffnessConfig:
 
 
 def stiffness_fraction(p: StiffnessConfig, qdot: np.ndarray, cforce_nm: np.ndarray) -> np.ndarray:
-    """Stiffness fraction (3,) for joint speeds qdot (rad/s) and C-force (N*m)."""
+    """Stiffness fraction (N,) for joint speeds qdot (N,) in rad/s and C-force (N,) in N*m."""
     speed = np.abs(np.asarray(qdot, float))
     force = np.abs(np.asarray(cforce_nm, float))
     with np.errstate(divide="ignore", invalid="ignore"):
         if p.policy == "max":
-            ref = np.full(3, p.max_fraction)
+            ref = np.full(speed.shape, p.max_fraction)
         elif p.policy == "min":
-            ref = np.full(3, p.min_fraction)
+            ref = np.full(speed.shape, p.min_fraction)
         elif p.policy == "v_vst":
             ref = np.where(speed > 0, p.k1_rad_per_s / speed, np.inf)
         elif p.policy == "cf_vst":

@@ -1,0 +1,143 @@
+"""Baseline controllers in the arm env: action modes, policies, and the paper's scenarios."""
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+from stable_baselines3.common.evaluation import evaluate_policy
+
+from agents import BaselinePolicy
+
+HOLD = [0.0, 0.3, 0.0]
+
+
+def scenario_config(scenario, start, target, seconds, mode="absolute", hold=False):
+    return {"people": {"scenario": scenario},
+            "task": {"start_rad": list(start), "target_rad": list(target), "time_limit_s": seconds,
+                     "terminate_on_success": not hold},
+            "controller": {"action_mode": mode}}
+
+
+def make_scenario_env(make_env, scenario, start, target, seconds, mode="absolute", hold=False):
+    return make_env(config=scenario_config(scenario, start, target, seconds, mode, hold),
+                    max_episode_steps=int(round(seconds * 100)))
+
+
+def run(env, policy, seed=0):
+    obs, info = env.reset(seed=seed)
+    person_force = []
+    while True:
+        obs, reward, terminated, truncated, info = env.step(policy.predict(obs)[0])
+        person_force.append(sum(info["peak_force_by_part_n"].values()))
+        if terminated or truncated:
+            return info, np.array(person_force)
+
+
+@pytest.mark.parametrize("mode", ["absolute", "residual"])
+def test_checkers_pass_in_both_modes(make_env, mode):
+    env = make_env(config={"controller": {"action_mode": mode}, "people": {"scenario": "static_hand"}})
+    gym_check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(env.unwrapped, warn=True)
+
+
+def test_dict_observation_with_depth_image(make_env):
+    env = make_env(config={"observation": {"include_depth_image": True}, "people": {"scenario": "static_hand"}})
+    gym_check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=0)
+    cam = env.unwrapped.config.perception.cameras[0]
+    assert obs["depth"].shape == (1, cam.height_px, cam.width_px)
+    assert np.isfinite(obs["depth"]).all() and obs["depth"].min() < 3.0  # it sees the scene
+    from stable_baselines3 import PPO
+    model = PPO("MultiInputPolicy", env, n_steps=16, batch_size=16, device="cpu")
+    action, _ = model.predict(obs)
+    assert env.action_space.contains(action)
+
+
+def test_zero_residual_is_the_baseline_step_for_step(make_env):
+    cfg = scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, hold=True)
+    residual = make_env(config={**cfg, "controller": {"action_mode": "residual"}})
+    absolute = make_env(config=cfg)
+    policy = BaselinePolicy(absolute)  # the env's configured baseline, computed outside
+    obs_r, _ = residual.reset(seed=3)
+    obs_a, _ = absolute.reset(seed=3)
+    saw_cforce = False
+    for _ in range(150):
+        obs_r, r_r, *_, info_r = residual.step(np.zeros(6, dtype=np.float32))
+        obs_a, r_a, *_, info_a = absolute.step(policy.predict(obs_a)[0])
+        np.testing.assert_array_equal(obs_r, obs_a)
+        np.testing.assert_array_equal(info_r["final_action"], info_r["base_action"])
+        assert r_r == r_a
+        saw_cforce |= bool(np.any(info_r["cforce_nm"] != 0))
+    assert saw_cforce  # the comparison covered steps where the C-force acted
+
+
+def test_residual_action_moves_the_command_by_beta(make_env):
+    env = make_env()
+    env.reset(seed=0)
+    a = np.array([0.5, -0.5, 0.0, 0.0, 0.0, -1.0], dtype=np.float32)
+    *_, info = env.step(a)
+    beta = env.unwrapped.residual_scale
+    np.testing.assert_allclose(info["final_action"], np.clip(info["base_action"] + beta * a, -1, 1), atol=1e-7)
+
+
+def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
+    from stable_baselines3.common.monitor import Monitor
+    env = Monitor(make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0))
+    mean, std = evaluate_policy(BaselinePolicy(env, cforce="pd", stiffness="cf_vsta"), env, n_eval_episodes=1)
+    assert np.isfinite(mean) and mean > 5.0  # reached the target (success bonus)
+
+
+@pytest.mark.parametrize("cforce", ["static", "md", "pd", "cog"])
+def test_baseline_reaches_target_around_a_static_hand(make_env, cforce):
+    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0)
+    info, person_force = run(env, BaselinePolicy(env, cforce=cforce, stiffness="cf_vsta"))
+    assert info["is_success"], info["distance_to_target_rad"]
+    assert person_force.max() == 0.0  # no contact with the person
+
+
+def test_without_cforce_the_arm_hits_the_static_hand(make_env):
+    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0)
+    _, person_force = run(env, BaselinePolicy(env, cforce="none", stiffness="cf_vsta"))
+    assert person_force.max() > 0.0
+
+
+def test_a_slow_hand_is_avoided(make_env):
+    env = make_scenario_env(make_env, "hand_approach_slow", HOLD, HOLD, 5.0, hold=True)
+    info, person_force = run(env, BaselinePolicy(env, cforce="md", stiffness="cf_vsta"))
+    assert person_force.max() == 0.0
+    assert info["episode_impact"]["impulse_ns"] == 0.0
+
+
+def _impact(make_env, scenario, start, target, seconds, stiffness):
+    env = make_scenario_env(make_env, scenario, start, target, seconds, hold=True)
+    info, _ = run(env, BaselinePolicy(env, cforce="md", stiffness=stiffness))
+    return info["episode_impact"]
+
+
+def test_fast_hand_cf_vst_lowers_impulse_against_max(make_env):
+    res = {s: _impact(make_env, "hand_approach_fast", HOLD, HOLD, 4.0, s) for s in ("max", "cf_vsta", "cf_vstb")}
+    for s in ("cf_vsta", "cf_vstb"):
+        assert res["max"]["first_impact_time_s"] is not None
+        assert res[s]["impulse_after_impact_ns"] < 0.5 * res["max"]["impulse_after_impact_ns"]
+        # the first hit is set by link inertia and the hand's contact stiffness, not joint
+        # stiffness (massless muscles): peaks agree within a few percent
+        assert res[s]["peak_force_n"] <= 1.02 * res["max"]["peak_force_n"]
+    assert set(res["max"]["peak_force_by_part_n"]) <= {"hand", "forearm"}
+
+
+def test_clamp_cf_vst_lowers_impulse_and_v_vst_clamps_like_max(make_env):
+    start, target = [0.0, 0.6, 0.0], [0.0, -0.2, 0.0]
+    res = {s: _impact(make_env, "hand_clamp", start, target, 4.0, s) for s in ("max", "v_vst", "cf_vsta")}
+    assert res["max"]["impulse_after_impact_ns"] > 1.0
+    assert res["cf_vsta"]["impulse_after_impact_ns"] < 0.5 * res["max"]["impulse_after_impact_ns"]
+    assert res["v_vst"]["impulse_after_impact_ns"] > 0.8 * res["max"]["impulse_after_impact_ns"]
+
+
+def test_cost_counts_steps_over_the_force_limit(make_env):
+    cfg = scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, hold=True)
+    lowered = [{"transient_force_limit_n": 10.0}] * 5  # each entry overrides default part i
+    low = make_env(config={**cfg, "people": {"scenario": "hand_approach_fast", "body_parts": lowered}})
+    info, force = run(low, BaselinePolicy(low, cforce="md", stiffness="max"))
+    assert info["episode_impact"]["cost"] == pytest.approx(np.sum(force > 10.0), abs=1.0)
+    assert info["episode_impact"]["cost"] >= 1
+    assert max(info["episode_impact"]["peak_limit_ratio_by_part"].values()) > 1.0
