@@ -44,10 +44,16 @@ class SoftArm:
         states = pb.getJointStates(self.body_id, self.joint_indices, physicsClientId=self.sim.id)
         return (np.array([s[0] for s in states]), np.array([s[1] for s in states]))
 
-    def apply_torques(self, torque_nm: np.ndarray) -> None:
-        """Joint torques for the next physics step only."""
+    def joint_state_lists(self) -> tuple[list[float], list[float]]:
+        """Joint angles and speeds as Python lists (the physics loop's fast path)."""
+        states = pb.getJointStates(self.body_id, self.joint_indices, physicsClientId=self.sim.id)
+        return [s[0] for s in states], [s[1] for s in states]
+
+    def apply_torques(self, torque_nm) -> None:
+        """Joint torques (N*m, array or list) for the next physics step only."""
+        forces = torque_nm.tolist() if isinstance(torque_nm, np.ndarray) else torque_nm
         pb.setJointMotorControlArray(self.body_id, self.joint_indices, pb.TORQUE_CONTROL,
-                                     forces=torque_nm.tolist(), physicsClientId=self.sim.id)
+                                     forces=forces, physicsClientId=self.sim.id)
 
     def contacts(self) -> list[tuple[int, int, int, float]]:
         """Contacts of the moving links from the last step: (other body, other link,

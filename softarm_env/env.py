@@ -7,6 +7,7 @@ physics steps (pressure lag, VSA torque re-applied every step, contact impulse s
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import gymnasium as gym
@@ -86,7 +87,8 @@ class SoftArmHRCEnv(gym.Env):
         self.arm = SoftArm(self.sim, cfg.arm)
         self.scenario = load_scenario(cfg.people.scenario, cfg.people.scenarios_file)
         self.people = People(self.sim, self.scenario, cfg.people.body_parts)
-        self.perception = (Perception(self.sim, cfg.perception, self.kinematics)
+        self.perception = (Perception(self.sim, cfg.perception, self.kinematics,
+                                      keep_depth_frames=cfg.observation.include_depth_image)
                            if cfg.perception.enabled else None)
         self.max_range_m = (self.perception.max_range_m if self.perception else
                             max((c.max_range_m for c in cfg.perception.cameras), default=4.0))
@@ -300,28 +302,31 @@ class SoftArmHRCEnv(gym.Env):
 
     def _run_substeps(self) -> bool:
         """Advance one control step, feeding contacts to the impact monitor; True if the
-        physics blew up."""
+        physics blew up. Per physics step: people posed, VSA torque from the planned
+        pressures re-applied, one pybullet step, state and contacts read."""
         dt = self.sim.physics_dt_s
         limit = self.config.sim.blowup_joint_speed_rad_per_s
-        q, qdot = self._q, self._qdot
-        impact = self.impact
+        q, qdot = self._q.tolist(), self._qdot.tolist()
+        impact, arm, vsa, sim = self.impact, self.arm, self.vsa, self.sim
         people = self.people if self.people.moving else None
-        for _ in range(self.substeps):
+        vsa.plan_substeps(self.substeps, self._lag)
+        blowup = False
+        for k in range(self.substeps):
             self._time_s += dt
             if people is not None:
                 people.update(self._time_s)
-            self.vsa.step_pressures(self._lag)
-            self.arm.apply_torques(self.vsa.torque(q, qdot))
-            self.sim.step()
-            q, qdot = self.arm.joint_state()
-            contacts = self.arm.contacts()
+            arm.apply_torques(vsa.substep_torque(k, q, qdot))
+            sim.step()
+            q, qdot = arm.joint_state_lists()
+            contacts = arm.contacts()
             if contacts:
                 impact.add_substep(self._time_s, contacts)
-            if not (np.all(np.isfinite(q)) and np.all(np.abs(qdot) <= limit)):
-                self._q, self._qdot = np.nan_to_num(q), np.nan_to_num(qdot)
-                return True
-        self._q, self._qdot = q, qdot
-        return False
+            if not all(math.isfinite(v) and abs(v) <= limit for v in qdot) or not all(map(math.isfinite, q)):
+                blowup = True
+                break
+        self._q = np.nan_to_num(np.array(q))
+        self._qdot = np.nan_to_num(np.array(qdot))
+        return blowup
 
     def _observation(self) -> np.ndarray:
         parts = {

@@ -31,8 +31,11 @@ class Percept:
 
 class Perception:
     def __init__(self, sim: PhysicsClient, cfg: PerceptionConfig, kin: ArmKinematics,
-                 progress: bool = True) -> None:
+                 progress: bool = True, keep_depth_frames: bool = False) -> None:
+        """keep_depth_frames: render every frame even with no person in the world (for a
+        depth-image observation); otherwise an empty world's O_DM is known to be empty."""
         self.cfg = cfg
+        self.keep_depth_frames = keep_depth_frames
         self.kin = kin
         self.cameras = [DepthCamera(sim, c) for c in cfg.cameras]
         self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
@@ -58,9 +61,13 @@ class Perception:
     def maybe_capture(self, t_s: float, obstacle_ids: list[int]) -> bool:
         """Capture the cameras whose next frame is due at time t_s; True if any did."""
         new = False
+        render = bool(obstacle_ids) or self.keep_depth_frames
         for i, cam in enumerate(self.cameras):
             if t_s + 1e-9 >= self._next_frame_s[i]:
-                self.depth_frames[i], self.obstacle_frames[i] = cam.capture(obstacle_ids)
+                if render:
+                    self.depth_frames[i], self.obstacle_frames[i] = cam.capture(obstacle_ids)
+                else:  # nobody in the world: O_DM has no obstacle pixel
+                    self.obstacle_frames[i] = np.full_like(self.obstacle_frames[i], np.inf)
                 period = self.frame_period_s[i]
                 self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
                 new = True
@@ -70,7 +77,12 @@ class Perception:
         return new
 
     def percept(self, q: np.ndarray) -> Percept:
-        near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad)
+        """Perception at q; the neighbourhood is that of q's grid cell."""
+        if self.cobstacle.empty:
+            nothing = np.empty(0, dtype=np.int64)
+            return Percept(near=NeighbourhoodResult(nothing, np.zeros(0, bool), np.zeros(0)),
+                           d_min_m=np.inf, cartesian_distance_m=np.inf, frame_time_s=self.frame_time_s)
+        near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True)
         caps = self.kin.capsules(q)
         links = list(MOVING_LINKS)
         cart = combined_cartesian_distance_m([c.model for c in self.cameras], self.obstacle_frames,

@@ -74,6 +74,29 @@ class VSABank:
         self.p1_pa += lag_factor * (self.p1_cmd_pa - self.p1_pa)
         self.p2_pa += lag_factor * (self.p2_cmd_pa - self.p2_pa)
 
+    def plan_substeps(self, n_steps: int, lag_factor: np.ndarray) -> None:
+        """Pressures after each of the next n_steps physics steps, in closed form (the lag
+        is linear), prepared for `substep_torque`; the state jumps to the last of them.
+
+        Same model as `step_pressures` + `torque`, vectorised over the steps so that the
+        physics loop does only scalar work per step."""
+        decay = (1.0 - lag_factor)[None, :] ** np.arange(1, n_steps + 1)[:, None]   # (n, 3)
+        p1 = self.p1_cmd_pa + (self.p1_pa - self.p1_cmd_pa) * decay
+        p2 = self.p2_cmd_pa + (self.p2_pa - self.p2_cmd_pa) * decay
+        self._drive = (self.torque_gain * (p1 - p2)).tolist()
+        self._spring = (self.stiffness_gain * (p1 + p2)).tolist()
+        self._q0 = self.neutral_angle_rad.tolist()
+        self._c = self.damping_nms_per_rad.tolist()
+        self.p1_pa[:] = p1[-1]
+        self.p2_pa[:] = p2[-1]
+
+    def substep_torque(self, k: int, q: list[float], qdot: list[float]) -> list[float]:
+        """Torque (3 floats, N*m) during planned step k at angles q, speeds qdot."""
+        d, s, q0, c = self._drive[k], self._spring[k], self._q0, self._c
+        return [d[0] - s[0] * (q[0] - q0[0]) - c[0] * qdot[0],
+                d[1] - s[1] * (q[1] - q0[1]) - c[1] * qdot[1],
+                d[2] - s[2] * (q[2] - q0[2]) - c[2] * qdot[2]]
+
     # ------------------------------------------------------------------ model
     def torque(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         """Joint torque (3,) in N*m from the present pressures at angles q, speeds qdot."""

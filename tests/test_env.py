@@ -120,7 +120,7 @@ def test_physics_blowup_truncates_with_reason(make_env):
     env = make_env()
     env.reset(seed=0)
     base = env.unwrapped
-    base.vsa.torque = lambda q, qdot: np.full(3, 1e9)  # a broken actuator model
+    base.vsa.substep_torque = lambda k, q, qdot: [1e9, 1e9, 1e9]  # a broken actuator model
     obs, reward, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
     assert truncated and not terminated
     assert info["truncation_reason"] == "physics_blowup"

@@ -277,3 +277,21 @@ def test_env_reports_distances_and_they_shrink_as_a_hand_approaches(make_env):
     assert info["cartesian_distance_m"] < first
     assert obs[sl["cartesian_distance_m"]][0] == pytest.approx(info["cartesian_distance_m"], abs=1e-4)
     assert np.isfinite(obs).all()
+
+
+def test_grid_neighbourhood_matches_brute_force(grid):
+    cells = grid.cells()
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        q = rng.uniform(grid.lower_rad - 0.1, grid.upper_rad + 0.1)
+        r = rng.uniform(0.05, 0.6)
+        brute = np.flatnonzero(np.sum((cells - q) ** 2, axis=1) <= r * r)
+        np.testing.assert_array_equal(grid.neighbourhood(q, r), brute)
+
+
+def test_cell_neighbourhood_is_that_of_the_cell_centre(grid):
+    q = np.array([0.11, 0.52, -0.3])
+    cell = grid.nearest_cell(q)
+    centre = grid.centres(np.array([cell]))[0]
+    np.testing.assert_array_equal(grid.cell_neighbourhood(cell, 0.4), grid.neighbourhood(centre, 0.4))
+    assert grid.cell_neighbourhood(cell, 0.4) is grid.cell_neighbourhood(cell, 0.4)  # memoised

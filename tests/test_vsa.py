@@ -44,6 +44,21 @@ def test_pressure_lag_is_first_order():
     np.testing.assert_allclose(vsa.p1_pa, 1e5 * (1 - np.exp(-1)), rtol=1e-6)
 
 
+def test_planned_substeps_match_stepwise_model():
+    a, b = VSABank(CFG.arm.joints), VSABank(CFG.arm.joints)
+    q, qdot = np.array([0.1, 0.7, -0.3]), np.array([0.5, -0.2, 0.1])
+    for bank in (a, b):
+        bank.reset(0.5, q)
+        bank.command(bank.allocate(np.array([1.0, 3.0, -1.0]), 0.9 * bank.max_stiffness_nm_per_rad, q))
+    lag = a.lag_factor(1e-3)
+    b.plan_substeps(10, lag)
+    for k in range(10):
+        a.step_pressures(lag)
+        np.testing.assert_allclose(b.substep_torque(k, q.tolist(), qdot.tolist()), a.torque(q, qdot), rtol=1e-9)
+    np.testing.assert_allclose(b.p1_pa, a.p1_pa, rtol=1e-12)
+    np.testing.assert_allclose(b.p2_pa, a.p2_pa, rtol=1e-12)
+
+
 class Rig:
     """The arm in zero gravity with its VSA, stepped with an optional external load."""
 

@@ -58,6 +58,11 @@ class CObstacleMap:
         self.margin_m = float(margin_m)
         self._frames = [np.full(t.camera.n_pixels, np.inf, dtype=np.float32) for t in tables]
         self._full_view = np.stack([t.full_view for t in tables])  # (n_cams, N)
+        # per-frame memo of per-camera cell results (-1 = not computed yet)
+        n = grid.n_cells
+        self._memo_in = [np.full(n, -1, dtype=np.int8) for _ in tables]
+        self._memo_d = [np.full(n, np.inf) for _ in tables]
+        self._empty = [True for _ in tables]
 
     def set_frames(self, obstacle_depths: Sequence[np.ndarray]) -> None:
         """New obstacle depth maps O_DM, one per camera (m, +inf/NaN = nothing seen)."""
@@ -68,6 +73,8 @@ class CObstacleMap:
             if flat.shape[0] != t.camera.n_pixels:
                 raise ValueError(f"frame {i} has {flat.shape[0]} pixels; camera has {t.camera.n_pixels}")
             self._frames[i] = np.where(np.isnan(flat), np.inf, flat)
+            self._empty[i] = not np.isfinite(self._frames[i]).any()
+            self._memo_in[i].fill(-1)
 
     # ------------------------------------------------------------------ per camera
     def _camera_full_map(self, i: int) -> np.ndarray:
@@ -95,6 +102,18 @@ class CObstacleMap:
         return out
 
     def _camera_cells(self, i: int, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(in C-obstacle, d_min) of `cells` for camera i, memoised until the next frame."""
+        if self._empty[i]:
+            return np.zeros(len(cells), dtype=bool), np.full(len(cells), np.inf)
+        memo_in, memo_d = self._memo_in[i], self._memo_d[i]
+        todo = cells[memo_in[cells] < 0]
+        if todo.size:
+            in_obs, d_min = self._compute_cells(i, todo)
+            memo_in[todo] = in_obs
+            memo_d[todo] = d_min
+        return memo_in[cells] > 0, memo_d[cells]
+
+    def _compute_cells(self, i: int, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         t, frame = self.tables[i], self._frames[i]
         idx, seg = _ranges(t.cell_offsets[cells], t.cell_offsets[cells + 1])
         obstacle = frame[t.pixel[idx]]
@@ -142,9 +161,17 @@ class CObstacleMap:
         in_obs, d_min = self._combine(per, self._full_view[:, cells], d)
         return NeighbourhoodResult(cells, in_obs, d_min)
 
-    def neighbourhood(self, q: np.ndarray, radius_rad: float) -> NeighbourhoodResult:
-        """C-obstacle membership and d_min of the cells within radius_rad of q."""
+    def neighbourhood(self, q: np.ndarray, radius_rad: float, snap: bool = False) -> NeighbourhoodResult:
+        """C-obstacle membership and d_min of the cells within radius_rad of q (of the
+        centre of q's cell if snap, which is memoised and cheaper)."""
+        if snap:
+            return self.query_cells(self.grid.cell_neighbourhood(self.grid.nearest_cell(q), radius_rad))
         return self.query_cells(self.grid.neighbourhood(q, radius_rad))
+
+    @property
+    def empty(self) -> bool:
+        """No camera's current frame has an obstacle pixel."""
+        return all(self._empty)
 
     def d_min_at(self, q: np.ndarray) -> float:
         """d_min (m) of the cell nearest to q."""

@@ -34,21 +34,40 @@ class CSpaceGrid:
     def nearest_cell(self, q: np.ndarray) -> int:
         return int(np.ravel_multi_index(tuple(self.nearest_index(q)), self.shape))
 
+    def _stencil(self, radius_rad: float) -> np.ndarray:
+        """Index offsets (M, 3) of every cell that can lie within radius_rad of a point in
+        the cell at offset 0 (cached per radius)."""
+        cache = self.__dict__.setdefault("_stencils", {})
+        if radius_rad not in cache:
+            reach = np.ceil(radius_rad / self.step_rad + 0.5).astype(int)
+            axes = [np.arange(-r, r + 1) for r in reach]
+            offsets = np.stack([m.ravel() for m in np.meshgrid(*axes, indexing="ij")], axis=-1)
+            gap = np.maximum(np.abs(offsets) - 0.5, 0.0) * self.step_rad
+            cache[radius_rad] = offsets[np.sum(gap**2, axis=1) <= radius_rad**2 + 1e-12]
+        return cache[radius_rad]
+
     def neighbourhood(self, q: np.ndarray, radius_rad: float) -> np.ndarray:
         """Flat indices of the cells whose centre lies within radius_rad of q (joint-space
         Euclidean norm), sorted."""
         q = np.asarray(q, float)
-        lo = np.maximum(np.ceil((q - radius_rad - self.lower_rad) / self.step_rad - 1e-9), 0).astype(int)
-        hi = np.minimum(np.floor((q + radius_rad - self.lower_rad) / self.step_rad + 1e-9),
-                        np.array(self.shape) - 1).astype(int)
-        if np.any(hi < lo):
-            return np.empty(0, dtype=np.int64)
-        ranges = [np.arange(a, b + 1) for a, b in zip(lo, hi)]
-        mesh = np.meshgrid(*ranges, indexing="ij")
-        idx = np.stack([m.ravel() for m in mesh], axis=-1)
+        idx = self.nearest_index(q) + self._stencil(radius_rad)
+        ok = np.all((idx >= 0) & (idx < np.array(self.shape)), axis=1)
+        idx = idx[ok]
         centres = self.lower_rad + idx * self.step_rad
-        inside = np.sum((centres - q) ** 2, axis=1) <= radius_rad**2
-        return np.ravel_multi_index(tuple(idx[inside].T), self.shape).astype(np.int64)
+        idx = idx[np.sum((centres - q) ** 2, axis=1) <= radius_rad**2]
+        flat = (idx[:, 0] * self.shape[1] + idx[:, 1]) * self.shape[2] + idx[:, 2]
+        return np.sort(flat).astype(np.int64)
+
+    def cell_neighbourhood(self, cell: int, radius_rad: float) -> np.ndarray:
+        """Flat indices of the cells within radius_rad of the centre of `cell` (memoised:
+        the online C-obstacle query snaps q to its cell)."""
+        memo = self.__dict__.setdefault("_cell_neighbourhoods", {})
+        key = (int(cell), float(radius_rad))
+        if key not in memo:
+            if len(memo) > 200_000:
+                memo.clear()
+            memo[key] = self.neighbourhood(self.centres(np.array([cell]))[0], radius_rad)
+        return memo[key]
 
     def centres(self, flat_index: np.ndarray) -> np.ndarray:
         """Cell centres (K, 3) of flat indices (K,)."""
