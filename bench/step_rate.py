@@ -1,9 +1,11 @@
-"""Env steps per second of SoftArmHRC-v0 next to a raw pybullet loop of the same arm.
+"""Env steps per second of SoftArmHRC-v0, per pipeline stage, next to the raw physics floor
+and (if installed) panda-gym's PandaReach-v3, all in one run.
 
-    python bench/step_rate.py [--steps 3000]
+    python bench/step_rate.py [--steps 2000]
 
-The raw loop (the floor) runs the same arm, substeps and per-substep torque re-application
-with a constant torque and no Python model: what any env on this arm must pay.
+The floor runs the same arm, substeps and per-substep torque re-application with a
+constant torque and no Python model: what any env on this arm must pay. Stage times are
+measured inside the "everything on" env by timing its components' methods.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections import defaultdict
 
 import gymnasium as gym
 import numpy as np
@@ -22,19 +25,38 @@ from softarm_env.config import EnvConfig
 from softarm_env.sim import PhysicsClient
 
 
-def env_rate(steps: int) -> float:
-    env = gym.make("SoftArmHRC-v0")
+def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
+    env = gym.make("SoftArmHRC-v0", **make_kwargs)
+    stages: dict[str, float] = defaultdict(float)
+    base = env.unwrapped
+    if timed_stages:
+        def timed(obj, name, label):
+            fn = getattr(obj, name)
+
+            def wrapper(*args, **kwargs):
+                t0 = time.perf_counter()
+                out = fn(*args, **kwargs)
+                stages[label] += time.perf_counter() - t0
+                return out
+            setattr(obj, name, wrapper)
+        timed(base, "_run_substeps", "physics substeps (VSA torque, pybullet, contacts)")
+        if base.perception is not None:
+            timed(base.perception, "maybe_capture", "cameras (render, noise, O_DM)")
+            timed(base.perception, "percept", "C-obstacle near q + distances")
+        timed(base.base_controller, "command", "baseline controller (C-force, VST, Arimoto)")
     env.action_space.seed(0)
     env.reset(seed=0)
     actions = [env.action_space.sample() for _ in range(steps)]
+    for s in stages:
+        stages[s] = 0.0
     t0 = time.perf_counter()
     for a in actions:
         *_, terminated, truncated, _ = env.step(a)
         if terminated or truncated:
             env.reset()
-    rate = steps / (time.perf_counter() - t0)
+    total = time.perf_counter() - t0
     env.close()
-    return rate
+    return steps / total, {k: v / steps for k, v in stages.items()}, total / steps
 
 
 def raw_rate(steps: int) -> float:
@@ -55,17 +77,53 @@ def raw_rate(steps: int) -> float:
     return rate
 
 
+def panda_rate(steps: int) -> float | None:
+    try:
+        import panda_gym  # noqa: F401
+    except ImportError:
+        return None
+    env = gym.make("PandaReach-v3")
+    env.action_space.seed(0)
+    env.reset(seed=0)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        *_, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            env.reset()
+    rate = steps / (time.perf_counter() - t0)
+    env.close()
+    return rate
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--steps", type=int, default=3000)
+    parser.add_argument("--steps", type=int, default=2000)
     args = parser.parse_args()
-    raw = raw_rate(args.steps)
-    env = env_rate(args.steps)
-    print(f"{'loop':<34} {'steps/s':>10} {'x floor':>8}")
-    print(f"{'raw pybullet (floor)':<34} {raw:>10.0f} {1.0:>8.2f}")
-    print(f"{'SoftArmHRC-v0, random actions':<34} {env:>10.0f} {raw / env:>8.2f}")
-    print(f"control step = {EnvConfig().sim.substeps} physics substeps; "
-          f"reproduce: python {' '.join(sys.argv)}")
+    n = args.steps
+    people = {"people": {"scenario": "random_waypoints"}}
+    one_camera = {"perception": {"cameras": [{}]}}
+    raw = raw_rate(n)
+    rows = [("raw pybullet, same arm and substeps (floor)", raw)]
+    rows.append(("no perception, no people", env_rate(n, config={"perception": {"enabled": False}})[0]))
+    rows.append(("default config (2 cameras, nobody in view)", env_rate(n)[0]))
+    rows.append(("1 camera, a person moving (random_waypoints)", env_rate(n, config={**people, **one_camera})[0]))
+    full_rate, stages, per_step = env_rate(n, timed_stages=True, config=people)
+    rows.append(("everything on: 2 cameras, a person moving", full_rate))
+    panda = panda_rate(n)
+    print(f"{'configuration':<48} {'steps/s':>9} {'x floor':>8}")
+    for name, rate in rows:
+        print(f"{name:<48} {rate:>9.0f} {raw / rate:>8.2f}")
+    if panda is None:
+        print(f"{'PandaReach-v3':<48} {'(panda-gym not installed)':>18}")
+    else:
+        print(f"{'PandaReach-v3 (panda-gym)':<48} {panda:>9.0f} {raw / panda:>8.2f}")
+        print(f"everything on / PandaReach-v3 = {full_rate / panda:.2f}")
+    print(f"\nper-stage time, everything on ({per_step * 1e3:.3f} ms per step):")
+    for name, t in stages.items():
+        print(f"  {name:<52} {t * 1e3:>7.3f} ms {100 * t / per_step:>5.1f} %")
+    rest = per_step - sum(stages.values())
+    print(f"  {'rest (action, allocation, observation, reward, info)':<52} {rest * 1e3:>7.3f} ms {100 * rest / per_step:>5.1f} %")
+    print(f"\nreproduce: python {' '.join(sys.argv)}")
 
 
 if __name__ == "__main__":

@@ -310,11 +310,13 @@ class SoftArmHRCEnv(gym.Env):
         impact, arm, vsa, sim = self.impact, self.arm, self.vsa, self.sim
         people = self.people if self.people.moving else None
         vsa.plan_substeps(self.substeps, self._lag)
+        if people is not None:
+            people.plan(self._time_s + dt * np.arange(1, self.substeps + 1))
         blowup = False
         for k in range(self.substeps):
             self._time_s += dt
             if people is not None:
-                people.update(self._time_s)
+                people.apply(k)
             arm.apply_torques(vsa.substep_torque(k, q, qdot))
             sim.step()
             q, qdot = arm.joint_state_lists()

@@ -102,38 +102,36 @@ class MotionScript:
         self.knots_s = np.concatenate([[0.0], np.cumsum(durations)])
         self.moving = cfg.kind != "static" and cfg.speed_m_per_s > 0
 
-    def position(self, t_s: float) -> np.ndarray:
-        """Moving point (3,) at time t_s (m)."""
-        t = t_s - self.cfg.start_delay_s
-        if not self.moving or t <= 0.0:
-            return self.path[0].copy()
-        if self.cfg.kind == "pass_through" and t > self.knots_s[-1]:
+    def positions(self, times_s: np.ndarray) -> np.ndarray:
+        """Moving point (T, 3) in m at times (T,) in s."""
+        t = np.asarray(times_s, float) - self.cfg.start_delay_s
+        if not self.moving:
+            return np.repeat(self.path[:1], len(t), axis=0)
+        tc = np.clip(t, 0.0, self.knots_s[-1])
+        out = np.stack([np.interp(tc, self.knots_s, self.path[:, j]) for j in range(3)], axis=-1)
+        if self.cfg.kind == "pass_through":
             direction = self.path[-1] - self.path[0]
             direction = direction / max(np.linalg.norm(direction), 1e-12)
-            return self.path[-1] + direction * self.cfg.speed_m_per_s * (t - self.knots_s[-1])
-        if t >= self.knots_s[-1]:
-            return self.path[-1].copy()
-        i = int(np.searchsorted(self.knots_s, t, side="right") - 1)
-        span = self.knots_s[i + 1] - self.knots_s[i]
-        alpha = 0.0 if span <= 0 else (t - self.knots_s[i]) / span
-        return self.path[i] + alpha * (self.path[i + 1] - self.path[i])
+            beyond = np.maximum(t - self.knots_s[-1], 0.0)
+            out = out + beyond[:, None] * self.cfg.speed_m_per_s * direction
+        return out
+
+    def position(self, t_s: float) -> np.ndarray:
+        """Moving point (3,) at time t_s (m)."""
+        return self.positions(np.array([t_s]))[0]
 
 
 def arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float,
               forearm_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """(elbow, wrist) positions (3,) of a person's arm reaching from shoulder towards
-    wrist, the elbow hanging down; a wrist beyond reach is pulled back within reach."""
-    UPPER_ARM_M, FOREARM_M = upper_arm_m, forearm_m
+    """(elbow, wrist) positions (..., 3) of a person's arm reaching from shoulder towards
+    wrist (..., 3), the elbow hanging down; a wrist beyond reach is pulled back within reach."""
     v = wrist - shoulder
-    dist = float(np.linalg.norm(v))
-    u = v / max(dist, 1e-9)
-    reach = UPPER_ARM_M + FOREARM_M - 1e-6
-    dist = float(np.clip(dist, abs(UPPER_ARM_M - FOREARM_M) + 1e-6, reach))
-    a = (UPPER_ARM_M**2 - FOREARM_M**2 + dist**2) / (2 * dist)
-    h = np.sqrt(max(UPPER_ARM_M**2 - a * a, 0.0))
-    down = np.array([0.0, 0.0, -1.0]) - u[2] * u
-    n = np.linalg.norm(down)
-    down = down / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
-    elbow = shoulder + a * u + h * down
-    wrist_reached = shoulder + dist * u
-    return elbow, wrist_reached
+    dist = np.linalg.norm(v, axis=-1, keepdims=True)
+    u = v / np.maximum(dist, 1e-9)
+    dist = np.clip(dist, abs(upper_arm_m - forearm_m) + 1e-6, upper_arm_m + forearm_m - 1e-6)
+    a = (upper_arm_m**2 - forearm_m**2 + dist**2) / (2 * dist)
+    h = np.sqrt(np.maximum(upper_arm_m**2 - a * a, 0.0))
+    down = np.array([0.0, 0.0, -1.0]) - u[..., 2:3] * u
+    n = np.linalg.norm(down, axis=-1, keepdims=True)
+    down = np.where(n > 1e-9, down / np.maximum(n, 1e-12), np.array([1.0, 0.0, 0.0]))
+    return shoulder + a * u + h * down, shoulder + dist * u

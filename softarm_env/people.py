@@ -4,7 +4,6 @@ contacts with the arm give meaningful forces."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,18 +16,16 @@ from .sim import PhysicsClient
 _COLOUR = [0.95, 0.75, 0.6, 1.0]
 
 
-def _quat_z_to(direction: np.ndarray) -> list[float]:
-    """Quaternion (x, y, z, w) turning the local z axis onto `direction` (scalar math:
-    this runs for every body part at every physics substep)."""
-    x, y, z = (float(v) for v in direction)
-    n = math.sqrt(x * x + y * y + z * z) or 1e-12
-    x, y, z = x / n, y / n, z / n
-    # rotation axis z_hat x d = (-y, x, 0); half-angle form q = (axis * s, 1 + z) normalised
+def quat_z_to(direction: np.ndarray) -> np.ndarray:
+    """Quaternions (..., 4) as (x, y, z, w) turning the local z axis onto `direction` (..., 3)."""
+    d = direction / np.maximum(np.linalg.norm(direction, axis=-1, keepdims=True), 1e-12)
+    x, y, z = d[..., 0], d[..., 1], d[..., 2]
+    # half-way form: axis z_hat x d = (-y, x, 0), q = (axis, 1 + z) normalised
     w = 1.0 + z
-    if w < 1e-9:
-        return [1.0, 0.0, 0.0, 0.0]
-    norm = math.sqrt(y * y + x * x + w * w)
-    return [-y / norm, x / norm, 0.0, w / norm]
+    q = np.stack([-y, x, np.zeros_like(z), w], axis=-1)
+    norm = np.linalg.norm(q, axis=-1, keepdims=True)
+    flipped = np.broadcast_to(np.array([1.0, 0.0, 0.0, 0.0]), q.shape)
+    return np.where(w[..., None] < 1e-9, flipped, q / np.maximum(norm, 1e-12))
 
 
 @dataclass
@@ -93,16 +90,29 @@ class People:
         self.moving = any(s.moving for s in self.scripts)
         self.update(0.0)
 
-    def part_poses(self, t_s: float) -> list[tuple[list[float], list[float]]]:
-        """World (position, quaternion) of every part body at time t_s, in self.parts order."""
-        poses = []
-        for i, (person, script) in enumerate(zip(self.scenario.people, self.scripts)):
-            poses.extend(self._person_poses(person, script.position(t_s)))
-        return poses
+    def plan(self, times_s: np.ndarray) -> None:
+        """Poses of every part at each of the times (T,) in s, for `apply`."""
+        positions, quats = [], []
+        for person, script in zip(self.scenario.people, self.scripts):
+            pos, quat = self._person_poses(person, script.positions(times_s))
+            positions.extend(pos)
+            quats.extend(quat)
+        # per time step, per part: (position list, quaternion list)
+        self._plan = [[(positions[i][k].tolist(), quats[i][k].tolist()) for i in range(len(self.parts))]
+                      for k in range(len(times_s))]
+
+    def apply(self, k: int) -> None:
+        """Move every part to its planned pose k."""
+        cid = self.sim.id
+        for part, (pos, quat) in zip(self.parts, self._plan[k]):
+            pb.resetBasePositionAndOrientation(part.body_id, pos, quat, physicsClientId=cid)
 
     def _person_poses(self, person: PersonConfig, point: np.ndarray):
-        shoulder = np.asarray(person.shoulder_m, float)
-        wrist = np.asarray(person.wrist_m, float)
+        """Positions and quaternions (T, 3) and (T, 4) of the person's parts, in
+        person.parts order, for the moving point at T times (T, 3)."""
+        n = len(point)
+        shoulder = np.repeat(np.asarray(person.shoulder_m, float)[None], n, axis=0)
+        wrist = np.repeat(np.asarray(person.wrist_m, float)[None], n, axis=0)
         if person.motion.moves == "hand":
             wrist = point
         else:
@@ -111,23 +121,25 @@ class People:
         cfg = self.part_cfg
         elbow, wrist = arm_chain(shoulder, wrist, cfg["upper_arm"].length_m, cfg["forearm"].length_m)
         fore_dir = wrist - elbow
-        fore_dir = fore_dir / max(np.linalg.norm(fore_dir), 1e-12)
+        fore_dir = fore_dir / np.maximum(np.linalg.norm(fore_dir, axis=-1, keepdims=True), 1e-12)
         hand_len = cfg["hand"].length_m + cfg["hand"].radius_m
-        facing = -shoulder[:2] / max(np.linalg.norm(shoulder[:2]), 1e-9)
-        yaw = float(np.arctan2(facing[1], facing[0]))
-        side = np.array([-facing[1], facing[0], 0.0])
-        torso_c = shoulder + np.array([0.0, 0.0, -0.3]) - 0.2 * side - 0.05 * np.append(facing, 0.0)
+        facing = -shoulder[:, :2] / np.maximum(np.linalg.norm(shoulder[:, :2], axis=-1, keepdims=True), 1e-9)
+        yaw = np.arctan2(facing[:, 1], facing[:, 0])
+        side = np.stack([-facing[:, 1], facing[:, 0], np.zeros(n)], axis=-1)
+        facing3 = np.concatenate([facing, np.zeros((n, 1))], axis=-1)
+        torso_c = shoulder + np.array([0.0, 0.0, -0.3]) - 0.2 * side - 0.05 * facing3
+        yaw_quat = np.stack([np.zeros(n), np.zeros(n), np.sin(yaw / 2), np.cos(yaw / 2)], axis=-1)
+        upright = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
         geometry = {
-            "upper_arm": (0.5 * (shoulder + elbow), _quat_z_to(elbow - shoulder)),
-            "forearm": (0.5 * (elbow + wrist), _quat_z_to(wrist - elbow)),
-            "hand": (wrist + 0.5 * hand_len * fore_dir, _quat_z_to(fore_dir)),
-            "torso": (torso_c, list(pb.getQuaternionFromEuler([0.0, 0.0, yaw]))),
-            "head": (torso_c + np.array([0.0, 0.0, 0.45]), [0.0, 0.0, 0.0, 1.0]),
+            "upper_arm": (0.5 * (shoulder + elbow), quat_z_to(elbow - shoulder)),
+            "forearm": (0.5 * (elbow + wrist), quat_z_to(wrist - elbow)),
+            "hand": (wrist + 0.5 * hand_len * fore_dir, quat_z_to(fore_dir)),
+            "torso": (torso_c, yaw_quat),
+            "head": (torso_c + np.array([0.0, 0.0, 0.45]), upright),
         }
-        return [(list(map(float, geometry[name][0])), geometry[name][1]) for name in person.parts]
+        return [geometry[name][0] for name in person.parts], [geometry[name][1] for name in person.parts]
 
     def update(self, t_s: float) -> None:
         """Pose every part for time t_s."""
-        cid = self.sim.id
-        for part, (pos, quat) in zip(self.parts, self.part_poses(t_s)):
-            pb.resetBasePositionAndOrientation(part.body_id, pos, quat, physicsClientId=cid)
+        self.plan(np.array([t_s]))
+        self.apply(0)

@@ -15,7 +15,7 @@ from .config import PerceptionConfig
 from .kinematics import ArmKinematics
 from .perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
 from .perception.depth_table import MOVING_LINKS, inflation_m
-from .perception.distance import combined_cartesian_distance_m
+from .perception.distance import distance_to_segments, grey_segments
 from .sim import PhysicsClient
 
 
@@ -51,6 +51,7 @@ class Perception:
         self._next_frame_s = [0.0] * len(self.cameras)
         self.obstacle_frames = [np.full((c.height_px, c.width_px), np.inf) for c in cfg.cameras]
         self.depth_frames = [f.copy() for f in self.obstacle_frames]
+        self._segments = [grey_segments(c.model, f) for c, f in zip(self.cameras, self.obstacle_frames)]
         self.frame_time_s = 0.0
 
     def reset(self, rng: np.random.Generator) -> None:
@@ -73,6 +74,7 @@ class Perception:
                 new = True
         if new:
             self.cobstacle.set_frames(self.obstacle_frames)
+            self._segments = [grey_segments(c.model, f) for c, f in zip(self.cameras, self.obstacle_frames)]
             self.frame_time_s = t_s
         return new
 
@@ -85,8 +87,10 @@ class Perception:
         near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True)
         caps = self.kin.capsules(q)
         links = list(MOVING_LINKS)
-        cart = combined_cartesian_distance_m([c.model for c in self.cameras], self.obstacle_frames,
-                                             caps.p0[0, links], caps.p1[0, links], caps.radius_m[links])
+        # several cameras: the unknown region is the intersection of each camera's obstacle
+        # plus grey area, so its distance is at least the largest per-camera one
+        cart = max(distance_to_segments(caps.p0[0, links], caps.p1[0, links], caps.radius_m[links], near, far)
+                   for near, far in self._segments)
         nearest = self.grid.nearest_cell(q)
         pos = int(np.searchsorted(near.cells, nearest))  # the nearest cell is always near
         if pos < len(near.cells) and near.cells[pos] == nearest:

@@ -295,3 +295,20 @@ def test_cell_neighbourhood_is_that_of_the_cell_centre(grid):
     centre = grid.centres(np.array([cell]))[0]
     np.testing.assert_array_equal(grid.cell_neighbourhood(cell, 0.4), grid.neighbourhood(centre, 0.4))
     assert grid.cell_neighbourhood(cell, 0.4) is grid.cell_neighbourhood(cell, 0.4)  # memoised
+
+
+def test_people_quaternions_and_motions():
+    import pybullet as pb_
+    from softarm_env.motions import MotionConfig, MotionScript
+    from softarm_env.people import quat_z_to
+    dirs = np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0], [1, 2, -3], [0, 0, -1]], float)
+    for d, q in zip(dirs, quat_z_to(dirs)):
+        z_axis = np.array(pb_.getMatrixFromQuaternion(q.tolist())).reshape(3, 3)[:, 2]
+        np.testing.assert_allclose(z_axis, d / np.linalg.norm(d), atol=1e-9)
+    script = MotionScript(MotionConfig(kind="approach", end_m=(1.0, 0.0, 0.0), speed_m_per_s=0.5,
+                                       start_delay_s=1.0), np.zeros(3), np.random.default_rng(0))
+    pts = script.positions(np.array([0.0, 1.0, 2.0, 3.0, 10.0]))
+    np.testing.assert_allclose(pts[:, 0], [0.0, 0.0, 0.5, 1.0, 1.0])
+    through = MotionScript(MotionConfig(kind="pass_through", end_m=(1.0, 0.0, 0.0), speed_m_per_s=1.0),
+                           np.zeros(3), np.random.default_rng(0))
+    assert through.position(3.0)[0] == pytest.approx(3.0)

@@ -38,26 +38,31 @@ def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndar
     return np.linalg.norm(p - q, axis=-1)
 
 
-def cartesian_distance_m(camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0: np.ndarray,
-                         p1: np.ndarray, radius_m: np.ndarray, max_points: int = 4096) -> float:
-    """Distance (m, >= 0; +inf if nothing is seen) from capsules p0 -> p1 (S, 3), radii (S,)
-    to the obstacle and its grey area seen by `camera` in `obstacle_depth_m` (H, W)."""
+def grey_segments(camera: PinholeCamera, obstacle_depth_m: np.ndarray,
+                  max_points: int = 4096) -> tuple[np.ndarray, np.ndarray]:
+    """(seen surface points, far ends) (V, 3) of the obstacle pixels' grey-area segments;
+    evenly thinned to max_points to bound the cost at high resolution."""
     depth = np.asarray(obstacle_depth_m, dtype=np.float64).reshape(-1)
     valid = np.flatnonzero(np.isfinite(depth))
-    if valid.size == 0:
-        return float("inf")
-    if valid.size > max_points:  # evenly thinned; keeps the cost bounded at high resolution
+    if valid.size > max_points:
         valid = valid[np.linspace(0, valid.size - 1, max_points).astype(int)]
     dirs = camera.ray_directions()[valid]
     origin = np.asarray(camera.position_m, float)
-    near_pts = origin + depth[valid, None] * dirs              # (V, 3) seen surface
-    far_pts = origin + camera.far_m * dirs                     # end of the grey area
+    return origin + depth[valid, None] * dirs, origin + camera.far_m * dirs
+
+
+def distance_to_segments(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray,
+                         near_pts: np.ndarray, far_pts: np.ndarray) -> float:
+    """Distance (m, >= 0; +inf if there is no segment) from capsules p0 -> p1 (S, 3) with
+    radii (S,) to the segments near_pts -> far_pts (V, 3)."""
+    if len(near_pts) == 0:
+        return float("inf")
     dist = segment_distance(p0[:, None, :], p1[:, None, :], near_pts[None], far_pts[None])  # (S, V)
     return float(max(0.0, np.min(dist - np.asarray(radius_m)[:, None])))
 
 
-def combined_cartesian_distance_m(cameras: Sequence[PinholeCamera], frames: Sequence[np.ndarray],
-                                  p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray) -> float:
-    """With several cameras the unknown region is the intersection of each camera's
-    obstacle-plus-grey-area, so its distance is at least the largest per-camera one."""
-    return max(cartesian_distance_m(c, f, p0, p1, radius_m) for c, f in zip(cameras, frames))
+def cartesian_distance_m(camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0: np.ndarray,
+                         p1: np.ndarray, radius_m: np.ndarray, max_points: int = 4096) -> float:
+    """Distance (m, >= 0; +inf if nothing is seen) from capsules p0 -> p1 (S, 3), radii (S,)
+    to the obstacle and its grey area seen by `camera` in `obstacle_depth_m` (H, W)."""
+    return distance_to_segments(p0, p1, radius_m, *grey_segments(camera, obstacle_depth_m, max_points))
