@@ -1,6 +1,10 @@
 """Roll out a baseline policy on SoftArmHRC-v0 and print per-episode metrics.
 
     python -m agents.rollout [--config configs/default.yaml] [--episodes 5] [--seed 0]
+                             [--scenario NAME] [--cforce VARIANT] [--stiffness PRESET]
+
+Without --cforce/--stiffness the policy is the env's own configured baseline (in the
+default residual mode: the zero action).
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ from tqdm import tqdm
 
 import softarm_env  # noqa: F401  (registers the ids)
 
-from .baselines import ArimotoPolicy
+from .baselines import CFORCE_VARIANTS, STIFFNESS_PRESETS, BaselinePolicy
 
 
 @dataclass
@@ -50,14 +54,18 @@ def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
     parser.add_argument("--config", default=None, help="YAML config (default: built-in defaults)")
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--scenario", default=None, help="people scenario (default: the config's)")
+    parser.add_argument("--cforce", choices=CFORCE_VARIANTS, default=None)
+    parser.add_argument("--stiffness", choices=STIFFNESS_PRESETS, default=None)
     args = parser.parse_args(argv)
-    env = gym.make("SoftArmHRC-v0", config=args.config)
-    policy = ArimotoPolicy(env)
+    overrides = {"people": {"scenario": args.scenario}} if args.scenario else None
+    env = gym.make("SoftArmHRC-v0", config=args.config, overrides=overrides)
+    policy = BaselinePolicy(env, cforce=args.cforce, stiffness=args.stiffness)
     results = [run_episode(env, policy, args.seed + i)
                for i in tqdm(range(args.episodes), desc="episodes")]
     env.close()
     print(f"{'seed':>5} {'steps':>6} {'success':>8} {'time_s':>7} {'final_err_rad':>13} "
-          f"{'return':>8} {'impulse_Ns':>10} {'peak_N':>7}")
+          f"{'return':>8} {'impulse_Ns':>10} {'peak_N':>7}   (policy {policy.name})")
     for m in results:
         print(f"{m.seed:>5} {m.steps:>6} {str(m.success):>8} {m.time_s:>7.2f} {m.final_distance_rad:>13.4f} "
               f"{m.episode_return:>8.3f} {m.impulse_ns:>10.4f} {m.peak_force_n:>7.1f}")

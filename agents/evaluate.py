@@ -1,0 +1,164 @@
+"""Baseline evaluation: the paper's experiments in simulation, as tables and PNG plots.
+
+    python -m agents.evaluate vst        [--out results/vst]   # Table I: stiffness laws
+    python -m agents.evaluate avoidance  [--out results/avoidance]  # C-force variants
+
+`vst`: for MAX, MIN, V-VST, CF-VSTa, CF-VSTb (with the MD C-force): a free step response
+(overshoot, mean error: performance), a fast hand hitting the held arm, and the arm
+clamping a hand on a table (peak force, impulse over the 3 s after the first impact).
+`avoidance`: the point-to-point task past a static hand for each C-force variant.
+Existing output files are never overwritten unless --overwrite is given.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from tqdm import tqdm
+
+import softarm_env  # noqa: F401
+
+from .baselines import BaselinePolicy
+
+STIFFNESS_METHODS = ("max", "min", "v_vst", "cf_vsta", "cf_vstb")
+CFORCE_VARIANTS = ("none", "static", "md", "pd", "cog")
+HOLD = [0.0, 0.3, 0.0]
+# (scenario, start, target, seconds, hold the target after reaching it)
+EXPERIMENTS = {
+    "step_response": ("empty", [0.0, 0.0, 0.0], [0.6, 0.8, 0.6], 4.0, True),
+    "fast_hand": ("hand_approach_fast", HOLD, HOLD, 4.0, True),
+    "clamp": ("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 4.0, True),
+    "static_hand": ("static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, False),
+}
+
+
+def make_env(experiment: str) -> gym.Env:
+    scenario, start, target, seconds, hold = EXPERIMENTS[experiment]
+    cfg = {"people": {"scenario": scenario},
+           "task": {"start_rad": start, "target_rad": target, "time_limit_s": seconds,
+                    "terminate_on_success": not hold},
+           "controller": {"action_mode": "absolute"}}
+    return gym.make("SoftArmHRC-v0", config=cfg, max_episode_steps=int(round(seconds * 100)))
+
+
+def run(experiment: str, cforce: str, stiffness: str, seed: int = 0) -> dict:
+    """One episode; returns time series and the episode's impact summary."""
+    env = make_env(experiment)
+    policy = BaselinePolicy(env, cforce=cforce, stiffness=stiffness)
+    obs, info = env.reset(seed=seed)
+    base = env.unwrapped
+    t, force, error, stiff, distance = [], [], [], [], []
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+        t.append(base._steps * base.dt)
+        force.append(info["peak_contact_force_n"])
+        error.append(info["distance_to_target_rad"])
+        stiff.append(info["stiffness_nm_per_rad"] / base.vsa.max_stiffness_nm_per_rad)
+        distance.append(info["cartesian_distance_m"])
+        if terminated or truncated:
+            break
+    env.close()
+    return {"t_s": np.array(t), "force_n": np.array(force), "error_rad": np.array(error),
+            "stiffness_fraction": np.array(stiff), "distance_m": np.array(distance),
+            "success": bool(info["is_success"]), "impact": info["episode_impact"]}
+
+
+def overshoot_rad(error: np.ndarray) -> float:
+    """Largest rebound of the joint-space error after its first minimum (rad)."""
+    first_min = int(np.argmax(np.diff(error) > 0)) if np.any(np.diff(error) > 0) else len(error) - 1
+    return float(max(0.0, error[first_min:].max() - error[first_min])) if first_min < len(error) - 1 else 0.0
+
+
+def _guard(paths: list[Path], overwrite: bool) -> None:
+    existing = [p for p in paths if p.exists()]
+    if existing and not overwrite:
+        raise SystemExit(f"refusing to overwrite {', '.join(map(str, existing))}; pass --overwrite")
+
+
+def vst(out: Path, overwrite: bool) -> list[dict]:
+    png, table = out / "vst_forces.png", out / "vst_table.json"
+    _guard([png, table], overwrite)
+    rows, series = [], {}
+    jobs = [(e, s) for e in ("step_response", "fast_hand", "clamp") for s in STIFFNESS_METHODS]
+    for experiment, method in tqdm(jobs, desc="vst episodes"):
+        series[(experiment, method)] = run(experiment, "md", method)
+    for method in STIFFNESS_METHODS:
+        step = series[("step_response", method)]
+        row = {"method": method,
+               "step_overshoot_rad": overshoot_rad(step["error_rad"]),
+               "step_mean_error_rad": float(step["error_rad"].mean())}
+        for experiment in ("fast_hand", "clamp"):
+            imp = series[(experiment, method)]["impact"]
+            row[f"{experiment}_peak_n"] = imp["peak_force_n"]
+            row[f"{experiment}_impulse_3s_ns"] = imp["impulse_after_impact_ns"]
+        rows.append(row)
+    header = ["method", "step_overshoot_rad", "step_mean_error_rad", "fast_hand_peak_n",
+              "fast_hand_impulse_3s_ns", "clamp_peak_n", "clamp_impulse_3s_ns"]
+    print(" ".join(f"{h:>24}" for h in header))
+    for r in rows:
+        print(" ".join(f"{r[h]:>24}" if isinstance(r[h], str) else f"{r[h]:>24.3f}" for h in header))
+    out.mkdir(parents=True, exist_ok=True)
+    table.write_text(json.dumps(rows, indent=2))
+    _plot(series, png)
+    print(f"wrote {table} and {png}")
+    return rows
+
+
+def _plot(series: dict, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex="col")
+    for col, experiment in enumerate(("fast_hand", "clamp")):
+        for method in STIFFNESS_METHODS:
+            s = series[(experiment, method)]
+            axes[0, col].plot(s["t_s"], s["force_n"], label=method)
+            axes[1, col].plot(s["t_s"], s["stiffness_fraction"].min(axis=1), label=method)
+        axes[0, col].set_title(experiment.replace("_", " "))
+        axes[0, col].set_ylabel("contact force, peak per step (N)")
+        axes[1, col].set_ylabel("lowest joint stiffness fraction")
+        axes[1, col].set_xlabel("time (s)")
+    axes[0, 0].legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def avoidance(out: Path, overwrite: bool) -> list[dict]:
+    table = out / "avoidance_table.json"
+    _guard([table], overwrite)
+    rows = []
+    for variant in tqdm(CFORCE_VARIANTS, desc="avoidance episodes"):
+        s = run("static_hand", variant, "cf_vsta")
+        rows.append({"cforce": variant, "success": s["success"],
+                     "time_s": float(s["t_s"][-1]), "min_distance_estimate_m": float(s["distance_m"].min()),
+                     "person_contact": bool(s["impact"]["peak_force_by_part_n"]),
+                     "peak_n": s["impact"]["peak_force_n"]})
+    print(f"{'cforce':>8} {'success':>8} {'time_s':>7} {'min_dist_m':>11} {'contact':>8} {'peak_N':>7}")
+    for r in rows:
+        print(f"{r['cforce']:>8} {str(r['success']):>8} {r['time_s']:>7.2f} {r['min_distance_estimate_m']:>11.3f} "
+              f"{str(r['person_contact']):>8} {r['peak_n']:>7.1f}")
+    out.mkdir(parents=True, exist_ok=True)
+    table.write_text(json.dumps(rows, indent=2))
+    print(f"wrote {table}")
+    return rows
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("experiment", choices=("vst", "avoidance"))
+    parser.add_argument("--out", type=Path, default=None, help="output folder (default results/<experiment>)")
+    parser.add_argument("--overwrite", action="store_true", help="replace existing result files")
+    args = parser.parse_args(argv)
+    out = args.out or Path("results") / args.experiment
+    (vst if args.experiment == "vst" else avoidance)(out, args.overwrite)
+    print(f"reproduce: python -m agents.evaluate {' '.join(sys.argv[1:])}")
+
+
+if __name__ == "__main__":
+    main()
