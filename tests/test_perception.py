@@ -1,5 +1,6 @@
 """Depth camera, M_DM tables and their cache, and the C-obstacle against ground truth."""
 
+import contextlib
 import dataclasses
 import warnings
 
@@ -120,12 +121,37 @@ def test_table_matches_a_pybullet_render_of_the_arm(worlds, grid):
         assert np.median(np.abs(depth[both] - front[both])) < 0.01
 
 
+@contextlib.contextmanager
+def placed_in_both(worlds, scenario, rng):
+    """The same people in the ground-truth world and in the cameras' world; removed after."""
+    sim, _, view = worlds
+    truth = People(sim, scenario, CFG.people.body_parts)
+    seen = People(view, scenario, CFG.people.body_parts)
+    truth.reset(rng)
+    seen.reset(rng)
+    try:
+        yield truth, seen
+    finally:
+        for world, people in ((sim, truth), (view, seen)):
+            for b in people.body_ids:
+                pb.removeBody(b, physicsClientId=world.id)
+
+
 def _random_people(rng, n):
     for _ in range(n):
         wrist = rng.uniform([0.1, -0.5, 0.15], [0.6, 0.5, 0.8])
         shoulder = wrist + np.array([0.0, -0.5 if wrist[1] < 0 else 0.5, 0.2])
         yield ScenarioConfig(people=(PersonConfig(parts=("hand", "forearm", "upper_arm"),
                                                   shoulder_m=tuple(shoulder), wrist_m=tuple(wrist)),))
+
+
+def _frames_and_truth(cams, arm, cells, truth_people, seen_people):
+    """O_DM per camera (the people alone) and the geometric C-obstacle of the cells."""
+    frames = []
+    for cam in cams:
+        depth, seg = cam.render()
+        frames.append(np.where(np.isin(seg, seen_people.body_ids), depth, np.inf))
+    return frames, geometric_distance(arm, truth_people.body_ids, cells, 0.2) <= MARGIN
 
 
 def test_depth_cobstacle_contains_the_geometric_one(worlds, grid):
@@ -141,20 +167,13 @@ def test_depth_cobstacle_contains_the_geometric_one(worlds, grid):
     true_interior, found_interior, true_total, found_total = 0, {1: 0, 2: 0}, 0, {1: 0, 2: 0}
     rng = np.random.default_rng(0)
     for scenario in _random_people(rng, 10):
-        truth_people = People(sim, scenario, CFG.people.body_parts)
-        seen_people = People(view, scenario, CFG.people.body_parts)
-        truth_people.reset(rng)
-        seen_people.reset(rng)
-        frames = []
-        for cam in cams:
-            depth, seg = cam.render()
-            frames.append(np.where(np.isin(seg, seen_people.body_ids), depth, np.inf))
-        geo = geometric_distance(arm, truth_people.body_ids, cells, 0.2) <= MARGIN
-        g = geo.reshape(grid.shape)
-        interior = g.copy()
+        with placed_in_both(worlds, scenario, rng) as (truth_people, seen_people):
+            frames, geo = _frames_and_truth(cams, arm, cells, truth_people, seen_people)
+        g = np.pad(geo.reshape(grid.shape), 1, constant_values=True)  # outside the grid counts as in
+        interior = g[1:-1, 1:-1, 1:-1].copy()
         for axis in range(3):
             for shift in (1, -1):
-                interior &= np.roll(g, shift, axis=axis)
+                interior &= np.roll(g, shift, axis=axis)[1:-1, 1:-1, 1:-1]
         interior = interior.ravel()
         true_interior += interior.sum()
         true_total += geo.sum()
@@ -166,10 +185,6 @@ def test_depth_cobstacle_contains_the_geometric_one(worlds, grid):
             claimed[n] += dep.sum()
             found_interior[n] += (dep & interior).sum()
             found_total[n] += (dep & geo).sum()
-        for b in truth_people.body_ids:
-            pb.removeBody(b, physicsClientId=sim.id)
-        for b in seen_people.body_ids:
-            pb.removeBody(b, physicsClientId=view.id)
     assert true_interior > 100 and true_total > 500
     precision = {n: hits[n] / claimed[n] for n in (1, 2)}
     print(f"recall (interior) 1 cam {found_interior[1] / true_interior:.4f}, 2 cams "
@@ -205,28 +220,20 @@ def test_neighbourhood_query_agrees_with_full_map(worlds, grid):
 
 
 def test_cartesian_distance_bounds_true_distance(worlds):
-    """The back-projected estimate never exceeds the true distance by more than a pixel,
-    and is close to it when the person is in plain view."""
+    """The back-projected estimate never exceeds the true distance by more than a pixel."""
     sim, arm, view = worlds
     cam = DepthCamera(view, CAMERAS[0])
     footprint = cam.model.pixel_footprint_m(2.5)
     rng = np.random.default_rng(5)
     for scenario in _random_people(rng, 5):
-        truth_people = People(sim, scenario, CFG.people.body_parts)
-        seen_people = People(view, scenario, CFG.people.body_parts)
-        truth_people.reset(rng)
-        seen_people.reset(rng)
-        depth, seg = cam.render()
-        frame = np.where(np.isin(seg, seen_people.body_ids), depth, np.inf)
         q = np.array([0.0, 0.5, -0.5])
-        true = geometric_distance(arm, truth_people.body_ids, q[None], 2.0)[0]
+        with placed_in_both(worlds, scenario, rng) as (truth_people, seen_people):
+            depth, seg = cam.render()
+            frame = np.where(np.isin(seg, seen_people.body_ids), depth, np.inf)
+            true = geometric_distance(arm, truth_people.body_ids, q[None], 2.0)[0]
         caps = KIN.capsules(q)
         est = cartesian_distance_m(cam.model, frame, caps.p0[0, 2:], caps.p1[0, 2:], caps.radius_m[2:])
         assert est <= true + footprint
-        for b in truth_people.body_ids:
-            pb.removeBody(b, physicsClientId=sim.id)
-        for b in seen_people.body_ids:
-            pb.removeBody(b, physicsClientId=view.id)
 
 
 def test_segment_distance():
