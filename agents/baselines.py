@@ -63,23 +63,19 @@ class BaselinePolicy:
         self.controller.reset()
 
     def action(self, obs: np.ndarray) -> np.ndarray:
-        if isinstance(obs, dict):
-            obs = obs["state"]
-        obs = np.asarray(obs)
-        q = obs[self.slices["joint_angle_rad"]].astype(float)
-        qdot = obs[self.slices["joint_speed_rad_per_s"]].astype(float)
-        target = obs[self.slices["target_angle_rad"]].astype(float)
+        """The action for the env's present step. The joint state and target are read from
+        the env in float64 (the float32 observation rounds them), so that the env's own
+        baseline and this policy compute bit-identical commands."""
         env = self._env
-        if env._steps == 0:
+        if env.elapsed_steps == 0:
             self.controller.reset()
-        # the env's own (float64) state, which the float32 observation rounds
-        q, qdot, target = env._q, env._qdot, env.task.target_rad
-        cmd = self.controller.command(q, qdot, target, env.obstacle_cells_near())
+        q, qdot = env.joint_state
+        cmd = self.controller.command(q, qdot, env.task.target_rad, env.obstacle_cells_near())
         own = env.encode_action(cmd.torque_nm, cmd.stiffness_fraction)
         if env.residual:
             if env.residual_scale == 0:
                 return np.zeros(6)
-            return np.clip((own - env._base_action) / env.residual_scale, -1.0, 1.0)
+            return np.clip((own - env.base_action) / env.residual_scale, -1.0, 1.0)
         return own
 
     def predict(self, observation: Any, state: Any = None, episode_start: Any = None,

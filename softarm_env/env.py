@@ -134,6 +134,21 @@ class SoftArmHRCEnv(gym.Env):
         self._view = None
 
     @property
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Present joint angles (3,) in rad and speeds (3,) in rad/s (float64 copies)."""
+        return self._q.copy(), self._qdot.copy()
+
+    @property
+    def base_action(self) -> np.ndarray:
+        """The baseline controller's command for the next step (normalised units, (6,))."""
+        return self._base_action.copy()
+
+    @property
+    def elapsed_steps(self) -> int:
+        """Control steps since the last reset."""
+        return self._steps
+
+    @property
     def cell_volume_rad3(self) -> float:
         """Volume of one C-space grid cell (rad^3), weighting the C-force sum."""
         if self.perception is not None:

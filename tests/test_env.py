@@ -28,6 +28,32 @@ def test_same_seed_same_trajectory_and_different_seeds_differ(make_env):
     assert not np.allclose(info3["start_angle_rad"], info4["start_angle_rad"])
 
 
+def test_same_seed_same_episode_with_a_moving_person_and_camera_noise(make_env):
+    cfg = {"people": {"scenario": "random_waypoints"}}
+    a, b = make_env(config=cfg), make_env(config=cfg)
+    actions = np.random.default_rng(4).uniform(-1, 1, size=(80, 6)).astype(np.float32)
+    rollout(b, actions[::-1], seed=1)  # other history first
+    ra, rb = rollout(a, actions, seed=9), rollout(b, actions, seed=9)
+    for x, y in zip(ra, rb):
+        np.testing.assert_array_equal(x, y)
+    np.testing.assert_array_equal(a.unwrapped.perception.obstacle_frames[0], b.unwrapped.perception.obstacle_frames[0])
+    assert np.isfinite(a.unwrapped.perception.obstacle_frames[0]).any()  # the person was seen
+    other = rollout(b, actions, seed=10)
+    assert not all(np.array_equal(x, y) for x, y in zip(ra, other))
+
+
+def test_160x120_cameras_work(make_env, tmp_path):
+    cams = [{"width_px": 160, "height_px": 120}]
+    env = make_env(config={"people": {"scenario": "static_hand"},
+                           "perception": {"cameras": cams, "grid_resolution_rad": [0.3, 0.3, 0.3],
+                                          "cache_dir": str(tmp_path)}})
+    obs, info = env.reset(seed=0)
+    for _ in range(5):
+        obs, *_, info = env.step(np.zeros(6, dtype=np.float32))
+    assert env.unwrapped.perception.obstacle_frames[0].shape == (120, 160)
+    assert np.isfinite(info["cartesian_distance_m"]) and np.isfinite(obs).all()
+
+
 def test_two_envs_do_not_disturb_each_other(make_env):
     actions = np.random.default_rng(2).uniform(-1, 1, size=(40, 6)).astype(np.float32)
     alone = rollout(make_env(), actions, seed=7)
