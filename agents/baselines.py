@@ -57,7 +57,7 @@ class BaselinePolicy:
                               base.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None,
                               cfg.arimoto.max_error_rad),
             cforce_cfg, stiffness_cfg, base.dt, base.cell_volume_rad3,
-            cfg.arimoto.scale_kp_with_stiffness)
+            cfg.arimoto.scale_kp_with_stiffness, cfg.controller.cforce_in_torque)
 
     def reset(self) -> None:
         self.controller.reset()

@@ -4,8 +4,9 @@
     python -m agents.evaluate avoidance  [--out results/avoidance]  # C-force variants
 
 `vst`: for MAX, MIN, V-VST, CF-VSTa, CF-VSTb (with the MD C-force): a free step response
-(overshoot, mean error: performance), a fast hand hitting the held arm, and the arm
-clamping a hand on a table (peak force, impulse over the 3 s after the first impact).
+(overshoot, mean error: performance), a fast hand hitting the held arm, the arm clamping a
+hand on a table, and the arm crashing into a hand held across its path with the C-force
+kept out of the torque (peak force, impulse over the 3 s after the first impact).
 `avoidance`: the point-to-point task past a static hand for each C-force variant.
 Existing output files are never overwritten unless --overwrite is given.
 """
@@ -28,21 +29,24 @@ from .baselines import BaselinePolicy
 STIFFNESS_METHODS = ("max", "min", "v_vst", "cf_vsta", "cf_vstb")
 CFORCE_VARIANTS = ("none", "static", "md", "pd", "cog")
 HOLD = [0.0, 0.3, 0.0]
-# (scenario, start, target, seconds, hold the target after reaching it)
+SWEEP = ([-0.8, 0.5, 0.3], [0.8, 0.5, 0.3])
+# (scenario, start, target, seconds, hold the target after reaching it, C-force in torque)
 EXPERIMENTS = {
-    "step_response": ("empty", [0.0, 0.0, 0.0], [0.6, 0.8, 0.6], 4.0, True),
-    "fast_hand": ("hand_approach_fast", HOLD, HOLD, 4.0, True),
-    "clamp": ("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 4.0, True),
-    "static_hand": ("static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, False),
+    "step_response": ("empty", [0.0, 0.0, 0.0], [0.6, 0.8, 0.6], 4.0, True, True),
+    "fast_hand": ("hand_approach_fast", HOLD, HOLD, 4.0, True, True),
+    "clamp": ("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 4.0, True, True),
+    "crash": ("hand_block", *SWEEP, 4.0, True, False),
+    "static_hand": ("static_hand", *SWEEP, 8.0, False, True),
 }
+IMPACTS = ("fast_hand", "clamp", "crash")
 
 
 def make_env(experiment: str) -> gym.Env:
-    scenario, start, target, seconds, hold = EXPERIMENTS[experiment]
+    scenario, start, target, seconds, hold, cforce_in_torque = EXPERIMENTS[experiment]
     cfg = {"people": {"scenario": scenario},
            "task": {"start_rad": start, "target_rad": target, "time_limit_s": seconds,
                     "terminate_on_success": not hold},
-           "controller": {"action_mode": "absolute"}}
+           "controller": {"action_mode": "absolute", "cforce_in_torque": cforce_in_torque}}
     return gym.make("SoftArmHRC-v0", config=cfg, max_episode_steps=int(round(seconds * 100)))
 
 
@@ -84,7 +88,7 @@ def vst(out: Path, overwrite: bool) -> list[dict]:
     png, table = out / "vst_forces.png", out / "vst_table.json"
     _guard([png, table], overwrite)
     rows, series = [], {}
-    jobs = [(e, s) for e in ("step_response", "fast_hand", "clamp") for s in STIFFNESS_METHODS]
+    jobs = [(e, s) for e in ("step_response", *IMPACTS) for s in STIFFNESS_METHODS]
     for experiment, method in tqdm(jobs, desc="vst episodes"):
         series[(experiment, method)] = run(experiment, "md", method)
     for method in STIFFNESS_METHODS:
@@ -92,16 +96,16 @@ def vst(out: Path, overwrite: bool) -> list[dict]:
         row = {"method": method,
                "step_overshoot_rad": overshoot_rad(step["error_rad"]),
                "step_mean_error_rad": float(step["error_rad"].mean())}
-        for experiment in ("fast_hand", "clamp"):
+        for experiment in IMPACTS:
             imp = series[(experiment, method)]["impact"]
             row[f"{experiment}_peak_n"] = imp["peak_force_n"]
             row[f"{experiment}_impulse_3s_ns"] = imp["impulse_after_impact_ns"]
         rows.append(row)
-    header = ["method", "step_overshoot_rad", "step_mean_error_rad", "fast_hand_peak_n",
-              "fast_hand_impulse_3s_ns", "clamp_peak_n", "clamp_impulse_3s_ns"]
-    print(" ".join(f"{h:>24}" for h in header))
+    header = ["method", "step_overshoot_rad", "step_mean_error_rad"] + [
+        f"{e}_{m}" for e in IMPACTS for m in ("peak_n", "impulse_3s_ns")]
+    print(" ".join(f"{h:>22}" for h in header))
     for r in rows:
-        print(" ".join(f"{r[h]:>24}" if isinstance(r[h], str) else f"{r[h]:>24.3f}" for h in header))
+        print(" ".join(f"{r[h]:>22}" if isinstance(r[h], str) else f"{r[h]:>22.3f}" for h in header))
     out.mkdir(parents=True, exist_ok=True)
     table.write_text(json.dumps(rows, indent=2))
     _plot(series, png)
@@ -113,8 +117,8 @@ def _plot(series: dict, path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex="col")
-    for col, experiment in enumerate(("fast_hand", "clamp")):
+    fig, axes = plt.subplots(2, len(IMPACTS), figsize=(15, 7), sharex="col")
+    for col, experiment in enumerate(IMPACTS):
         for method in STIFFNESS_METHODS:
             s = series[(experiment, method)]
             axes[0, col].plot(s["t_s"], s["force_n"], label=method)

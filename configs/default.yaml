@@ -227,6 +227,7 @@ people:
 controller:
   action_mode: residual
   residual_scale: 0.3
+  cforce_in_torque: true
   cforce:
     variant: md
     influence_radius_rad: 0.35

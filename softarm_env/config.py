@@ -217,6 +217,9 @@ class ControllerConfig:
 
     action_mode: str = _f("residual", choices=("absolute", "residual"))
     residual_scale: float = _f(0.3, 0.0, 2.0)
+    # False: the C-force only feeds the stiffness law (CF-VST) and is not added to the
+    # torque -- the paper's VST crash tests, where the arm is meant to hit.
+    cforce_in_torque: bool = True
     cforce: CForceConfig = field(default_factory=CForceConfig)
     stiffness: StiffnessConfig = field(default_factory=StiffnessConfig)
 

@@ -101,7 +101,7 @@ class SoftArmHRCEnv(gym.Env):
                               self.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None,
                               cfg.arimoto.max_error_rad),
             ctrl.cforce, ctrl.stiffness, self.dt, self.cell_volume_rad3,
-            cfg.arimoto.scale_kp_with_stiffness)
+            cfg.arimoto.scale_kp_with_stiffness, cfg.controller.cforce_in_torque)
         self.impact = ImpactMonitor(cfg.impact, {b: p.part for b, p in self.people.part_of_body.items()},
                                     cfg.sim.physics_dt_s,
                                     set(self.people.body_ids) | set(self.people.fixed_body_ids))

@@ -46,6 +46,16 @@ hand_clamp:
     - position_m: [0.45, 0.0, 0.1]
       half_extents_m: [0.12, 0.2, 0.1]
 
+# A forearm and hand held up across the path of the yaw sweep at q = (., 0.5, 0.3): with
+# the C-force kept out of the torque (controller.cforce_in_torque: false) the arm crashes
+# into it, as in the paper's VST crash tests.
+hand_block:
+  people:
+    - parts: [hand, forearm]
+      shoulder_m: [0.45, 0.0, 0.1]
+      wrist_m: [0.45, 0.0, 0.56]
+      motion: {kind: static}
+
 person_pass_through:
   people:
     - parts: [hand, forearm, upper_arm, head, torso]

@@ -141,3 +141,21 @@ def test_cost_counts_steps_over_the_force_limit(make_env):
     assert info["episode_impact"]["cost"] == pytest.approx(np.sum(force > 10.0), abs=1.0)
     assert info["episode_impact"]["cost"] >= 1
     assert max(info["episode_impact"]["peak_limit_ratio_by_part"].values()) > 1.0
+
+
+def test_crash_cf_vst_lowers_peak_force_v_vst_does_not(make_env):
+    """The paper's VST crash test: the C-force only sets the stiffness (not the torque), so
+    the arm sweeps into a hand held across its path."""
+    sweep = ([-0.8, 0.5, 0.3], [0.8, 0.5, 0.3])
+    res = {}
+    for s in ("max", "v_vst", "cf_vsta", "cf_vstb"):
+        env = make_env(config={**scenario_config("hand_block", *sweep, 4.0, hold=True),
+                               "controller": {"action_mode": "absolute", "cforce_in_torque": False}},
+                       max_episode_steps=400)
+        info, _ = run(env, BaselinePolicy(env, cforce="md", stiffness=s))
+        res[s] = info["episode_impact"]
+    assert res["max"]["peak_force_n"] > 20.0
+    for s in ("cf_vsta", "cf_vstb"):
+        assert res[s]["peak_force_n"] < res["max"]["peak_force_n"]
+        assert res[s]["impulse_after_impact_ns"] <= res["max"]["impulse_after_impact_ns"]
+    assert res["v_vst"]["peak_force_n"] >= 0.98 * res["max"]["peak_force_n"]

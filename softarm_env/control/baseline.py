@@ -30,15 +30,18 @@ class Command:
 
 
 class BaselineController:
-    """tau = Arimoto(q, qdot, target; Kp scaled by the stiffness fraction if asked) + F_R,
-    stiffness fraction from the stiffness law on (qdot, F_R)."""
+    """tau = Arimoto(q, qdot, target; Kp scaled by the stiffness fraction if asked) + F_R
+    (unless cforce_in_torque is False), stiffness fraction from the stiffness law on
+    (qdot, F_R)."""
 
     def __init__(self, arimoto: ArimotoController, cforce: CForceConfig, stiffness: StiffnessConfig,
-                 dt_s: float, cell_volume_rad3: float, scale_kp_with_stiffness: bool = True) -> None:
+                 dt_s: float, cell_volume_rad3: float, scale_kp_with_stiffness: bool = True,
+                 cforce_in_torque: bool = True) -> None:
         self.arimoto = arimoto
         self.cforce = CForce(cforce, dt_s, cell_volume_rad3)
         self.stiffness = stiffness
         self.scale_kp_with_stiffness = scale_kp_with_stiffness
+        self.cforce_in_torque = cforce_in_torque
 
     def reset(self) -> None:
         self.cforce.reset()
@@ -47,5 +50,7 @@ class BaselineController:
                 obstacle_cells: np.ndarray) -> Command:
         f = self.cforce(q, qdot, obstacle_cells)
         s = stiffness_fraction(self.stiffness, qdot, f)
-        tau = self.arimoto.torque(q, qdot, q_target, s if self.scale_kp_with_stiffness else 1.0) + f
+        tau = self.arimoto.torque(q, qdot, q_target, s if self.scale_kp_with_stiffness else 1.0)
+        if self.cforce_in_torque:
+            tau = tau + f
         return Command(torque_nm=tau, stiffness_fraction=s, cforce_nm=f)
