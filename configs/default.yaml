@@ -153,7 +153,7 @@ perception:
   - 0.0873
   - 0.0873
   margin_m: 0.05
-  neighbourhood_radius_rad: 0.35
+  neighbourhood_radius_rad: 0.4
   cache_dir: ''
 people:
   scenario: empty

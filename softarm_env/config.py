@@ -298,7 +298,9 @@ class PerceptionConfig:
         CameraConfig(), CameraConfig(position_m=(1.2, 1.5, 1.3))))
     grid_resolution_rad: tuple[float, ...] = _f((0.0873, 0.0873, 0.0873), 0.005, 1.0)
     margin_m: float = _f(0.05, 0.0, 1.0)
-    neighbourhood_radius_rad: float = _f(0.35, 0.0, 3.0)
+    # cells queried around q: a little beyond the C-force's influence radius (0.35), so the
+    # previous frame's cells cover every cell the present q's influence sphere can reach
+    neighbourhood_radius_rad: float = _f(0.4, 0.0, 3.0)
     # "" = $SOFTARM_HRC_CACHE, else ~/.cache/softarm-hrc
     cache_dir: str = ""
 

@@ -99,37 +99,18 @@ def test_combined_law_uses_vision_weight():
     assert np.all(stiffness_fraction(p, qdot, np.full(3, 0.5)) < stiffness_fraction(p, qdot, np.zeros(3)))
 
 
-def _cspace_2d(variant, speed_rad_per_s, start_y=0.0, steps=1500, dt=0.01):
-    """The paper's 2-D C-space simulation (Section V): a unit-inertia point in C-space with
-    the Arimoto PD, repelled by an ellipse C-obstacle that the controller learns every dt
-    as grid cells; returns (reached target, min clearance, collided)."""
-    from softarm_env.control import ArimotoController
-    cfg = dataclasses.replace(P, variant=variant, influence_radius_rad=0.6, static_gain_nm_rad=6.0,
-                              velocity_gain_nms_per_rad=4.0, derivative_gain_s=0.3)
-    step = 0.05
-    xs = np.arange(-2.0, 2.0 + 1e-9, step)
-    grid = np.stack(np.meshgrid(xs, xs, indexing="ij"), axis=-1).reshape(-1, 2)
-    law = CForce(cfg, dt, step**2)
-    pd = ArimotoController(np.array([4.0, 4.0]), np.array([4.0, 4.0]), max_error_rad=0.5)
-    q, v, target = np.array([-1.5, 0.2]), np.zeros(2), np.array([1.5, 0.2])
-    clearance, collided = np.inf, False
-    for k in range(steps):
-        centre = np.array([0.0, start_y - speed_rad_per_s * k * dt])   # moving down across the path
-        inside = ((grid - centre) ** 2 / np.array([0.4, 0.25]) ** 2).sum(axis=1) <= 1.0
-        cells = grid[inside]
-        tau = pd.torque(q, v, target) + law(q, v, cells)
-        v = v + tau * dt
-        q = q + v * dt
-        margin = ((q - centre) ** 2 / np.array([0.4, 0.25]) ** 2).sum()
-        clearance = min(clearance, margin)
-        collided |= margin <= 1.0
-    return bool(np.linalg.norm(q - target) < 0.05), clearance, collided
-
-
-def test_same_law_runs_on_an_analytic_2d_cspace():
-    """Static ellipse: every variant keeps clear and reaches the target."""
-    for variant in ("static", "md", "pd", "cog"):
-        reached, clearance, collided = _cspace_2d(variant, 0.0)
-        assert reached and not collided, variant
-    # without a C-force the straight path runs through the ellipse
-    assert _cspace_2d("none", 0.0)[2]
+def test_same_laws_run_on_an_analytic_2d_cspace():
+    """The paper's 2-D C-space simulation (Section V) on the same controller code. Static
+    ellipse: no collision, the target reached, and static, MD and PD give one path.
+    Moving ellipse: the static C-force collides, MD and PD avoid it and reach the target."""
+    from agents.cspace2d import MOVING, STATIC, simulate
+    assert simulate("none", STATIC).collided
+    static = {v: simulate(v, STATIC) for v in ("static", "md", "pd", "cog")}
+    for v, r in static.items():
+        assert r.reached and not r.collided, v
+    np.testing.assert_allclose(static["md"].path_rad, static["static"].path_rad)
+    np.testing.assert_allclose(static["pd"].path_rad, static["static"].path_rad)
+    assert simulate("static", MOVING).collided
+    for v in ("md", "pd"):
+        r = simulate(v, MOVING)
+        assert r.reached and not r.collided, v

@@ -8,7 +8,9 @@ f(d) = 1/d^2 - 1/rho^2 inside the influence radius rho, 0 beyond (continuous at 
 distances below `min_distance_rad` are clamped there to keep f finite. The sum is weighted
 by the cell volume so the force does not depend on the grid resolution.
 The velocity terms of MD and PD compare the present obstacle cells with the previous
-ones at the *present* q, so they respond to obstacle motion only (zero for a static one).
+ones, both seen from the *present* q, so they respond to obstacle motion only (zero for a
+static one). The cells passed in should cover a little more than the influence radius
+(the env's neighbourhood radius is larger by more than one step's motion).
 """
 
 from __future__ import annotations
@@ -69,7 +71,6 @@ class CForce:
 
     def reset(self) -> None:
         self._previous_cells: np.ndarray | None = None
-        self._previous_centres: np.ndarray | None = None
 
     def _static(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
         return static_cforce(q, cells, self.cfg, self.cell_volume_rad3)
@@ -80,11 +81,11 @@ class CForce:
         q = np.asarray(q, float)
         if cfg.variant == "none":
             return np.zeros_like(q)
-        cells = np.asarray(cells, float).reshape(-1, q.shape[0])
-        if len(cells):
-            cells = cells[np.linalg.norm(cells - q, axis=1) < cfg.influence_radius_rad]
+        raw = np.asarray(cells, float).reshape(-1, q.shape[0])
+        cells = self._within(q, raw)
         force = self._static(q, cells)
-        prev = self._previous_cells
+        # the previous obstacle, seen from the present q: only obstacle motion counts
+        prev = None if self._previous_cells is None else self._within(q, self._previous_cells)
         if cfg.variant == "md" and prev is not None and len(cells) and len(prev):
             away = q - cells
             direction = (away / np.maximum(np.linalg.norm(away, axis=1), 1e-12)[:, None]).mean(axis=0)
@@ -93,15 +94,20 @@ class CForce:
             force = force + cfg.velocity_gain_nms_per_rad * (-(d_now - d_before) / self.dt_s) * direction
         elif cfg.variant == "pd" and prev is not None:
             force = force + cfg.derivative_gain_s * (force - self._static(q, prev)) / self.dt_s
-        elif cfg.variant == "cog":
-            force = force + self._cog_term(q, np.asarray(qdot, float), cells)
-        self._previous_cells = cells
+        elif cfg.variant == "cog" and prev is not None:
+            force = force + self._cog_term(q, np.asarray(qdot, float), cells, prev)
+        self._previous_cells = raw
         return force
 
-    def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    def _within(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
+        if len(cells) == 0:
+            return cells
+        return cells[np.linalg.norm(cells - q, axis=1) < self.cfg.influence_radius_rad]
+
+    def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray, prev_cells: np.ndarray) -> np.ndarray:
         centres = cluster_centres(cells, self.cfg.cluster_link_rad)
-        prev, self._previous_centres = self._previous_centres, centres
-        if prev is None or len(prev) == 0 or len(centres) == 0:
+        prev = cluster_centres(prev_cells, self.cfg.cluster_link_rad)
+        if len(prev) == 0 or len(centres) == 0:
             return np.zeros_like(q)
         # each cluster's velocity from the nearest previous centre
         nearest = prev[np.argmin(np.linalg.norm(centres[:, None] - prev[None], axis=2), axis=1)]
