@@ -15,7 +15,6 @@ import sys
 import time
 
 import numpy as np
-import pybullet as pb
 
 from softarm_env.arm import SoftArm
 from softarm_env.camera import DepthCamera

@@ -6,6 +6,7 @@ cached depth tables at construction.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,7 +24,7 @@ from .sim import PhysicsClient
 class Percept:
     """What perception says at the current configuration."""
 
-    near: NeighbourhoodResult      # cells within the neighbourhood radius of q
+    near: NeighbourhoodResult      # cells within the neighbourhood radius of q (d_min not filled)
     d_min_m: float                 # depth-space distance estimate at q's cell (m)
     cartesian_distance_m: float    # back-projected distance estimate (m)
     frame_time_s: float            # capture time of the frames in use (s)
@@ -35,6 +36,7 @@ class Perception:
         """keep_depth_frames: render every frame even with no person in the world (for a
         depth-image observation); otherwise an empty world's O_DM is known to be empty."""
         self.cfg = cfg
+        self.sim = sim
         self.keep_depth_frames = keep_depth_frames
         self.kin = kin
         self.cameras = [DepthCamera(sim, c) for c in cfg.cameras]
@@ -61,22 +63,25 @@ class Perception:
 
     def maybe_capture(self, t_s: float, obstacle_ids: list[int]) -> bool:
         """Capture the cameras whose next frame is due at time t_s; True if any did."""
-        new = False
+        due = [i for i in range(len(self.cameras)) if t_s + 1e-9 >= self._next_frame_s[i]]
+        if not due:
+            return False
         render = bool(obstacle_ids) or self.keep_depth_frames
-        for i, cam in enumerate(self.cameras):
-            if t_s + 1e-9 >= self._next_frame_s[i]:
+        # O_DM only needs what can hide a person: without a depth-image observation the
+        # floor is left out of the render (same O_DM, a third of the cost)
+        scope = contextlib.nullcontext() if self.keep_depth_frames or not render else self.sim.floor_hidden()
+        with scope:
+            for i in due:
                 if render:
-                    self.depth_frames[i], self.obstacle_frames[i] = cam.capture(obstacle_ids)
+                    self.depth_frames[i], self.obstacle_frames[i] = self.cameras[i].capture(obstacle_ids)
                 else:  # nobody in the world: O_DM has no obstacle pixel
                     self.obstacle_frames[i] = np.full_like(self.obstacle_frames[i], np.inf)
                 period = self.frame_period_s[i]
                 self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
-                new = True
-        if new:
-            self.cobstacle.set_frames(self.obstacle_frames)
-            self._segments = [grey_segments(c.model, f) for c, f in zip(self.cameras, self.obstacle_frames)]
-            self.frame_time_s = t_s
-        return new
+        self.cobstacle.set_frames(self.obstacle_frames)
+        self._segments = [grey_segments(c.model, f) for c, f in zip(self.cameras, self.obstacle_frames)]
+        self.frame_time_s = t_s
+        return True
 
     def percept(self, q: np.ndarray) -> Percept:
         """Perception at q; the neighbourhood is that of q's grid cell."""
@@ -84,18 +89,12 @@ class Perception:
             nothing = np.empty(0, dtype=np.int64)
             return Percept(near=NeighbourhoodResult(nothing, np.zeros(0, bool), np.zeros(0)),
                            d_min_m=np.inf, cartesian_distance_m=np.inf, frame_time_s=self.frame_time_s)
-        near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True)
+        near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True, with_d_min=False)
         caps = self.kin.capsules(q)
         links = list(MOVING_LINKS)
         # several cameras: the unknown region is the intersection of each camera's obstacle
         # plus grey area, so its distance is at least the largest per-camera one
         cart = max(distance_to_segments(caps.p0[0, links], caps.p1[0, links], caps.radius_m[links], near, far)
                    for near, far in self._segments)
-        nearest = self.grid.nearest_cell(q)
-        pos = int(np.searchsorted(near.cells, nearest))  # the nearest cell is always near
-        if pos < len(near.cells) and near.cells[pos] == nearest:
-            d_min = float(near.d_min_m[pos])
-        else:
-            d_min = self.cobstacle.d_min_at(q)
-        return Percept(near=near, d_min_m=d_min, cartesian_distance_m=cart,
+        return Percept(near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart,
                        frame_time_s=self.frame_time_s)

@@ -6,6 +6,7 @@ pybullet's global default client, so many environments can live in one process.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import tempfile
@@ -36,12 +37,24 @@ class PhysicsClient:
                                      deterministicOverlappingPairs=1, physicsClientId=self.id)
         self.floor_id = self._add_floor()
 
+    FLOOR_RGBA = (0.85, 0.85, 0.85, 1.0)
+
     def _add_floor(self) -> int:
         shape = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=self.id)
         visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[3.0, 3.0, 0.001],
                                       visualFramePosition=[0.0, 0.0, -0.001],
-                                      rgbaColor=[0.85, 0.85, 0.85, 1], physicsClientId=self.id)
+                                      rgbaColor=list(self.FLOOR_RGBA), physicsClientId=self.id)
         return pb.createMultiBody(0.0, shape, visual, physicsClientId=self.id)
+
+    @contextlib.contextmanager
+    def floor_hidden(self):
+        """Renders inside leave the floor out (TinyRenderer skips transparent shapes;
+        the floor is most of a depth render's cost and never hides anything above it)."""
+        pb.changeVisualShape(self.floor_id, -1, rgbaColor=[1.0, 1.0, 1.0, 0.0], physicsClientId=self.id)
+        try:
+            yield
+        finally:
+            pb.changeVisualShape(self.floor_id, -1, rgbaColor=list(self.FLOOR_RGBA), physicsClientId=self.id)
 
     def load_urdf_text(self, urdf: str, use_fixed_base: bool = True) -> int:
         """Load a URDF given as text (written to a temporary file, then removed)."""

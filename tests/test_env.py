@@ -156,7 +156,7 @@ def test_physics_blowup_truncates_with_reason(make_env):
 def test_time_limit_truncates(make_env):
     env = make_env(config={"task": {"time_limit_s": 0.05}})
     env.reset(seed=0)
-    for i in range(5):
+    for _ in range(5):
         *_, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
     assert truncated and info["truncation_reason"] == "time_limit"
 

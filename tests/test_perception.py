@@ -319,3 +319,19 @@ def test_people_quaternions_and_motions():
     through = MotionScript(MotionConfig(kind="pass_through", end_m=(1.0, 0.0, 0.0), speed_m_per_s=1.0),
                            np.zeros(3), np.random.default_rng(0))
     assert through.position(3.0)[0] == pytest.approx(3.0)
+
+
+def test_hiding_the_floor_leaves_o_dm_unchanged(worlds):
+    sim, arm, view = worlds
+    scenario = next(_random_people(np.random.default_rng(11), 1))
+    with placed_in_both(worlds, scenario, np.random.default_rng(0)) as (truth_people, _):
+        cam = DepthCamera(sim, CAMERAS[0])
+        cam.reset(np.random.default_rng(3))
+        _, with_floor = cam.capture(truth_people.body_ids)
+        cam.reset(np.random.default_rng(3))
+        with sim.floor_hidden():
+            depth, without_floor = cam.capture(truth_people.body_ids)
+        np.testing.assert_array_equal(with_floor, without_floor)
+        assert np.isfinite(with_floor).any()
+        assert np.isinf(depth[-1]).all()  # the bottom row saw the floor before
+        assert np.isfinite(cam.render()[0][-1]).all()  # and sees it again after

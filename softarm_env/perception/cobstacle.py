@@ -58,10 +58,12 @@ class CObstacleMap:
         self.margin_m = float(margin_m)
         self._frames = [np.full(t.camera.n_pixels, np.inf, dtype=np.float32) for t in tables]
         self._full_view = np.stack([t.full_view for t in tables])  # (n_cams, N)
-        # per-frame memo of per-camera cell results (-1 = not computed yet)
+        # per-frame memos per camera: membership per cell (-1 = not computed yet) and d_min
+        # per cell (NaN = not computed yet); neighbourhood queries fill them cell by cell
+        # through the cell-major table, full_map() through the pixel-major index
         n = grid.n_cells
         self._memo_in = [np.full(n, -1, dtype=np.int8) for _ in tables]
-        self._memo_d = [np.full(n, np.inf) for _ in tables]
+        self._memo_d = [np.full(n, np.nan) for _ in tables]
         self._empty = [True for _ in tables]
 
     def set_frames(self, obstacle_depths: Sequence[np.ndarray]) -> None:
@@ -75,6 +77,7 @@ class CObstacleMap:
             self._frames[i] = np.where(np.isnan(flat), np.inf, flat)
             self._empty[i] = not np.isfinite(self._frames[i]).any()
             self._memo_in[i].fill(-1)
+            self._memo_d[i].fill(np.nan)
 
     # ------------------------------------------------------------------ per camera
     def _camera_full_map(self, i: int) -> np.ndarray:
@@ -101,31 +104,45 @@ class CObstacleMap:
         out[nonempty] = np.minimum.reduceat(values, t.cell_offsets[nonempty])
         return out
 
-    def _camera_cells(self, i: int, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(in C-obstacle, d_min) of `cells` for camera i, memoised until the next frame."""
-        if self._empty[i]:
-            return np.zeros(len(cells), dtype=bool), np.full(len(cells), np.inf)
-        memo_in, memo_d = self._memo_in[i], self._memo_d[i]
-        todo = cells[memo_in[cells] < 0]
-        if todo.size:
-            in_obs, d_min = self._compute_cells(i, todo)
-            memo_in[todo] = in_obs
-            memo_d[todo] = d_min
-        return memo_in[cells] > 0, memo_d[cells]
+    def _camera_map(self, i: int) -> np.ndarray:
+        """Camera i's C-obstacle over the whole grid (pixel-major index), memoised."""
+        full = self._camera_full_map(i)
+        self._memo_in[i][:] = full
+        return full
 
-    def _compute_cells(self, i: int, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _camera_membership(self, i: int, cells: np.ndarray) -> np.ndarray:
+        """Camera i's C-obstacle membership of `cells` (cell-major), memoised."""
+        if self._empty[i]:
+            return np.zeros(len(cells), dtype=bool)
+        memo = self._memo_in[i]
+        todo = cells[memo[cells] < 0]
+        if todo.size:
+            t, frame = self.tables[i], self._frames[i]
+            idx, seg = _ranges(t.cell_offsets[todo], t.cell_offsets[todo + 1])
+            hit = t.back_m[idx] >= frame[t.pixel[idx]] - self.margin_m
+            memo[todo] = np.bincount(seg[hit], minlength=len(todo)) > 0
+        return memo[cells] > 0
+
+    def _camera_d_min(self, i: int, cells: np.ndarray) -> np.ndarray:
+        """Camera i's d_min of `cells` (m), memoised until the next frame."""
+        if self._empty[i]:
+            return np.full(len(cells), np.inf)
+        memo = self._memo_d[i]
+        todo = cells[np.isnan(memo[cells])]
+        if todo.size:
+            memo[todo] = self._compute_d_min(i, todo)
+        return memo[cells]
+
+    def _compute_d_min(self, i: int, cells: np.ndarray) -> np.ndarray:
         t, frame = self.tables[i], self._frames[i]
-        idx, seg = _ranges(t.cell_offsets[cells], t.cell_offsets[cells + 1])
-        obstacle = frame[t.pixel[idx]]
-        hit = t.back_m[idx] >= obstacle - self.margin_m
-        in_obs = np.bincount(seg[hit], minlength=len(cells)) > 0
+        idx, _ = _ranges(t.cell_offsets[cells], t.cell_offsets[cells + 1])
         d_min = np.full(len(cells), np.inf)
         lengths = t.cell_offsets[cells + 1] - t.cell_offsets[cells]
         nonempty = np.flatnonzero(lengths > 0)
         if nonempty.size:  # segments are contiguous in idx, in cell order
             starts = (np.cumsum(lengths) - lengths)[nonempty]
-            d_min[nonempty] = np.minimum.reduceat(obstacle - t.front_m[idx], starts)
-        return in_obs, d_min
+            d_min[nonempty] = np.minimum.reduceat(frame[t.pixel[idx]] - t.front_m[idx], starts)
+        return d_min
 
     # ------------------------------------------------------------------ combined
     def _combine(self, per_camera: np.ndarray, full_view: np.ndarray, d_min: np.ndarray):
@@ -138,7 +155,7 @@ class CObstacleMap:
 
     def full_map(self) -> np.ndarray:
         """C-obstacle over the whole grid: bool (n_cells,)."""
-        per = np.stack([self._camera_full_map(i) for i in range(len(self.tables))])
+        per = np.stack([self._camera_map(i) for i in range(len(self.tables))])
         if len(self.tables) == 1:
             return per[0]
         seen = self._full_view.any(axis=0)
@@ -151,22 +168,27 @@ class CObstacleMap:
             return per[0]
         return self._combine(np.zeros_like(per, dtype=bool), self._full_view, per)[1]
 
-    def query_cells(self, cells: np.ndarray) -> NeighbourhoodResult:
+    def query_cells(self, cells: np.ndarray, with_d_min: bool = True) -> NeighbourhoodResult:
+        """Membership and (if with_d_min; else NaN) d_min of the given cells."""
         cells = np.asarray(cells, dtype=np.int64)
-        results = [self._camera_cells(i, cells) for i in range(len(self.tables))]
-        per = np.stack([r[0] for r in results])
-        d = np.stack([r[1] for r in results])
-        if len(self.tables) == 1:
+        n_cams = len(self.tables)
+        per = np.stack([self._camera_membership(i, cells) for i in range(n_cams)])
+        if with_d_min:
+            d = np.stack([self._camera_d_min(i, cells) for i in range(n_cams)])
+        else:
+            d = np.full((n_cams, len(cells)), np.nan)
+        if n_cams == 1:
             return NeighbourhoodResult(cells, per[0], d[0])
         in_obs, d_min = self._combine(per, self._full_view[:, cells], d)
         return NeighbourhoodResult(cells, in_obs, d_min)
 
-    def neighbourhood(self, q: np.ndarray, radius_rad: float, snap: bool = False) -> NeighbourhoodResult:
+    def neighbourhood(self, q: np.ndarray, radius_rad: float, snap: bool = False,
+                      with_d_min: bool = True) -> NeighbourhoodResult:
         """C-obstacle membership and d_min of the cells within radius_rad of q (of the
         centre of q's cell if snap, which is memoised and cheaper)."""
-        if snap:
-            return self.query_cells(self.grid.cell_neighbourhood(self.grid.nearest_cell(q), radius_rad))
-        return self.query_cells(self.grid.neighbourhood(q, radius_rad))
+        cells = (self.grid.cell_neighbourhood(self.grid.nearest_cell(q), radius_rad) if snap
+                 else self.grid.neighbourhood(q, radius_rad))
+        return self.query_cells(cells, with_d_min)
 
     @property
     def empty(self) -> bool:

@@ -10,7 +10,6 @@ this one does not.
 
 from __future__ import annotations
 
-from typing import Sequence
 
 import numpy as np
 
