@@ -3,8 +3,9 @@
     python bench/cobstacle.py [--repeats 20]
 
 For the default grid and 64x48 and 160x120 frames: table build time and size, then per
-frame the full C-obstacle map, a neighbourhood query and the pybullet closest-point check
-of the same cells, with ratios. One core (numpy single-threaded by default here).
+frame the full C-obstacle map, a neighbourhood query (membership and d_min of every cell
+near q, on a fresh frame: no memo) and the pybullet closest-point check of the same cells,
+with ratios. One core (numpy single-threaded by default here).
 """
 
 from __future__ import annotations
@@ -75,7 +76,11 @@ def main() -> None:
         cmap.set_frames([frame])
         t_full, full = timed(cmap.full_map, args.repeats)
         t_dmin, _ = timed(cmap.d_min_full, args.repeats)
-        t_near, near = timed(lambda: cmap.neighbourhood(q, cfg.perception.neighbourhood_radius_rad), args.repeats * 10)
+        def cold_neighbourhood():  # a new frame each time, so no memo helps
+            cmap.set_frames([frame])
+            return cmap.neighbourhood(q, cfg.perception.neighbourhood_radius_rad)
+
+        t_near, near = timed(cold_neighbourhood, args.repeats * 10)
         print(f"{w}x{h:<5} {build_s:>8.1f} {table.nbytes / 1e6:>9.1f} {table.n_entries:>9} {t_full * 1e3:>12.3f} "
               f"{t_dmin * 1e3:>14.3f} {t_near * 1e3:>14.4f} {t_gt_full * 1e3:>13.0f} {t_gt_full / t_full:>9.0f}")
         print(f"{'':>8} C-obstacle {full.sum()} cells; neighbourhood {len(near.cells)} cells")

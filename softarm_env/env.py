@@ -252,7 +252,8 @@ class SoftArmHRCEnv(gym.Env):
     def _percept_info(self) -> dict[str, Any]:
         p = self._percept
         if p is None:
-            return {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0}
+            return {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0,
+                    "frame_time_s": np.nan}
         return {"d_min_m": p.d_min_m, "cartesian_distance_m": p.cartesian_distance_m,
                 "c_obstacle_cells_near": int(p.near.in_obstacle.sum()), "frame_time_s": p.frame_time_s}
 
@@ -293,8 +294,7 @@ class SoftArmHRCEnv(gym.Env):
         if blowup:
             truncated = True
             info["truncation_reason"] = "physics_blowup"
-            terms = {"reward_progress": 0.0, "reward_success": 0.0,
-                     "reward_impact": self.task.reward_terms(0.0, 0.0, False, impulse_ns)["reward_impact"]}
+            terms = self.task.reward_terms(self._distance, self._distance, False, impulse_ns)  # no progress
             success = False
         else:
             distance = self.task.distance_rad(q)
