@@ -159,3 +159,16 @@ def test_crash_cf_vst_lowers_peak_force_v_vst_does_not(make_env):
         assert res[s]["peak_force_n"] < res["max"]["peak_force_n"]
         assert res[s]["impulse_after_impact_ns"] <= res["max"]["impulse_after_impact_ns"]
     assert res["v_vst"]["peak_force_n"] >= 0.98 * res["max"]["peak_force_n"]
+
+
+def test_sb3_ppo_trains_on_the_residual_env(make_env):
+    """A short PPO run on two envs in a DummyVecEnv (the set-up SB3 users take here)."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv
+    envs = [make_env(config={"people": {"scenario": "static_hand"}}) for _ in range(2)]
+    vec = DummyVecEnv([lambda e=e: e for e in envs])
+    model = PPO("MlpPolicy", vec, n_steps=64, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    model.learn(total_timesteps=128)
+    obs = vec.reset()
+    actions, _ = model.predict(obs, deterministic=True)
+    assert actions.shape == (2, 6) and np.all(np.abs(actions) <= 1.0)
