@@ -67,6 +67,9 @@ def test_two_envs_do_not_disturb_each_other(make_env):
         out.append(np.append(obs_a, r))
     for x, y in zip(alone[1:], out[1:]):
         np.testing.assert_array_equal(x, y)
+    # the read-only depth tables are shared, not copied per env
+    assert a.unwrapped.perception.tables[0] is b.unwrapped.perception.tables[0]
+    assert not a.unwrapped.perception.tables[0].pixel.flags.writeable
 
 
 def test_close_twice_and_no_client_leak():

@@ -87,7 +87,7 @@ class CObstacleMap:
         if pixels.size == 0 or t.n_entries == 0:
             return mask
         threshold_mm = np.clip(np.ceil((frame[pixels].astype(np.float64) - self.margin_m) * 1000.0), 0, 65535)
-        limit = (pixels.astype(np.int64) << 16) + (65535 - threshold_mm.astype(np.int64))
+        limit = (pixels.astype(np.uint32) << np.uint32(16)) + (np.uint32(65535) - threshold_mm.astype(np.uint32))
         ends = np.searchsorted(t.pm_key, limit, side="right")
         idx, _ = _ranges(t.pixel_offsets[pixels], ends)
         mask[t.pm_cell[idx]] = True
@@ -98,7 +98,7 @@ class CObstacleMap:
         out = np.full(self.grid.n_cells, np.inf)
         if t.n_entries == 0:
             return out
-        values = frame[t.pixel] - t.front_m
+        values = frame[t.pixel] - t.front_mm * np.float32(1e-3)
         counts = np.diff(t.cell_offsets)
         nonempty = np.flatnonzero(counts > 0)
         out[nonempty] = np.minimum.reduceat(values, t.cell_offsets[nonempty])
@@ -119,7 +119,7 @@ class CObstacleMap:
         if todo.size:
             t, frame = self.tables[i], self._frames[i]
             idx, seg = _ranges(t.cell_offsets[todo], t.cell_offsets[todo + 1])
-            hit = t.back_m[idx] >= frame[t.pixel[idx]] - self.margin_m
+            hit = t.back_mm[idx] * np.float32(1e-3) >= frame[t.pixel[idx]] - self.margin_m
             memo[todo] = np.bincount(seg[hit], minlength=len(todo)) > 0
         return memo[cells] > 0
 
@@ -141,7 +141,7 @@ class CObstacleMap:
         nonempty = np.flatnonzero(lengths > 0)
         if nonempty.size:  # segments are contiguous in idx, in cell order
             starts = (np.cumsum(lengths) - lengths)[nonempty]
-            d_min[nonempty] = np.minimum.reduceat(frame[t.pixel[idx]] - t.front_m[idx], starts)
+            d_min[nonempty] = np.minimum.reduceat(frame[t.pixel[idx]] - t.front_mm[idx] * np.float32(1e-3), starts)
         return d_min
 
     # ------------------------------------------------------------------ combined

@@ -17,6 +17,7 @@ import json
 import os
 import tempfile
 import warnings
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,13 +61,11 @@ class ManipulatorDepthTable:
     pm_back_mm: np.ndarray
 
     def __post_init__(self) -> None:
-        # entry -> its cell, and pixel-major search keys: pixel * 2^16 + (65535 - back)
-        counts = np.diff(self.cell_offsets)
-        self.entry_cell = np.repeat(np.arange(self.grid.n_cells, dtype=np.int64), counts)
-        pm_pixel = np.repeat(np.arange(self.camera.n_pixels, dtype=np.int64), np.diff(self.pixel_offsets))
-        self.pm_key = (pm_pixel << 16) + (65535 - self.pm_back_mm.astype(np.int64))
-        self.front_m = self.front_mm.astype(np.float32) / 1000.0
-        self.back_m = self.back_mm.astype(np.float32) / 1000.0
+        # pixel-major search keys, sorted: pixel * 2^16 + (65535 - far-side depth in mm)
+        pm_pixel = np.repeat(np.arange(self.camera.n_pixels, dtype=np.uint32), np.diff(self.pixel_offsets))
+        self.pm_key = (pm_pixel << np.uint32(16)) + (np.uint32(65535) - self.pm_back_mm.astype(np.uint32))
+        for name in (*_ARRAYS, "pm_key"):  # shared between envs: never written after load
+            getattr(self, name).setflags(write=False)
 
     @property
     def n_entries(self) -> int:
@@ -81,8 +80,8 @@ class ManipulatorDepthTable:
         a, b = self.cell_offsets[cell], self.cell_offsets[cell + 1]
         front = np.full(self.camera.n_pixels, np.inf, dtype=np.float32)
         back = np.full(self.camera.n_pixels, np.inf, dtype=np.float32)
-        front[self.pixel[a:b]] = self.front_m[a:b]
-        back[self.pixel[a:b]] = self.back_m[a:b]
+        front[self.pixel[a:b]] = self.front_mm[a:b] * 1e-3
+        back[self.pixel[a:b]] = self.back_mm[a:b] * 1e-3
         shape = (self.camera.height_px, self.camera.width_px)
         return front.reshape(shape), back.reshape(shape)
 
@@ -214,16 +213,30 @@ def default_cache_dir() -> Path:
     return Path(base) / "softarm-hrc"
 
 
+# Tables in use in this process, shared read-only by every env that needs the same one
+# (freed when the last env using a table is closed and collected).
+_IN_USE: "weakref.WeakValueDictionary[tuple, ManipulatorDepthTable]" = weakref.WeakValueDictionary()
+
+
 def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_m: float,
                         cache_dir: str | os.PathLike | None = None,
                         progress: bool = True) -> tuple[ManipulatorDepthTable, Path]:
-    """The cached table for (arm, camera, grid, growth), built and stored if missing or bad."""
+    """The cached table for (arm, camera, grid, growth), built and stored if missing or bad.
+
+    A table already loaded in this process from the same, unchanged file is reused."""
     key = table_key(kin, camera, grid, grow_m)
     folder = Path(cache_dir) if cache_dir else default_cache_dir()
     path = folder / f"mdm_{key_digest(key)}.npz"
     if path.exists():
+        stat = path.stat()
+        memo_key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+        table = _IN_USE.get(memo_key)
+        if table is not None:
+            return table, path
         try:
-            return load_table(path, key, camera, grid), path
+            table = load_table(path, key, camera, grid)
+            _IN_USE[memo_key] = table
+            return table, path
         except Exception as exc:  # corrupt zip, bad CRC, wrong arrays, stale key
             warnings.warn(f"depth table cache {path} is unusable ({exc}); rebuilding it",
                           CacheWarning, stacklevel=2)
