@@ -246,7 +246,8 @@ def test_segment_distance():
 def test_cache_rebuilds_corrupt_and_reuses_good(tmp_path, grid):
     model = pinhole_from_config(CAMERAS[0])
     small = CSpaceGrid(KIN.lower_limit_rad, KIN.upper_limit_rad, np.radians([30.0, 30.0, 30.0]))
-    table, path = load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
+    with pytest.warns(CacheWarning, match="no cached depth table"):
+        table, path = load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
     assert path.exists() and table.n_entries > 0
     mtime = path.stat().st_mtime_ns
     with warnings.catch_warnings():
@@ -262,12 +263,18 @@ def test_cache_rebuilds_corrupt_and_reuses_good(tmp_path, grid):
     with pytest.warns(CacheWarning, match="rebuilding"):
         rebuilt, _ = load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
     np.testing.assert_array_equal(rebuilt.back_mm, table.back_mm)
+    # a readable file that was written for other geometry (a mismatched key)
+    from softarm_env.perception.depth_table import save_table, table_key
+    save_table(rebuilt, path, table_key(KIN, model, small, 0.07))
+    with pytest.warns(CacheWarning, match="key mismatch"):
+        load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
     # truncated file
     path.write_bytes(path.read_bytes()[:100])
     with pytest.warns(CacheWarning):
         load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
     # other geometry: other key, other file
-    _, other = load_or_build_table(KIN, model, small, 0.06, tmp_path, progress=False)
+    with pytest.warns(CacheWarning, match="no cached depth table"):
+        _, other = load_or_build_table(KIN, model, small, 0.06, tmp_path, progress=False)
     assert other != path
     assert not list(tmp_path.glob("*.tmp"))
 

@@ -36,7 +36,7 @@ _ARRAYS = ("cell_offsets", "pixel", "front_mm", "back_mm", "full_view", "pixel_o
 
 
 class CacheWarning(UserWarning):
-    """A cached depth table was missing, corrupt or stale and is being rebuilt."""
+    """A cached depth table was missing, corrupt or stale and is being (re)built."""
 
 
 @dataclass
@@ -240,6 +240,9 @@ def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceG
         except Exception as exc:  # corrupt zip, bad CRC, wrong arrays, stale key
             warnings.warn(f"depth table cache {path} is unusable ({exc}); rebuilding it",
                           CacheWarning, stacklevel=2)
+    else:
+        warnings.warn(f"no cached depth table at {path}; building it (once for this arm, camera "
+                      "and grid)", CacheWarning, stacklevel=2)
     table = build_table(kin, camera, grid, grow_m, progress=progress)
     save_table(table, path, key)
     return table, path
