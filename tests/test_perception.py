@@ -212,6 +212,23 @@ def test_neighbourhood_query_agrees_with_full_map(worlds, grid):
     assert len(near.cells) > 10
     np.testing.assert_array_equal(near.in_obstacle, full[near.cells])
     np.testing.assert_allclose(near.d_min_m, dmin[near.cells])
+    fast = cmap.neighbourhood(q, 0.5, snap=True, with_d_min=False)
+    np.testing.assert_array_equal(fast.in_obstacle, full[fast.cells])
+    assert cmap.d_min_at(q) == pytest.approx(dmin[grid.nearest_cell(q)])
+    # two cameras: the same agreement through the combination rules
+    cams = [DepthCamera(view, c) for c in CAMERAS]
+    two = CObstacleMap(_tables(grid, cams), MARGIN)
+    frames = []
+    for c in cams:
+        depth, seg = c.render()
+        frames.append(np.where(np.isin(seg, people.body_ids), depth, np.inf))
+    two.set_frames(frames)
+    full2, dmin2 = two.full_map(), two.d_min_full()
+    near2 = two.neighbourhood(q, 0.5)
+    np.testing.assert_array_equal(near2.in_obstacle, full2[near2.cells])
+    np.testing.assert_allclose(near2.d_min_m, dmin2[near2.cells])
+    np.testing.assert_array_equal(two.neighbourhood(q, 0.5, with_d_min=False).in_obstacle, full2[near2.cells])
+    assert two.d_min_at(q) == pytest.approx(dmin2[grid.nearest_cell(q)])
     assert np.all(np.linalg.norm(grid.centres(near.cells) - q, axis=1) <= 0.5)
     # an arm whose near side lies behind the obstacle surface is in the grey area
     assert (dmin <= 0).any() and np.all(full[dmin <= 0])

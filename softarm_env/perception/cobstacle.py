@@ -172,14 +172,17 @@ class CObstacleMap:
         """Membership and (if with_d_min; else NaN) d_min of the given cells."""
         cells = np.asarray(cells, dtype=np.int64)
         n_cams = len(self.tables)
-        per = np.stack([self._camera_membership(i, cells) for i in range(n_cams)])
-        if with_d_min:
-            d = np.stack([self._camera_d_min(i, cells) for i in range(n_cams)])
-        else:
-            d = np.full((n_cams, len(cells)), np.nan)
+        per = [self._camera_membership(i, cells) for i in range(n_cams)]
+        d = [self._camera_d_min(i, cells) for i in range(n_cams)] if with_d_min else None
         if n_cams == 1:
-            return NeighbourhoodResult(cells, per[0], d[0])
-        in_obs, d_min = self._combine(per, self._full_view[:, cells], d)
+            return NeighbourhoodResult(cells, per[0], d[0] if d else np.full(len(cells), np.nan))
+        if d is None:
+            full_view = self._full_view[:, cells]
+            seen = full_view.any(axis=0)
+            per = np.stack(per)
+            in_obs = np.where(seen, np.all(per | ~full_view, axis=0), per.any(axis=0))
+            return NeighbourhoodResult(cells, in_obs, np.full(len(cells), np.nan))
+        in_obs, d_min = self._combine(np.stack(per), self._full_view[:, cells], np.stack(d))
         return NeighbourhoodResult(cells, in_obs, d_min)
 
     def neighbourhood(self, q: np.ndarray, radius_rad: float, snap: bool = False,
@@ -196,5 +199,9 @@ class CObstacleMap:
         return all(self._empty)
 
     def d_min_at(self, q: np.ndarray) -> float:
-        """d_min (m) of the cell nearest to q."""
-        return float(self.query_cells(np.array([self.grid.nearest_cell(q)])).d_min_m[0])
+        """d_min (m) of the cell nearest to q (combined over cameras as in query_cells)."""
+        cell = self.grid.nearest_cell(q)
+        cells = np.array([cell])
+        d = [float(self._camera_d_min(i, cells)[0]) for i in range(len(self.tables))]
+        seeing = [di for di, sees in zip(d, self._full_view[:, cell]) if sees]
+        return max(seeing) if seeing else min(d)
