@@ -17,7 +17,7 @@ import gymnasium as gym
 import numpy as np
 
 from softarm_env.config import CForceConfig, StiffnessConfig
-from softarm_env.control import ArimotoController, BaselineController, preset
+from softarm_env.control import baseline_from_config, preset
 
 CFORCE_VARIANTS = ("none", "static", "md", "pd", "cog")
 STIFFNESS_PRESETS = ("max", "min", "v_vst", "cf_vsta", "cf_vstb", "combined")
@@ -52,12 +52,8 @@ class BaselinePolicy:
         else:
             stiffness_cfg = stiffness
         self.name = f"{cforce_cfg.variant}+{stiffness if isinstance(stiffness, str) else stiffness_cfg.policy}"
-        self.controller = BaselineController(
-            ArimotoController(cfg.arimoto.kp_nm_per_rad, cfg.arimoto.kd_nms_per_rad,
-                              base.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None,
-                              cfg.arimoto.max_error_rad),
-            cforce_cfg, stiffness_cfg, base.dt, base.cell_volume_rad3,
-            cfg.arimoto.scale_kp_with_stiffness, cfg.controller.cforce_in_torque)
+        self.controller = baseline_from_config(cfg, base.kinematics.gravity_torque, base.dt,
+                                               base.cell_volume_rad3, cforce_cfg, stiffness_cfg)
 
     def reset(self) -> None:
         self.controller.reset()

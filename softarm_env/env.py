@@ -17,7 +17,7 @@ from gymnasium import spaces
 
 from .arm import SoftArm
 from .config import ConfigSource, EnvConfig, load_config
-from .control import ArimotoController, BaselineController, Command
+from .control import Command, baseline_from_config
 from .impact import ImpactMonitor
 from .kinematics import ArmKinematics
 from .motions import load_scenario
@@ -93,15 +93,10 @@ class SoftArmHRCEnv(gym.Env):
         self.max_range_m = (self.perception.max_range_m if self.perception else
                             max((c.max_range_m for c in cfg.perception.cameras), default=4.0))
 
-        ctrl = cfg.controller
-        self.residual = ctrl.action_mode == "residual"
-        self.residual_scale = ctrl.residual_scale
-        self.base_controller = BaselineController(
-            ArimotoController(cfg.arimoto.kp_nm_per_rad, cfg.arimoto.kd_nms_per_rad,
-                              self.kinematics.gravity_torque if cfg.arimoto.gravity_compensation else None,
-                              cfg.arimoto.max_error_rad),
-            ctrl.cforce, ctrl.stiffness, self.dt, self.cell_volume_rad3,
-            cfg.arimoto.scale_kp_with_stiffness, cfg.controller.cforce_in_torque)
+        self.residual = cfg.controller.action_mode == "residual"
+        self.residual_scale = cfg.controller.residual_scale
+        self.base_controller = baseline_from_config(cfg, self.kinematics.gravity_torque, self.dt,
+                                                    self.cell_volume_rad3)
         self.impact = ImpactMonitor(cfg.impact, {b: p.part for b, p in self.people.part_of_body.items()},
                                     cfg.sim.physics_dt_s,
                                     set(self.people.body_ids) | set(self.people.fixed_body_ids))

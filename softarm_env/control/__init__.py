@@ -2,9 +2,9 @@
 the C-obstacle cells near q."""
 
 from .arimoto import ArimotoController
-from .baseline import BaselineController, CObstacleSource, Command
+from .baseline import BaselineController, CObstacleSource, Command, baseline_from_config
 from .cforce import CForce, static_cforce
 from .stiffness import PRESETS, preset, stiffness_fraction
 
 __all__ = ["ArimotoController", "BaselineController", "CForce", "CObstacleSource", "Command",
-           "PRESETS", "preset", "static_cforce", "stiffness_fraction"]
+           "PRESETS", "baseline_from_config", "preset", "static_cforce", "stiffness_fraction"]

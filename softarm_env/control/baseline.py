@@ -11,8 +11,8 @@ from typing import Protocol
 
 import numpy as np
 
-from ..config import CForceConfig, StiffnessConfig
-from .arimoto import ArimotoController
+from ..config import CForceConfig, EnvConfig, StiffnessConfig
+from .arimoto import ArimotoController, GravityModel
 from .cforce import CForce
 from .stiffness import stiffness_fraction
 
@@ -54,3 +54,16 @@ class BaselineController:
         if self.cforce_in_torque:
             tau = tau + f
         return Command(torque_nm=tau, stiffness_fraction=s, cforce_nm=f)
+
+
+def baseline_from_config(cfg: EnvConfig, gravity_torque: GravityModel, dt_s: float, cell_volume_rad3: float,
+                         cforce: CForceConfig | None = None,
+                         stiffness: StiffnessConfig | None = None) -> BaselineController:
+    """The baseline controller an EnvConfig describes; `cforce` / `stiffness` replace the
+    configured C-force and stiffness law."""
+    arimoto = ArimotoController(cfg.arimoto.kp_nm_per_rad, cfg.arimoto.kd_nms_per_rad,
+                                gravity_torque if cfg.arimoto.gravity_compensation else None,
+                                cfg.arimoto.max_error_rad)
+    return BaselineController(arimoto, cforce or cfg.controller.cforce, stiffness or cfg.controller.stiffness,
+                              dt_s, cell_volume_rad3, cfg.arimoto.scale_kp_with_stiffness,
+                              cfg.controller.cforce_in_torque)

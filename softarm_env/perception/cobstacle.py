@@ -145,44 +145,44 @@ class CObstacleMap:
         return d_min
 
     # ------------------------------------------------------------------ combined
-    def _combine(self, per_camera: np.ndarray, full_view: np.ndarray, d_min: np.ndarray):
-        """per_camera, full_view, d_min: (n_cams, K) -> combined (K,), (K,)."""
+    @staticmethod
+    def _combine_membership(per_camera: np.ndarray, full_view: np.ndarray) -> np.ndarray:
+        """(n_cams, K) -> (K,): in if every camera seeing the whole arm says so; where no
+        camera sees it whole, in if any camera says so."""
+        if len(per_camera) == 1:
+            return per_camera[0]
         seen = full_view.any(axis=0)
-        all_seeing = np.all(per_camera | ~full_view, axis=0)
-        in_obs = np.where(seen, all_seeing, per_camera.any(axis=0))
-        d_seen = np.max(np.where(full_view, d_min, -np.inf), axis=0)
-        return in_obs, np.where(seen, d_seen, d_min.min(axis=0))
+        return np.where(seen, np.all(per_camera | ~full_view, axis=0), per_camera.any(axis=0))
+
+    @staticmethod
+    def _combine_d_min(d_min: np.ndarray, full_view: np.ndarray) -> np.ndarray:
+        """(n_cams, K) -> (K,): the largest d_min of the cameras seeing the whole arm, else
+        the smallest."""
+        if len(d_min) == 1:
+            return d_min[0]
+        seen = full_view.any(axis=0)
+        return np.where(seen, np.max(np.where(full_view, d_min, -np.inf), axis=0), d_min.min(axis=0))
 
     def full_map(self) -> np.ndarray:
         """C-obstacle over the whole grid: bool (n_cells,)."""
         per = np.stack([self._camera_map(i) for i in range(len(self.tables))])
-        if len(self.tables) == 1:
-            return per[0]
-        seen = self._full_view.any(axis=0)
-        return np.where(seen, np.all(per | ~self._full_view, axis=0), per.any(axis=0))
+        return self._combine_membership(per, self._full_view)
 
     def d_min_full(self) -> np.ndarray:
         """d_min over the whole grid (n_cells,), m."""
         per = np.stack([self._camera_d_min_full(i) for i in range(len(self.tables))])
-        if len(self.tables) == 1:
-            return per[0]
-        return self._combine(np.zeros_like(per, dtype=bool), self._full_view, per)[1]
+        return self._combine_d_min(per, self._full_view)
 
     def query_cells(self, cells: np.ndarray, with_d_min: bool = True) -> NeighbourhoodResult:
         """Membership and (if with_d_min; else NaN) d_min of the given cells."""
         cells = np.asarray(cells, dtype=np.int64)
-        n_cams = len(self.tables)
-        per = [self._camera_membership(i, cells) for i in range(n_cams)]
-        d = [self._camera_d_min(i, cells) for i in range(n_cams)] if with_d_min else None
-        if n_cams == 1:
-            return NeighbourhoodResult(cells, per[0], d[0] if d else np.full(len(cells), np.nan))
-        if d is None:
-            full_view = self._full_view[:, cells]
-            seen = full_view.any(axis=0)
-            per = np.stack(per)
-            in_obs = np.where(seen, np.all(per | ~full_view, axis=0), per.any(axis=0))
-            return NeighbourhoodResult(cells, in_obs, np.full(len(cells), np.nan))
-        in_obs, d_min = self._combine(np.stack(per), self._full_view[:, cells], np.stack(d))
+        cams = range(len(self.tables))
+        full_view = self._full_view[:, cells]
+        in_obs = self._combine_membership(np.stack([self._camera_membership(i, cells) for i in cams]), full_view)
+        if with_d_min:
+            d_min = self._combine_d_min(np.stack([self._camera_d_min(i, cells) for i in cams]), full_view)
+        else:
+            d_min = np.full(len(cells), np.nan)
         return NeighbourhoodResult(cells, in_obs, d_min)
 
     def neighbourhood(self, q: np.ndarray, radius_rad: float, snap: bool = False,
@@ -200,8 +200,6 @@ class CObstacleMap:
 
     def d_min_at(self, q: np.ndarray) -> float:
         """d_min (m) of the cell nearest to q (combined over cameras as in query_cells)."""
-        cell = self.grid.nearest_cell(q)
-        cells = np.array([cell])
-        d = [float(self._camera_d_min(i, cells)[0]) for i in range(len(self.tables))]
-        seeing = [di for di, sees in zip(d, self._full_view[:, cell]) if sees]
-        return max(seeing) if seeing else min(d)
+        cells = np.array([self.grid.nearest_cell(q)])
+        d = np.stack([self._camera_d_min(i, cells) for i in range(len(self.tables))])
+        return float(self._combine_d_min(d, self._full_view[:, cells])[0])
