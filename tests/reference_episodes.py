@@ -29,6 +29,9 @@ CASES = {
     "fast_hand_contact_baseline": ({"people": {"scenario": "hand_approach_fast"},
                                     "task": {"start_rad": [0.0, 0.3, 0.0], "target_rad": [0.0, 0.3, 0.0],
                                              "terminate_on_success": False}}, 0, 250, "zero"),
+    "clamp_on_table_baseline": ({"people": {"scenario": "hand_clamp"},
+                                 "task": {"start_rad": [0.0, 0.6, 0.0], "target_rad": [0.0, -0.2, 0.0],
+                                          "terminate_on_success": False}}, 0, 250, "zero"),
 }
 
 
