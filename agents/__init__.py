@@ -1,5 +1,5 @@
 """Policies users run on the SoftArm environments: baselines with an SB3-style predict()."""
 
-from .baselines import ArimotoPolicy, BaselinePolicy
+from .baselines import BaselinePolicy, arimoto_overrides, baseline_overrides
 
-__all__ = ["ArimotoPolicy", "BaselinePolicy"]
+__all__ = ["BaselinePolicy", "arimoto_overrides", "baseline_overrides"]

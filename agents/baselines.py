@@ -1,96 +1,85 @@
-"""Hand-written controllers wrapped as policies with SB3's predict() protocol.
+"""The baseline controllers as policies with SB3's predict() protocol.
 
-A policy reads the observation (named slots) and the env's C-obstacle near q (the same
-perception output the env's own baseline uses, `env.unwrapped.obstacle_cells_near()`),
-and returns the action that makes the env apply its command: the command itself in
-"absolute" mode, the (clipped) difference to the env's base command over beta in
-"residual" mode. They run through `stable_baselines3.common.evaluation.evaluate_policy`
-(single env, or a DummyVecEnv of one) like a learned policy.
+The env computes its configured baseline (Arimoto + C-force + stiffness law) at every
+step and puts its command in the observation (`base_action` slot). A `BaselinePolicy`
+replays it: the zero action in "residual" mode (exactly the baseline), the observed
+command in "absolute" mode (rounded to float32 by the observation). It reads only the
+observation, so it drives any VecEnv (Dummy or Subproc, any number of envs) through
+`stable_baselines3.common.evaluation.evaluate_policy`.
+
+To run another combination, configure the env's baseline: `baseline_overrides(cforce,
+stiffness)` gives the config overrides, e.g.
+`gym.make("SoftArmHRC-v0", overrides=baseline_overrides("pd", "cf_vstb"))`.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from softarm_env.config import CForceConfig, StiffnessConfig
-from softarm_env.control import baseline_from_config, preset
+from softarm_env.config import EnvConfig, load_config
+from softarm_env.control.stiffness import preset_fields
+from softarm_env.names import CFORCE_VARIANTS, N_ACTIONS, STIFFNESS_PRESETS
+from softarm_env.observation import obs_slices
 
-CFORCE_VARIANTS = ("none", "static", "md", "pd", "cog")
-STIFFNESS_PRESETS = ("max", "min", "v_vst", "cf_vsta", "cf_vstb", "combined")
+
+def baseline_overrides(cforce: str | None = None, stiffness: str | None = None) -> dict:
+    """Config overrides that make the env's baseline use C-force variant `cforce` and the
+    stiffness preset `stiffness` (None keeps the configured one)."""
+    controller: dict = {}
+    if cforce is not None:
+        if cforce not in CFORCE_VARIANTS:
+            raise ValueError(f"cforce {cforce!r} is not one of {list(CFORCE_VARIANTS)}")
+        controller["cforce"] = {"variant": cforce}
+    if stiffness is not None:
+        if stiffness not in STIFFNESS_PRESETS:
+            raise ValueError(f"stiffness {stiffness!r} is not one of {list(STIFFNESS_PRESETS)}")
+        controller["stiffness"] = preset_fields(stiffness)
+    return {"controller": controller} if controller else {}
+
+
+def _config_of(env: Any) -> EnvConfig:
+    """The EnvConfig of a gym.Env, a VecEnv (its first env's; all must agree), or a config."""
+    if isinstance(env, EnvConfig):
+        return env
+    if isinstance(env, gym.Env):
+        return env.unwrapped.config
+    if hasattr(env, "get_attr"):  # an SB3 VecEnv
+        configs = env.get_attr("config")
+        if any(c != configs[0] for c in configs[1:]):
+            raise ValueError("the envs of this VecEnv have different configs; give a policy per config")
+        return configs[0]
+    return load_config(env)
 
 
 class BaselinePolicy:
-    """Arimoto + C-force `cforce` + stiffness law `stiffness` (a preset name or a config).
+    """The env's configured baseline as a policy (see module docstring).
 
-    Defaults: the env's own configured baseline (so its residual action is zero).
+    `env`: the env (gym.Env, SB3 VecEnv) or its EnvConfig, to read the action mode and the
+    observation layout from.
     """
 
-    def __init__(self, env: gym.Env, cforce: str | CForceConfig | None = None,
-                 stiffness: str | StiffnessConfig | None = None) -> None:
-        base = env.unwrapped
-        cfg = base.config
-        self._env = base
-        self.slices = base.obs_slices
-        if cforce is None:
-            cforce_cfg = cfg.controller.cforce
-        elif isinstance(cforce, str):
-            if cforce not in CFORCE_VARIANTS:
-                raise ValueError(f"cforce {cforce!r} is not one of {CFORCE_VARIANTS}")
-            cforce_cfg = dataclasses.replace(cfg.controller.cforce, variant=cforce)
-        else:
-            cforce_cfg = cforce
-        if stiffness is None:
-            stiffness_cfg = cfg.controller.stiffness
-        elif isinstance(stiffness, str):
-            stiffness_cfg = dataclasses.replace(preset(stiffness), k1_rad_per_s=cfg.controller.stiffness.k1_rad_per_s,
-                                                k2_nm=cfg.controller.stiffness.k2_nm,
-                                                nu_rad_per_s_per_nm=cfg.controller.stiffness.nu_rad_per_s_per_nm)
-        else:
-            stiffness_cfg = stiffness
-        self.name = f"{cforce_cfg.variant}+{stiffness if isinstance(stiffness, str) else stiffness_cfg.policy}"
-        self.controller = baseline_from_config(cfg, base.kinematics.gravity_torque, base.dt,
-                                               base.cell_volume_rad3, cforce_cfg, stiffness_cfg)
+    def __init__(self, env: Any) -> None:
+        cfg = _config_of(env)
+        self.action_mode = cfg.controller.action_mode
+        self.base_slice = obs_slices()["base_action"]
+        c = cfg.controller
+        self.name = f"{c.cforce.variant}+{c.stiffness.policy}[{c.stiffness.min_fraction:g}-{c.stiffness.max_fraction:g}]"
 
-    def reset(self) -> None:
-        self.controller.reset()
-
-    def action(self, obs: np.ndarray) -> np.ndarray:
-        """The action for the env's present step. The joint state and target are read from
-        the env in float64 (the float32 observation rounds them), so that the env's own
-        baseline and this policy compute bit-identical commands."""
-        env = self._env
-        if env.elapsed_steps == 0:
-            self.controller.reset()
-        q, qdot = env.joint_state
-        cmd = self.controller.command(q, qdot, env.task.target_rad, env.obstacle_cells_near())
-        own = env.encode_action(cmd.torque_nm, cmd.stiffness_fraction)
-        if env.residual:
-            if env.residual_scale == 0:
-                return np.zeros(6)
-            return np.clip((own - env.base_action) / env.residual_scale, -1.0, 1.0)
-        return own
+    def action(self, observation: Any) -> np.ndarray:
+        """The action(s) (..., 6) for observation(s) (..., D) or a Dict observation."""
+        state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
+        if self.action_mode == "residual":
+            return np.zeros(state.shape[:-1] + (N_ACTIONS,), dtype=np.float32)
+        return state[..., self.base_slice].astype(np.float32)
 
     def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        if isinstance(observation, dict):
-            batched = np.asarray(observation["state"]).ndim == 2
-        else:
-            batched = np.asarray(observation).ndim == 2
-        if not batched:
-            return self.action(observation), state
-        obs = observation["state"] if isinstance(observation, dict) else observation
-        if len(obs) != 1:
-            raise ValueError("a BaselinePolicy drives one env; got a batch of "
-                             f"{len(obs)} observations")
-        return self.action(obs[0])[None], state
+        return self.action(observation), state
 
 
-class ArimotoPolicy(BaselinePolicy):
-    """Arimoto PD + gravity compensation alone, at full stiffness (no C-force)."""
-
-    def __init__(self, env: gym.Env) -> None:
-        super().__init__(env, cforce="none", stiffness="max")
+def arimoto_overrides() -> dict:
+    """The Arimoto PD + gravity compensation alone, at full stiffness (no C-force)."""
+    return baseline_overrides(cforce="none", stiffness="max")

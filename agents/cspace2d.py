@@ -9,14 +9,13 @@ C-force, an ellipse C-obstacle (static or moving) that the controller learns onl
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from softarm_env.config import CForceConfig
+from softarm_env.config import CForceConfig, replace
 from softarm_env.control import ArimotoController, CForce
 
 
@@ -71,7 +70,7 @@ class Result:
 def simulate(variant: str, obstacle: Ellipse, setup: Setup = Setup()) -> Result:
     xs = np.arange(-setup.extent_rad, setup.extent_rad + 1e-9, setup.cell_rad)
     grid = np.stack(np.meshgrid(xs, xs, indexing="ij"), axis=-1).reshape(-1, 2)
-    law = CForce(dataclasses.replace(setup.cforce, variant=variant), setup.sample_period_s, setup.cell_rad**2)
+    law = CForce(replace(setup.cforce, variant=variant), setup.sample_period_s, setup.cell_rad**2)
     pd = ArimotoController(np.full(2, setup.kp), np.full(2, setup.kd), max_error_rad=setup.max_error_rad)
     q, v = np.array(setup.start_rad, float), np.zeros(2)
     target = np.array(setup.target_rad, float)

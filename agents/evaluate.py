@@ -24,7 +24,9 @@ from tqdm import tqdm
 
 import softarm_env  # noqa: F401
 
-from .baselines import BaselinePolicy
+from softarm_env.config import merge
+
+from .baselines import BaselinePolicy, baseline_overrides
 
 STIFFNESS_METHODS = ("max", "min", "v_vst", "cf_vsta", "cf_vstb")
 CFORCE_VARIANTS = ("none", "static", "md", "pd", "cog")
@@ -41,28 +43,30 @@ EXPERIMENTS = {
 IMPACTS = ("fast_hand", "clamp", "crash")
 
 
-def make_env(experiment: str) -> gym.Env:
+def make_env(experiment: str, cforce: str, stiffness: str) -> gym.Env:
+    """The experiment's env with its baseline set to (cforce, stiffness preset)."""
     scenario, start, target, seconds, hold, cforce_in_torque = EXPERIMENTS[experiment]
     cfg = {"people": {"scenario": scenario},
            "task": {"start_rad": start, "target_rad": target, "time_limit_s": seconds,
                     "terminate_on_success": not hold},
-           "controller": {"action_mode": "absolute", "cforce_in_torque": cforce_in_torque}}
-    return gym.make("SoftArmHRC-v0", config=cfg, max_episode_steps=int(round(seconds * 100)))
+           "controller": {"action_mode": "residual", "cforce_in_torque": cforce_in_torque}}
+    return gym.make("SoftArmHRC-v0", config=merge(cfg, baseline_overrides(cforce, stiffness)))
 
 
 def run(experiment: str, cforce: str, stiffness: str, seed: int = 0) -> dict:
-    """One episode; returns time series and the episode's impact summary."""
-    env = make_env(experiment)
-    policy = BaselinePolicy(env, cforce=cforce, stiffness=stiffness)
+    """One episode of the baseline (the zero residual); time series and impact summary."""
+    env = make_env(experiment, cforce, stiffness)
+    policy = BaselinePolicy(env)
     obs, info = env.reset(seed=seed)
-    base = env.unwrapped
     t, force, error, stiff, distance = [], [], [], [], []
+    steps = 0
     while True:
         obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
-        t.append(base._steps * base.dt)
+        steps += 1
+        t.append(steps * env.unwrapped.dt)
         force.append(info["peak_contact_force_n"])
         error.append(info["distance_to_target_rad"])
-        stiff.append(info["stiffness_nm_per_rad"] / base.vsa.max_stiffness_nm_per_rad)
+        stiff.append(obs[env.unwrapped.obs_slices["stiffness_fraction"]].astype(float))
         distance.append(info["cartesian_distance_m"])
         if terminated or truncated:
             break

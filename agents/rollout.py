@@ -3,8 +3,8 @@
     python -m agents.rollout [--config configs/default.yaml] [--episodes 5] [--seed 0]
                              [--scenario NAME] [--cforce VARIANT] [--stiffness PRESET]
 
-Without --cforce/--stiffness the policy is the env's own configured baseline (in the
-default residual mode: the zero action).
+The policy is the env's configured baseline (--cforce/--stiffness reconfigure it); in the
+default residual mode its action is zero.
 """
 
 from __future__ import annotations
@@ -18,7 +18,10 @@ from tqdm import tqdm
 
 import softarm_env  # noqa: F401  (registers the ids)
 
-from .baselines import CFORCE_VARIANTS, STIFFNESS_PRESETS, BaselinePolicy
+from softarm_env.config import merge
+from softarm_env.names import CFORCE_VARIANTS, STIFFNESS_PRESETS
+
+from .baselines import BaselinePolicy, baseline_overrides
 
 
 @dataclass
@@ -58,9 +61,10 @@ def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
     parser.add_argument("--cforce", choices=CFORCE_VARIANTS, default=None)
     parser.add_argument("--stiffness", choices=STIFFNESS_PRESETS, default=None)
     args = parser.parse_args(argv)
-    overrides = {"people": {"scenario": args.scenario}} if args.scenario else None
+    overrides = merge(baseline_overrides(args.cforce, args.stiffness),
+                       {"people": {"scenario": args.scenario}} if args.scenario else {})
     env = gym.make("SoftArmHRC-v0", config=args.config, overrides=overrides)
-    policy = BaselinePolicy(env, cforce=args.cforce, stiffness=args.stiffness)
+    policy = BaselinePolicy(env)
     results = [run_episode(env, policy, args.seed + i)
                for i in tqdm(range(args.episodes), desc="episodes")]
     env.close()

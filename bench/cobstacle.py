@@ -11,19 +11,17 @@ with ratios. One core (numpy single-threaded by default here).
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 import time
 
 import numpy as np
 
-from softarm_env.arm import SoftArm
-from softarm_env.camera import DepthCamera
-from softarm_env.config import EnvConfig
-from softarm_env.ground_truth import geometric_distance
-from softarm_env.kinematics import ArmKinematics
-from softarm_env.motions import PersonConfig, ScenarioConfig
-from softarm_env.people import People
+from softarm_env.sensors.camera import DepthCamera
+from softarm_env.config import EnvConfig, replace
+from softarm_env.robot import ArmBody, ArmKinematics
+from softarm_env.world.ground_truth import geometric_distance
+from softarm_env.world.motions import PersonConfig, ScenarioConfig
+from softarm_env.world.people import People
 from softarm_env.perception import CObstacleMap, CSpaceGrid
 from softarm_env.perception.depth_table import build_table, inflation_m
 from softarm_env.sim import PhysicsClient
@@ -48,10 +46,10 @@ def main() -> None:
     kin = ArmKinematics(cfg.arm)
     grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.perception.grid_resolution_rad))
     sim = PhysicsClient(0.001, 9.81, 50)
-    arm = SoftArm(sim, cfg.arm)
+    arm = ArmBody(sim, cfg.arm, cfg.sim.lateral_friction)
     scenario = ScenarioConfig(people=(PersonConfig(parts=("hand", "forearm", "upper_arm", "head", "torso"),
                                                    shoulder_m=(0.35, 0.75, 1.3), wrist_m=(0.35, 0.25, 0.5)),))
-    people = People(sim, scenario, cfg.people.body_parts)
+    people = People(sim, scenario, cfg.people.body_parts, cfg.people.layout, cfg.sim.lateral_friction)
     people.reset(np.random.default_rng(0))
     arm.reset(np.array([1.2, 1.2, 1.4]))  # out of the person's way
     cells = grid.cells()
@@ -64,7 +62,7 @@ def main() -> None:
     print(f"{'frame':>8} {'build_s':>8} {'table_MB':>9} {'entries':>9} {'full_map_ms':>12} "
           f"{'d_min_full_ms':>14} {'near_query_ms':>14} {'geometric_ms':>13} {'geo/full':>9}")
     for w, h in ((64, 48), (160, 120)):
-        cam_cfg = dataclasses.replace(cfg.perception.cameras[0], width_px=w, height_px=h)
+        cam_cfg = replace(cfg.perception.cameras[0], width_px=w, height_px=h)
         cam = DepthCamera(sim, cam_cfg)
         t0 = time.perf_counter()
         table = build_table(kin, cam.model, grid, inflation_m(kin, cam.model, grid, cfg.perception.margin_m),

@@ -20,7 +20,7 @@ import numpy as np
 import pybullet as pb
 
 import softarm_env  # noqa: F401
-from softarm_env.arm import SoftArm
+from softarm_env.robot import ArmBody
 from softarm_env.config import EnvConfig
 from softarm_env.sim import PhysicsClient
 
@@ -39,7 +39,7 @@ def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
                 stages[label] += time.perf_counter() - t0
                 return out
             setattr(obj, name, wrapper)
-        timed(base, "_run_substeps", "physics substeps (VSA torque, pybullet, contacts)")
+        timed(base.robot, "run_control_step", "physics substeps (VSA torque, pybullet, contacts)")
         if base.perception is not None:
             timed(base.perception, "maybe_capture", "cameras (render, noise, O_DM)")
             timed(base.perception, "percept", "C-obstacle near q + distances")
@@ -62,12 +62,12 @@ def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
 def raw_rate(steps: int) -> float:
     cfg = EnvConfig()
     sim = PhysicsClient(cfg.sim.physics_dt_s, cfg.sim.gravity_m_per_s2, cfg.sim.solver_iterations)
-    arm = SoftArm(sim, cfg.arm)
+    arm = ArmBody(sim, cfg.arm, cfg.sim.lateral_friction)
     arm.reset(np.array([0.0, 0.5, 0.0]))
-    idx, body, cid = arm.joint_indices, arm.body_id, sim.id
+    idx, body, cid = arm.joint_indices, arm.body_id, sim.client._client
     torque = [0.0, 3.0, 1.0]
     t0 = time.perf_counter()
-    for _ in range(steps):
+    for _ in range(steps):  # the bare pybullet calls, no wrapper: the floor
         for _ in range(cfg.sim.substeps):
             pb.getJointStates(body, idx, physicsClientId=cid)
             pb.setJointMotorControlArray(body, idx, pb.TORQUE_CONTROL, forces=torque, physicsClientId=cid)

@@ -5,7 +5,7 @@ Per step: total contact force at the last substep, its peak over the step, the i
 ISO/TS 15066 force limit (config data, marked to verify). Per episode: peak force,
 impulse, the time t* of the first contact with a person or a fixed body, the paper's
 impulse over [t*, t* + window] (clamping counts), and per-part peaks, impulses and
-transferred energy F^2 / (2 k). Pure Python/numpy: contacts come in as tuples.
+transferred energy F^2 / (2 k). Pure Python: contacts come in as `sim.Contact` tuples.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .config import BodyPartConfig, ImpactConfig
+from .sim import Contact
 
 
 @dataclass
@@ -57,8 +58,8 @@ class ImpactMonitor:
     def limit_n(self, part: BodyPartConfig) -> float:
         return part.transient_force_limit_n if self.cfg.force_limit == "transient" else part.quasi_static_force_limit_n
 
-    def add_substep(self, t_s: float, contacts: list[tuple[int, int, int, float]]) -> None:
-        """Contacts of one physics substep ending at t_s: (other body, other link, arm link, N)."""
+    def add_substep(self, t_s: float, contacts: list[Contact]) -> None:
+        """Contacts of one physics substep ending at t_s."""
         total = 0.0
         by_part: dict[str, float] = {}
         touched_impact_body = False

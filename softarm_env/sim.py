@@ -1,7 +1,10 @@
-"""One pybullet physics client per environment: connect, step, load, close.
+"""The one owner of pybullet: a physics client per environment, and every call made on it.
 
-Every pybullet call in the package passes `physicsClientId` explicitly; nothing relies on
-pybullet's global default client, so many environments can live in one process.
+`PhysicsClient` holds a `pybullet_utils.bullet_client.BulletClient` (shipped with pybullet),
+which passes its own client id to every call: nothing here or elsewhere relies on
+pybullet's global default client, so many environments live in one process. No other
+module of the package imports pybullet; results come back as named tuples or arrays,
+never as pybullet's positional tuples.
 """
 
 from __future__ import annotations
@@ -10,16 +13,57 @@ import contextlib
 import os
 import sys
 import tempfile
+from typing import Iterator, NamedTuple, Sequence
 
+import numpy as np
 import pybullet as pb
+from pybullet_utils.bullet_client import BulletClient
 
 
 class DisplayUnavailableError(RuntimeError):
     """render_mode='human' was asked for where no display exists."""
 
 
+class Contact(NamedTuple):
+    """One contact point of the last physics step, seen from body A (the arm)."""
+
+    other_body: int
+    other_link: int
+    link: int           # link of body A (-1 = its base)
+    normal_force_n: float
+
+
+class DepthImage(NamedTuple):
+    zbuffer: np.ndarray      # (H, W) pybullet's non-linear depth buffer in [0, 1]
+    segmentation: np.ndarray  # (H, W) body id of the first surface (-1 = none)
+
+
+class Primitive(NamedTuple):
+    """A primitive shape: "capsule" (radius, length along z), "sphere" (radius) or
+    "box" (half extents), in metres."""
+
+    shape: str
+    radius_m: float = 0.0
+    length_m: float = 0.0
+    half_extents_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+class _BulletClient(BulletClient):
+    """BulletClient that connects without an options string (with one, pybullet prints
+    'argv[0]=' on stdout at every connect)."""
+
+    def __init__(self, connection_mode: int) -> None:  # noqa: D107 (same state as the parent's)
+        self._shapes = {}
+        self._pid = os.getpid()
+        self._client = pb.connect(connection_mode)
+
+
+FLOOR_RGBA = (0.85, 0.85, 0.85, 1.0)
+INVISIBLE_RGBA = (1.0, 1.0, 1.0, 0.0)
+
+
 class PhysicsClient:
-    """A pybullet client (DIRECT, or GUI for render_mode='human')."""
+    """A pybullet world (DIRECT, or GUI for render_mode='human') with a floor plane."""
 
     def __init__(self, physics_dt_s: float, gravity_m_per_s2: float, solver_iterations: int,
                  gui: bool = False) -> None:
@@ -27,34 +71,57 @@ class PhysicsClient:
             raise DisplayUnavailableError(
                 "render_mode='human' needs a display (DISPLAY is not set); use "
                 "render_mode='rgb_array' on a headless machine")
-        self.id: int = pb.connect(pb.GUI if gui else pb.DIRECT)
-        if self.id < 0:
+        self._client: BulletClient | None = _BulletClient(pb.GUI if gui else pb.DIRECT)
+        if self._client._client < 0:
             raise RuntimeError("pybullet could not start a physics client")
+        c = self._client
         self.physics_dt_s = physics_dt_s
-        pb.setTimeStep(physics_dt_s, physicsClientId=self.id)
-        pb.setGravity(0.0, 0.0, -gravity_m_per_s2, physicsClientId=self.id)
-        pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations,
-                                     deterministicOverlappingPairs=1, physicsClientId=self.id)
+        c.setTimeStep(physics_dt_s)
+        c.setGravity(0.0, 0.0, -gravity_m_per_s2)
+        c.setPhysicsEngineParameter(numSolverIterations=solver_iterations, deterministicOverlappingPairs=1)
+        # the physics loop's calls, bound once (BulletClient builds a partial per lookup)
+        self._step = c.stepSimulation
+        self._get_joint_states = c.getJointStates
+        self._set_motors = c.setJointMotorControlArray
+        self._get_contacts = c.getContactPoints
+        self._reset_base = c.resetBasePositionAndOrientation
         self.floor_id = self._add_floor()
 
-    FLOOR_RGBA = (0.85, 0.85, 0.85, 1.0)
+    @property
+    def client(self) -> BulletClient:
+        if self._client is None:
+            raise RuntimeError("this physics client is closed")
+        return self._client
 
+    # ------------------------------------------------------------------ bodies
     def _add_floor(self) -> int:
-        shape = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=self.id)
-        visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[3.0, 3.0, 0.001],
-                                      visualFramePosition=[0.0, 0.0, -0.001],
-                                      rgbaColor=list(self.FLOOR_RGBA), physicsClientId=self.id)
-        return pb.createMultiBody(0.0, shape, visual, physicsClientId=self.id)
+        c = self.client
+        shape = c.createCollisionShape(pb.GEOM_PLANE)
+        visual = c.createVisualShape(pb.GEOM_BOX, halfExtents=[3.0, 3.0, 0.001],
+                                     visualFramePosition=[0.0, 0.0, -0.001], rgbaColor=list(FLOOR_RGBA))
+        return c.createMultiBody(0.0, shape, visual)
 
-    @contextlib.contextmanager
-    def floor_hidden(self):
-        """Renders inside leave the floor out (TinyRenderer skips transparent shapes;
-        the floor is most of a depth render's cost and never hides anything above it)."""
-        pb.changeVisualShape(self.floor_id, -1, rgbaColor=[1.0, 1.0, 1.0, 0.0], physicsClientId=self.id)
-        try:
-            yield
-        finally:
-            pb.changeVisualShape(self.floor_id, -1, rgbaColor=list(self.FLOOR_RGBA), physicsClientId=self.id)
+    def create_static_body(self, primitive: Primitive, position_m: Sequence[float], rgba: Sequence[float],
+                           contact_stiffness_n_per_m: float, contact_damping_ns_per_m: float,
+                           lateral_friction: float) -> int:
+        """A massless (static, kinematically posed) body of one primitive with a soft contact."""
+        c = self.client
+        if primitive.shape == "capsule":
+            col = c.createCollisionShape(pb.GEOM_CAPSULE, radius=primitive.radius_m, height=primitive.length_m)
+            vis = c.createVisualShape(pb.GEOM_CAPSULE, radius=primitive.radius_m, length=primitive.length_m,
+                                      rgbaColor=list(rgba))
+        elif primitive.shape == "sphere":
+            col = c.createCollisionShape(pb.GEOM_SPHERE, radius=primitive.radius_m)
+            vis = c.createVisualShape(pb.GEOM_SPHERE, radius=primitive.radius_m, rgbaColor=list(rgba))
+        elif primitive.shape == "box":
+            col = c.createCollisionShape(pb.GEOM_BOX, halfExtents=list(primitive.half_extents_m))
+            vis = c.createVisualShape(pb.GEOM_BOX, halfExtents=list(primitive.half_extents_m), rgbaColor=list(rgba))
+        else:
+            raise ValueError(f"primitive shape {primitive.shape!r} is not capsule, sphere or box")
+        body = c.createMultiBody(0.0, col, vis, basePosition=list(position_m))
+        c.changeDynamics(body, -1, contactStiffness=contact_stiffness_n_per_m,
+                         contactDamping=contact_damping_ns_per_m, lateralFriction=lateral_friction)
+        return body
 
     def load_urdf_text(self, urdf: str, use_fixed_base: bool = True) -> int:
         """Load a URDF given as text (written to a temporary file, then removed)."""
@@ -62,20 +129,108 @@ class PhysicsClient:
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as fh:
                 fh.write(urdf)
-            return pb.loadURDF(path, useFixedBase=use_fixed_base, physicsClientId=self.id)
+            return self.client.loadURDF(path, useFixedBase=use_fixed_base)
         finally:
             os.unlink(path)
 
-    def step(self) -> None:
-        pb.stepSimulation(physicsClientId=self.id)
+    def set_link_dynamics(self, body: int, links: Sequence[int], lateral_friction: float,
+                          contact_stiffness_n_per_m: float = 0.0, contact_damping_ns_per_m: float = 0.0) -> None:
+        """No velocity damping, the given friction, and a soft contact if stiffness > 0."""
+        kwargs: dict = dict(linearDamping=0.0, angularDamping=0.0, lateralFriction=lateral_friction)
+        if contact_stiffness_n_per_m > 0:
+            kwargs.update(contactStiffness=contact_stiffness_n_per_m, contactDamping=contact_damping_ns_per_m)
+        for link in links:
+            self.client.changeDynamics(body, link, **kwargs)
 
+    def lateral_friction(self, body: int, link: int = -1) -> float:
+        return float(self.client.getDynamicsInfo(body, link)[1])
+
+    def num_joints(self, body: int) -> int:
+        return int(self.client.getNumJoints(body))
+
+    # ------------------------------------------------------------------ joints
+    def disable_velocity_motors(self, body: int, joints: Sequence[int]) -> None:
+        """Turn off pybullet's default joint motors, so only applied torques act."""
+        self._set_motors(body, list(joints), pb.VELOCITY_CONTROL, forces=[0.0] * len(joints))
+
+    def set_joint_torques(self, body: int, joints: list[int], torque_nm: list[float]) -> None:
+        """Joint torques for the next physics step only."""
+        self._set_motors(body, joints, pb.TORQUE_CONTROL, forces=torque_nm)
+
+    def joint_states(self, body: int, joints: list[int]) -> tuple[list[float], list[float]]:
+        """Joint angles (rad) and speeds (rad/s) as lists."""
+        states = self._get_joint_states(body, joints)
+        return [s[0] for s in states], [s[1] for s in states]
+
+    def reset_joint_states(self, body: int, joints: Sequence[int], q_rad: Sequence[float],
+                           qdot_rad_per_s: Sequence[float]) -> None:
+        for j, qj, vj in zip(joints, q_rad, qdot_rad_per_s):
+            self.client.resetJointState(body, j, float(qj), float(vj))
+
+    def link_world_positions(self, body: int, links: Sequence[int]) -> np.ndarray:
+        """Link frame origins (L, 3) in the world frame (m)."""
+        return np.array([s[4] for s in self.client.getLinkStates(body, list(links))])
+
+    # ------------------------------------------------------------------ contacts
+    def contacts(self, body: int) -> list[Contact]:
+        """Contacts of `body`'s links (not its base) from the last step."""
+        return [Contact(c[2], c[4], c[3], c[9]) for c in self._get_contacts(bodyA=body) if c[3] >= 0]
+
+    def closest_distance_m(self, body_a: int, link_a: int, body_b: int, max_distance_m: float) -> float:
+        """Smallest signed distance (m; negative = penetration) between a link of body A
+        and body B, or max_distance_m if they are farther apart."""
+        points = self.client.getClosestPoints(body_a, body_b, max_distance_m, linkIndexA=link_a)
+        return min((p[8] for p in points), default=max_distance_m)
+
+    def set_base_pose(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:
+        self._reset_base(body, position_m, quaternion_xyzw)
+
+    def step(self) -> None:
+        self._step()
+
+    # ------------------------------------------------------------------ rendering
+    def view_matrix(self, eye_m: Sequence[float], target_m: Sequence[float], up: Sequence[float]) -> tuple:
+        return self.client.computeViewMatrix(list(eye_m), list(target_m), list(up))
+
+    def orbit_view_matrix(self, target_m: Sequence[float], distance_m: float, yaw_deg: float,
+                          pitch_deg: float) -> tuple:
+        """View from a camera orbiting `target_m` (z up)."""
+        return self.client.computeViewMatrixFromYawPitchRoll(list(target_m), distance_m, yaw_deg, pitch_deg, 0.0, 2)
+
+    def projection_matrix(self, vertical_fov_deg: float, aspect: float, near_m: float, far_m: float) -> tuple:
+        return self.client.computeProjectionMatrixFOV(vertical_fov_deg, aspect, near_m, far_m)
+
+    def render_depth(self, width_px: int, height_px: int, view: tuple, projection: tuple) -> DepthImage:
+        """TinyRenderer z-buffer and segmentation mask (no shadows)."""
+        _, _, _, zbuf, seg = self.client.getCameraImage(width_px, height_px, view, projection,
+                                                        renderer=pb.ER_TINY_RENDERER, shadow=0)
+        shape = (height_px, width_px)
+        return DepthImage(np.reshape(np.asarray(zbuf, dtype=np.float64), shape), np.reshape(np.asarray(seg), shape))
+
+    def render_rgb(self, width_px: int, height_px: int, view: tuple, projection: tuple) -> np.ndarray:
+        """RGB image (H, W, 3) uint8."""
+        _, _, rgba, _, _ = self.client.getCameraImage(width_px, height_px, view, projection,
+                                                      renderer=pb.ER_TINY_RENDERER)
+        return np.reshape(np.asarray(rgba, dtype=np.uint8), (height_px, width_px, 4))[..., :3].copy()
+
+    @contextlib.contextmanager
+    def floor_hidden(self) -> Iterator[None]:
+        """Renders inside leave the floor out (TinyRenderer skips transparent shapes;
+        the floor is most of a depth render's cost and never hides anything above it)."""
+        self.client.changeVisualShape(self.floor_id, -1, rgbaColor=list(INVISIBLE_RGBA))
+        try:
+            yield
+        finally:
+            self.client.changeVisualShape(self.floor_id, -1, rgbaColor=list(FLOOR_RGBA))
+
+    # ------------------------------------------------------------------ lifetime
     @property
     def connected(self) -> bool:
-        return self.id >= 0 and pb.isConnected(physicsClientId=self.id)
+        return self._client is not None and bool(self._client.isConnected())
 
     def close(self) -> None:
         """Disconnect; safe to call more than once."""
-        if self.id >= 0:
-            if pb.isConnected(physicsClientId=self.id):
-                pb.disconnect(physicsClientId=self.id)
-            self.id = -1
+        if self._client is not None:
+            if self._client.isConnected():
+                self._client.disconnect()
+            self._client = None

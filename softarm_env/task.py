@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from .config import RewardConfig, TaskConfig
-from .kinematics import ArmKinematics
+from .robot.kinematics import ArmKinematics
 
 Feasible = Callable[[np.ndarray], np.ndarray]
 

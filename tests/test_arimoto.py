@@ -1,9 +1,9 @@
 import numpy as np
 
-from agents import ArimotoPolicy
+from agents import BaselinePolicy, arimoto_overrides
 from softarm_env.config import EnvConfig
 from softarm_env.control import ArimotoController
-from softarm_env.kinematics import ArmKinematics
+from softarm_env.robot import ArmKinematics
 
 
 def test_gravity_model_matches_finite_difference_of_potential():
@@ -29,8 +29,8 @@ def test_pd_law():
 
 
 def test_step_response_settles_at_reachable_targets(make_env):
-    env = make_env()
-    policy = ArimotoPolicy(env)
+    env = make_env(overrides=arimoto_overrides())
+    policy = BaselinePolicy(env)
     for seed in range(4):
         obs, info = env.reset(seed=seed)
         for t in range(env.unwrapped.max_episode_steps):

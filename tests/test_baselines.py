@@ -6,21 +6,23 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
-from agents import BaselinePolicy
+from agents import BaselinePolicy, baseline_overrides
+from softarm_env.config import merge
 
 HOLD = [0.0, 0.3, 0.0]
 
 
-def scenario_config(scenario, start, target, seconds, mode="absolute", hold=False):
-    return {"people": {"scenario": scenario},
-            "task": {"start_rad": list(start), "target_rad": list(target), "time_limit_s": seconds,
-                     "terminate_on_success": not hold},
-            "controller": {"action_mode": mode}}
+def scenario_config(scenario, start, target, seconds, mode="residual", hold=False, cforce=None, stiffness=None):
+    cfg = {"people": {"scenario": scenario},
+           "task": {"start_rad": list(start), "target_rad": list(target), "time_limit_s": seconds,
+                    "terminate_on_success": not hold},
+           "controller": {"action_mode": mode}}
+    return merge(cfg, baseline_overrides(cforce, stiffness))
 
 
-def make_scenario_env(make_env, scenario, start, target, seconds, mode="absolute", hold=False):
-    return make_env(config=scenario_config(scenario, start, target, seconds, mode, hold),
-                    max_episode_steps=int(round(seconds * 100)))
+def make_scenario_env(make_env, scenario, start, target, seconds, mode="residual", hold=False, cforce=None,
+                      stiffness=None):
+    return make_env(config=scenario_config(scenario, start, target, seconds, mode, hold, cforce, stiffness))
 
 
 def run(env, policy, seed=0):
@@ -54,16 +56,16 @@ def test_dict_observation_with_depth_image(make_env):
 
 
 def test_zero_residual_is_the_baseline_step_for_step(make_env):
-    cfg = scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, hold=True)
-    residual = make_env(config={**cfg, "controller": {"action_mode": "residual"}})
-    absolute = make_env(config=cfg)
-    policy = BaselinePolicy(absolute)  # the env's configured baseline, computed outside
+    """Residual mode with the zero action equals absolute mode fed the baseline's own
+    (float64) command, step for step."""
+    residual = make_env(config=scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, hold=True))
+    absolute = make_env(config=scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, "absolute", hold=True))
     obs_r, _ = residual.reset(seed=3)
     obs_a, _ = absolute.reset(seed=3)
     saw_cforce = False
     for _ in range(150):
         obs_r, r_r, *_, info_r = residual.step(np.zeros(6, dtype=np.float32))
-        obs_a, r_a, *_, info_a = absolute.step(policy.predict(obs_a)[0])
+        obs_a, r_a, *_, info_a = absolute.step(absolute.unwrapped.base_action)
         np.testing.assert_array_equal(obs_r, obs_a)
         np.testing.assert_array_equal(info_r["final_action"], info_r["base_action"])
         assert r_r == r_a
@@ -71,46 +73,86 @@ def test_zero_residual_is_the_baseline_step_for_step(make_env):
     assert saw_cforce  # the comparison covered steps where the C-force acted
 
 
+def test_absolute_mode_baseline_policy_replays_the_observed_command(make_env):
+    env = make_env(config=scenario_config("static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 1.0, "absolute"))
+    obs, _ = env.reset(seed=0)
+    action, _ = BaselinePolicy(env).predict(obs)
+    np.testing.assert_array_equal(action, obs[env.unwrapped.obs_slices["base_action"]])
+    *_, info = env.step(action)
+    np.testing.assert_allclose(info["final_action"], info["base_action"], atol=1e-6)  # float32 rounding
+
+
 def test_residual_action_moves_the_command_by_beta(make_env):
     env = make_env()
     env.reset(seed=0)
     a = np.array([0.5, -0.5, 0.0, 0.0, 0.0, -1.0], dtype=np.float32)
     *_, info = env.step(a)
-    beta = env.unwrapped.residual_scale
+    beta = env.unwrapped.config.controller.residual_scale
     np.testing.assert_allclose(info["final_action"], np.clip(info["base_action"] + beta * a, -1, 1), atol=1e-7)
 
 
 def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
     from stable_baselines3.common.monitor import Monitor
-    env = Monitor(make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0))
-    mean, std = evaluate_policy(BaselinePolicy(env, cforce="pd", stiffness="cf_vsta"), env, n_eval_episodes=1)
+    env = Monitor(make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0,
+                                    cforce="pd", stiffness="cf_vsta"))
+    mean, std = evaluate_policy(BaselinePolicy(env), env, n_eval_episodes=1)
     assert np.isfinite(mean) and mean > 5.0  # reached the target (success bonus)
+
+
+def _make_scenario_env_fn(seconds=3.0):
+    import gymnasium as gym
+    from stable_baselines3.common.monitor import Monitor
+    cfg = {"people": {"scenario": "reach_and_retreat"}, "task": {"time_limit_s": seconds}}
+    return lambda: Monitor(gym.make("softarm_env:SoftArmHRC-v0", config=cfg))  # imports the package in the worker
+
+
+def test_baseline_policy_over_a_subproc_vec_env_matches_single_envs():
+    """evaluate_policy of the baseline over a SubprocVecEnv of 2 envs (seeds 0 and 1) gives
+    the mean of the same two episodes run one env at a time."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    _make_scenario_env_fn()().close()  # the depth tables are in the cache before the workers start
+    vec = SubprocVecEnv([_make_scenario_env_fn(), _make_scenario_env_fn()])
+    vec.seed(0)
+    policy = BaselinePolicy(vec)
+    mean_vec, _ = evaluate_policy(policy, vec, n_eval_episodes=2)
+    vec.close()
+    singles = []
+    for seed in (0, 1):
+        one = DummyVecEnv([_make_scenario_env_fn()])
+        one.seed(seed)
+        singles.append(evaluate_policy(policy, one, n_eval_episodes=1)[0])
+        one.close()
+    assert mean_vec == pytest.approx(np.mean(singles), abs=1e-9)
+    assert singles[0] != singles[1]  # the two seeds are different episodes
 
 
 @pytest.mark.parametrize("cforce", ["static", "md", "pd", "cog"])
 def test_baseline_reaches_target_around_a_static_hand(make_env, cforce):
-    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0)
-    info, person_force = run(env, BaselinePolicy(env, cforce=cforce, stiffness="cf_vsta"))
+    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce=cforce,
+                            stiffness="cf_vsta")
+    info, person_force = run(env, BaselinePolicy(env))
     assert info["is_success"], info["distance_to_target_rad"]
     assert person_force.max() == 0.0  # no contact with the person
 
 
 def test_without_cforce_the_arm_hits_the_static_hand(make_env):
-    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0)
-    _, person_force = run(env, BaselinePolicy(env, cforce="none", stiffness="cf_vsta"))
+    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce="none",
+                            stiffness="cf_vsta")
+    _, person_force = run(env, BaselinePolicy(env))
     assert person_force.max() > 0.0
 
 
 def test_a_slow_hand_is_avoided(make_env):
-    env = make_scenario_env(make_env, "hand_approach_slow", HOLD, HOLD, 5.0, hold=True)
-    info, person_force = run(env, BaselinePolicy(env, cforce="md", stiffness="cf_vsta"))
+    env = make_scenario_env(make_env, "hand_approach_slow", HOLD, HOLD, 5.0, hold=True, cforce="md",
+                            stiffness="cf_vsta")
+    info, person_force = run(env, BaselinePolicy(env))
     assert person_force.max() == 0.0
     assert info["episode_impact"]["impulse_ns"] == 0.0
 
 
 def _impact(make_env, scenario, start, target, seconds, stiffness):
-    env = make_scenario_env(make_env, scenario, start, target, seconds, hold=True)
-    info, _ = run(env, BaselinePolicy(env, cforce="md", stiffness=stiffness))
+    env = make_scenario_env(make_env, scenario, start, target, seconds, hold=True, cforce="md", stiffness=stiffness)
+    info, _ = run(env, BaselinePolicy(env))
     return info["episode_impact"]
 
 
@@ -134,10 +176,10 @@ def test_clamp_cf_vst_lowers_impulse_and_v_vst_clamps_like_max(make_env):
 
 
 def test_cost_counts_steps_over_the_force_limit(make_env):
-    cfg = scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, hold=True)
+    cfg = scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, hold=True, cforce="md", stiffness="max")
     lowered = [{"transient_force_limit_n": 10.0}] * 5  # each entry overrides default part i
     low = make_env(config={**cfg, "people": {"scenario": "hand_approach_fast", "body_parts": lowered}})
-    info, force = run(low, BaselinePolicy(low, cforce="md", stiffness="max"))
+    info, force = run(low, BaselinePolicy(low))
     assert info["episode_impact"]["cost"] == pytest.approx(np.sum(force > 10.0), abs=1.0)
     assert info["episode_impact"]["cost"] >= 1
     assert max(info["episode_impact"]["peak_limit_ratio_by_part"].values()) > 1.0
@@ -149,10 +191,10 @@ def test_crash_cf_vst_lowers_peak_force_v_vst_does_not(make_env):
     sweep = ([-0.8, 0.5, 0.3], [0.8, 0.5, 0.3])
     res = {}
     for s in ("max", "v_vst", "cf_vsta", "cf_vstb"):
-        env = make_env(config={**scenario_config("hand_block", *sweep, 4.0, hold=True),
-                               "controller": {"action_mode": "absolute", "cforce_in_torque": False}},
-                       max_episode_steps=400)
-        info, _ = run(env, BaselinePolicy(env, cforce="md", stiffness=s))
+        cfg = merge(scenario_config("hand_block", *sweep, 4.0, hold=True, cforce="md", stiffness=s),
+                     {"controller": {"cforce_in_torque": False}})
+        env = make_env(config=cfg)
+        info, _ = run(env, BaselinePolicy(env))
         res[s] = info["episode_impact"]
     assert res["max"]["peak_force_n"] > 20.0
     for s in ("cf_vsta", "cf_vstb"):

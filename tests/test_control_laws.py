@@ -1,11 +1,10 @@
 """Behaviour of the C-force and stiffness laws (pure numpy; no simulator)."""
 
-import dataclasses
 
 import numpy as np
 import pytest
 
-from softarm_env.config import CForceConfig, StiffnessConfig
+from softarm_env.config import CForceConfig, StiffnessConfig, replace
 from softarm_env.control import CForce, PRESETS, static_cforce, stiffness_fraction
 from softarm_env.control.cforce import cluster_centres
 
@@ -15,7 +14,7 @@ Q = np.array([0.0, 0.5, 0.0])
 
 
 def law(variant):
-    return CForce(dataclasses.replace(P, variant=variant), 0.01, DV)
+    return CForce(replace(P, variant=variant), 0.01, DV)
 
 
 def blob(centre, n=5, spread=0.03, seed=0):

@@ -99,9 +99,9 @@ def test_thousand_random_steps_finite_and_reward_terms_sum(make_env):
 
 
 def test_impulse_is_zero_in_free_space(make_env):
-    env = make_env()
-    from agents import ArimotoPolicy
-    policy = ArimotoPolicy(env)
+    from agents import BaselinePolicy, arimoto_overrides
+    env = make_env(overrides=arimoto_overrides())
+    policy = BaselinePolicy(env)
     obs, _ = env.reset(seed=1)
     for _ in range(100):
         obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
@@ -113,11 +113,9 @@ def test_impulse_is_zero_in_free_space(make_env):
 def test_arm_hitting_the_floor_costs_impulse(make_env):
     """Drive the shoulder down at full torque and soft stiffness until the arm hits the
     floor: the impact impulse becomes positive and enters the reward."""
-    env = make_env(config={"task": {"min_clearance_above_floor_m": 0.0}})
+    env = make_env(config={"task": {"start_rad": [0.0, 0.0, -1.4], "target_rad": [0.0, 0.5, 0.0]}})
     env.reset(seed=0)
     base = env.unwrapped
-    base.arm.reset(np.array([0.0, 0.0, -1.4]))
-    base._q, base._qdot = base.arm.joint_state()
     total = 0.0
     for _ in range(100):
         _, reward, *_, info = env.step(np.array([0, -1, -1, 1, 1, 1], dtype=np.float32))
@@ -149,7 +147,7 @@ def test_physics_blowup_truncates_with_reason(make_env):
     env = make_env()
     env.reset(seed=0)
     base = env.unwrapped
-    base.vsa.substep_torque = lambda k, q, qdot: [1e9, 1e9, 1e9]  # a broken actuator model
+    base.robot.vsa.substep_torque = lambda k, q, qdot: [1e9, 1e9, 1e9]  # a broken actuator model
     obs, reward, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
     assert truncated and not terminated
     assert info["truncation_reason"] == "physics_blowup"
@@ -162,6 +160,23 @@ def test_time_limit_truncates(make_env):
     for _ in range(5):
         *_, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
     assert truncated and info["truncation_reason"] == "time_limit"
+
+
+def test_raising_the_time_limit_alone_gives_the_longer_episode():
+    """The env owns its time limit: no TimeLimit wrapper from the registry cuts it short."""
+    env = gym.make("SoftArmHRC-v0", config={"task": {"time_limit_s": 8.0, "terminate_on_success": False}})
+    env.reset(seed=0)
+    steps, truncated, info = 0, False, {}
+    while not truncated:
+        *_, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
+        steps += 1
+        assert not terminated and steps <= 800
+    env.close()
+    assert steps == 800 and info["truncation_reason"] == "time_limit"
+    # a faster control rate alone gives more steps in the same time
+    fast = gym.make("SoftArmHRC-v0", config={"sim": {"control_dt_s": 0.005}})
+    assert fast.unwrapped.max_episode_steps == 1000
+    fast.close()
 
 
 def test_rgb_render_shows_the_arm(make_env):

@@ -1,20 +1,18 @@
 """Depth camera, M_DM tables and their cache, and the C-obstacle against ground truth."""
 
 import contextlib
-import dataclasses
 import warnings
 
 import numpy as np
 import pybullet as pb
 import pytest
 
-from softarm_env.arm import SoftArm
-from softarm_env.camera import DepthCamera, pinhole_from_config
-from softarm_env.config import EnvConfig
-from softarm_env.ground_truth import geometric_distance
-from softarm_env.kinematics import ArmKinematics
-from softarm_env.motions import PersonConfig, ScenarioConfig
-from softarm_env.people import People
+from softarm_env.sensors.camera import DepthCamera, pinhole_from_config
+from softarm_env.config import EnvConfig, replace
+from softarm_env.robot import ArmBody, ArmKinematics
+from softarm_env.world.ground_truth import geometric_distance
+from softarm_env.world.motions import PersonConfig, ScenarioConfig
+from softarm_env.world.people import People
 from softarm_env.perception import CObstacleMap, CSpaceGrid, load_or_build_table
 from softarm_env.perception.depth_table import CacheWarning, build_table, inflation_m
 from softarm_env.perception.distance import cartesian_distance_m, segment_distance
@@ -24,7 +22,7 @@ CFG = EnvConfig()
 KIN = ArmKinematics(CFG.arm)
 MARGIN = CFG.perception.margin_m
 CAMERAS = (CFG.perception.cameras[0],
-           dataclasses.replace(CFG.perception.cameras[0], position_m=(1.2, 1.5, 1.3)))
+           replace(CFG.perception.cameras[0], position_m=(1.2, 1.5, 1.3)))
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +36,7 @@ def worlds():
     view of them, unoccluded by the arm)."""
     arm_world = PhysicsClient(0.001, 9.81, 50)
     view_world = PhysicsClient(0.001, 9.81, 50)
-    yield arm_world, SoftArm(arm_world, CFG.arm), view_world
+    yield arm_world, ArmBody(arm_world, CFG.arm, CFG.sim.lateral_friction), view_world
     arm_world.close()
     view_world.close()
 
@@ -51,7 +49,7 @@ def _tables(grid, cams):
 def test_depth_of_a_known_plane_matches_within_noise():
     sim = PhysicsClient(0.001, 9.81, 50)
     try:
-        cfg = dataclasses.replace(CAMERAS[0], position_m=(0.0, 0.0, 2.0), look_at_m=(0.0, 0.0, 0.0),
+        cfg = replace(CAMERAS[0], position_m=(0.0, 0.0, 2.0), look_at_m=(0.0, 0.0, 0.0),
                                   up=(0.0, 1.0, 0.0), dropout_probability=0.0)
         cam = DepthCamera(sim, cfg)
         cam.reset(np.random.default_rng(0))
@@ -70,9 +68,9 @@ def test_depth_of_a_known_plane_matches_within_noise():
         cam.reset(np.random.default_rng(8))
         assert not np.array_equal(a, cam.add_noise(depth))
         # dropout and range limit give +inf
-        far = DepthCamera(sim, dataclasses.replace(cfg, max_range_m=1.5, dropout_probability=0.0))
+        far = DepthCamera(sim, replace(cfg, max_range_m=1.5, dropout_probability=0.0))
         assert np.all(np.isinf(far.render()[0]))
-        drop = DepthCamera(sim, dataclasses.replace(cfg, dropout_probability=0.2))
+        drop = DepthCamera(sim, replace(cfg, dropout_probability=0.2))
         drop.reset(np.random.default_rng(1))
         assert np.isinf(drop.add_noise(depth)).mean() == pytest.approx(0.2, abs=0.03)
     finally:
@@ -82,15 +80,15 @@ def test_depth_of_a_known_plane_matches_within_noise():
 def test_latency_delays_frames_by_whole_frames():
     sim = PhysicsClient(0.001, 9.81, 50)
     try:
-        cam = DepthCamera(sim, dataclasses.replace(CAMERAS[0], latency_frames=2, noise_std_base_m=0.0,
+        cam = DepthCamera(sim, replace(CAMERAS[0], latency_frames=2, noise_std_base_m=0.0,
                                                    noise_std_per_m2=0.0, dropout_probability=0.0))
         cam.reset(np.random.default_rng(0))
-        shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.1, physicsClientId=sim.id)
-        visual = pb.createVisualShape(pb.GEOM_SPHERE, radius=0.1, physicsClientId=sim.id)
-        body = pb.createMultiBody(0.0, shape, visual, physicsClientId=sim.id)
+        shape = sim.client.createCollisionShape(pb.GEOM_SPHERE, radius=0.1)
+        visual = sim.client.createVisualShape(pb.GEOM_SPHERE, radius=0.1)
+        body = sim.client.createMultiBody(0.0, shape, visual)
         delivered, truth = [], []
         for k in range(5):
-            pb.resetBasePositionAndOrientation(body, [0.3, -0.2 + 0.1 * k, 0.4], [0, 0, 0, 1], physicsClientId=sim.id)
+            sim.client.resetBasePositionAndOrientation(body, [0.3, -0.2 + 0.1 * k, 0.4], [0, 0, 0, 1])
             truth.append(cam.render()[1] == body)  # where the sphere is, right now
             delivered.append(cam.capture([body])[1])
         np.testing.assert_array_equal(delivered[1], delivered[0])  # buffer filling: oldest frame
@@ -125,8 +123,8 @@ def test_table_matches_a_pybullet_render_of_the_arm(worlds, grid):
 def placed_in_both(worlds, scenario, rng):
     """The same people in the ground-truth world and in the cameras' world; removed after."""
     sim, _, view = worlds
-    truth = People(sim, scenario, CFG.people.body_parts)
-    seen = People(view, scenario, CFG.people.body_parts)
+    truth = People(sim, scenario, CFG.people.body_parts, CFG.people.layout, CFG.sim.lateral_friction)
+    seen = People(view, scenario, CFG.people.body_parts, CFG.people.layout, CFG.sim.lateral_friction)
     truth.reset(rng)
     seen.reset(rng)
     try:
@@ -134,7 +132,7 @@ def placed_in_both(worlds, scenario, rng):
     finally:
         for world, people in ((sim, truth), (view, seen)):
             for b in people.body_ids:
-                pb.removeBody(b, physicsClientId=world.id)
+                world.client.removeBody(b)
 
 
 def _random_people(rng, n):
@@ -200,7 +198,7 @@ def test_neighbourhood_query_agrees_with_full_map(worlds, grid):
     cam = DepthCamera(view, CAMERAS[0])
     tables = _tables(grid, [cam])
     scenario = next(_random_people(np.random.default_rng(3), 1))
-    people = People(view, scenario, CFG.people.body_parts)
+    people = People(view, scenario, CFG.people.body_parts, CFG.people.layout, CFG.sim.lateral_friction)
     people.reset(np.random.default_rng(0))
     depth, seg = cam.render()
     cmap = CObstacleMap(tables, MARGIN)
@@ -233,7 +231,7 @@ def test_neighbourhood_query_agrees_with_full_map(worlds, grid):
     # an arm whose near side lies behind the obstacle surface is in the grey area
     assert (dmin <= 0).any() and np.all(full[dmin <= 0])
     for b in people.body_ids:
-        pb.removeBody(b, physicsClientId=view.id)
+        view.client.removeBody(b)
 
 
 def test_cartesian_distance_bounds_true_distance(worlds):
@@ -330,8 +328,8 @@ def test_cell_neighbourhood_is_that_of_the_cell_centre(grid):
 
 def test_people_quaternions_and_motions():
     import pybullet as pb_
-    from softarm_env.motions import MotionConfig, MotionScript
-    from softarm_env.people import quat_z_to
+    from softarm_env.world.motions import MotionConfig, MotionScript
+    from softarm_env.world.people import quat_z_to
     dirs = np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0], [1, 2, -3], [0, 0, -1]], float)
     for d, q in zip(dirs, quat_z_to(dirs)):
         z_axis = np.array(pb_.getMatrixFromQuaternion(q.tolist())).reshape(3, 3)[:, 2]

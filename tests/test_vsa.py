@@ -4,10 +4,9 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from softarm_env.arm import SoftArm
 from softarm_env.config import EnvConfig
 from softarm_env.sim import PhysicsClient
-from softarm_env.vsa import VSABank
+from softarm_env.robot import ArmBody, VSABank
 
 CFG = EnvConfig()
 
@@ -64,7 +63,7 @@ class Rig:
 
     def __init__(self):
         self.sim = PhysicsClient(CFG.sim.physics_dt_s, 0.0, CFG.sim.solver_iterations)
-        self.arm = SoftArm(self.sim, CFG.arm)
+        self.arm = ArmBody(self.sim, CFG.arm, CFG.sim.lateral_friction)
         self.vsa = VSABank(CFG.arm.joints)
         self.lag = self.vsa.lag_factor(CFG.sim.physics_dt_s)
 
@@ -97,8 +96,7 @@ def _measured_pitch_stiffness(rig, fraction):
     forearm = rig.arm.joint_indices[2]
 
     def load():  # pitch axis is world -y at zero yaw; +q raises
-        pb.applyExternalTorque(rig.arm.body_id, forearm, [0.0, -tau_ext, 0.0], pb.WORLD_FRAME,
-                               physicsClientId=rig.sim.id)
+        rig.sim.client.applyExternalTorque(rig.arm.body_id, forearm, [0.0, -tau_ext, 0.0], pb.WORLD_FRAME)
 
     q, qdot = rig.run(8.0, load)
     assert np.abs(qdot).max() < 1e-2, "not settled"
@@ -124,29 +122,28 @@ def _elbow_torque_against_wall(rig, fraction):
     q0 = rig.vsa.neutral_angle_rad.copy()
     rig.arm.reset(q0)
     upper = rig.arm.joint_indices[1]
-    com = pb.getLinkState(rig.arm.body_id, upper, physicsClientId=rig.sim.id)
-    clamp = pb.createConstraint(rig.arm.body_id, upper, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
-                                [0, 0, 0], com[0], childFrameOrientation=com[1],
-                                physicsClientId=rig.sim.id)
-    pb.changeConstraint(clamp, maxForce=1e5, physicsClientId=rig.sim.id)
+    com = rig.sim.client.getLinkState(rig.arm.body_id, upper)
+    clamp = rig.sim.client.createConstraint(rig.arm.body_id, upper, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
+                                [0, 0, 0], com[0], childFrameOrientation=com[1])
+    rig.sim.client.changeConstraint(clamp, maxForce=1e5)
     elbow = rig.arm.link_world_positions()[2]
     pitch = q0[1] + 0.5
     centre = elbow + 0.2 * np.array([np.cos(pitch), 0.0, np.sin(pitch)])
-    shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.03, physicsClientId=rig.sim.id)
-    wall = pb.createMultiBody(0.0, shape, basePosition=centre.tolist(), physicsClientId=rig.sim.id)
+    shape = rig.sim.client.createCollisionShape(pb.GEOM_SPHERE, radius=0.03)
+    wall = rig.sim.client.createMultiBody(0.0, shape, basePosition=centre.tolist())
     rig.vsa.reset(1.0, q0)
     sigma = fraction * rig.vsa.max_stiffness_nm_per_rad
     rig.vsa.command(rig.vsa.allocate(np.array([0.0, 0.0, 1e3]), sigma, q0))
     q, _ = rig.run(4.0)
-    pts = pb.getContactPoints(bodyA=rig.arm.body_id, bodyB=wall, physicsClientId=rig.sim.id)
+    pts = rig.sim.client.getContactPoints(bodyA=rig.arm.body_id, bodyB=wall)
     assert pts, "the forearm never reached the wall"
     elbow = rig.arm.link_world_positions()[2]
     axis = np.array([0.0, -1.0, 0.0])
     tau_contact = sum(np.cross(np.array(c[5]) - elbow, c[9] * np.array(c[7])) @ axis for c in pts)
     lo, hi = rig.vsa.torque_range_nm(sigma / rig.vsa.stiffness_gain, q)
     model = hi[2]
-    pb.removeBody(wall, physicsClientId=rig.sim.id)
-    pb.removeConstraint(clamp, physicsClientId=rig.sim.id)
+    rig.sim.client.removeBody(wall)
+    rig.sim.client.removeConstraint(clamp)
     return -tau_contact, model
 
 

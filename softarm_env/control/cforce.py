@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..config import CForceConfig
+from ..names import CFORCE_VARIANTS
 
 
 def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
@@ -67,7 +68,11 @@ class CForce:
 
     def __init__(self, cfg: CForceConfig, dt_s: float, cell_volume_rad3: float) -> None:
         self.cfg, self.dt_s, self.cell_volume_rad3 = cfg, dt_s, cell_volume_rad3
-        self.reset()
+        # variant -> velocity term (None: static part only); "none" returns before
+        self._velocity_terms = {"none": None, "static": None, "md": self._md_term, "pd": self._pd_term,
+                                "cog": self._cog_term}
+        assert tuple(self._velocity_terms) == CFORCE_VARIANTS
+        self._previous_cells: np.ndarray | None = None
 
     def reset(self) -> None:
         self._previous_cells: np.ndarray | None = None
@@ -85,26 +90,36 @@ class CForce:
         cells = self._within(q, raw)
         force = self._static(q, cells)
         # the previous obstacle, seen from the present q: only obstacle motion counts
-        prev = None if self._previous_cells is None else self._within(q, self._previous_cells)
-        if cfg.variant == "md" and prev is not None and len(cells) and len(prev):
-            away = q - cells
-            direction = (away / np.maximum(np.linalg.norm(away, axis=1), 1e-12)[:, None]).mean(axis=0)
-            d_now = np.linalg.norm(away, axis=1).mean()
-            d_before = np.linalg.norm(q - prev, axis=1).mean()
-            force = force + cfg.velocity_gain_nms_per_rad * (-(d_now - d_before) / self.dt_s) * direction
-        elif cfg.variant == "pd" and prev is not None:
-            force = force + cfg.derivative_gain_s * (force - self._static(q, prev)) / self.dt_s
-        elif cfg.variant == "cog" and prev is not None:
-            force = force + self._cog_term(q, np.asarray(qdot, float), cells, prev)
+        velocity_term = self._velocity_terms[cfg.variant]
+        if velocity_term is not None and self._previous_cells is not None:
+            term = velocity_term(q, np.asarray(qdot, float), cells, self._within(q, self._previous_cells), force)
+            if term is not None:
+                force = force + term
         self._previous_cells = raw
         return force
+
+    def _md_term(self, q, qdot, cells, prev, static) -> np.ndarray | None:
+        """K (-d d_M / dt) V: mean distance's rate of decrease along the mean unit vector."""
+        if not (len(cells) and len(prev)):
+            return None
+        away = q - cells
+        direction = (away / np.maximum(np.linalg.norm(away, axis=1), 1e-12)[:, None]).mean(axis=0)
+        d_now = np.linalg.norm(away, axis=1).mean()
+        d_before = np.linalg.norm(q - prev, axis=1).mean()
+        return self.cfg.velocity_gain_nms_per_rad * (-(d_now - d_before) / self.dt_s) * direction
+
+    def _pd_term(self, q, qdot, cells, prev, static) -> np.ndarray:
+        """K_D (F_RS(t) - F_RS(t - dt)) / dt."""
+        return self.cfg.derivative_gain_s * (static - self._static(q, prev)) / self.dt_s
 
     def _within(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
         if len(cells) == 0:
             return cells
         return cells[np.linalg.norm(cells - q, axis=1) < self.cfg.influence_radius_rad]
 
-    def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray, prev_cells: np.ndarray) -> np.ndarray:
+    def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray, prev_cells: np.ndarray,
+                  static: np.ndarray) -> np.ndarray:
+        """K sum_i <V_i - qdot, I_i> I_i over clusters of cells (V_i from the nearest previous centre)."""
         centres = cluster_centres(cells, self.cfg.cluster_link_rad)
         prev = cluster_centres(prev_cells, self.cfg.cluster_link_rad)
         if len(prev) == 0 or len(centres) == 0:

@@ -7,11 +7,12 @@ given to the vision system. Every reference is clipped to [min_fraction, max_fra
 
 from __future__ import annotations
 
-import dataclasses
+from typing import Callable
 
 import numpy as np
 
-from ..config import StiffnessConfig
+from ..config import StiffnessConfig, replace
+from ..names import STIFFNESS_POLICIES, STIFFNESS_PRESETS
 
 # The paper's methods (Table I): MAX 100 %, MIN 68 %, V-VST and CF-VSTa 100-68 %, CF-VSTb 100-30 %.
 PRESETS: dict[str, StiffnessConfig] = {
@@ -22,13 +23,40 @@ PRESETS: dict[str, StiffnessConfig] = {
     "cf_vstb": StiffnessConfig(policy="cf_vst", max_fraction=1.0, min_fraction=0.30),
     "combined": StiffnessConfig(policy="combined", max_fraction=1.0, min_fraction=0.30),
 }
+assert tuple(PRESETS) == STIFFNESS_PRESETS
 
 
 def preset(name: str, **changes) -> StiffnessConfig:
     """A named preset (keys of PRESETS), optionally with some fields changed."""
     if name not in PRESETS:
-        raise ValueError(f"stiffness preset {name!r} is not one of {sorted(PRESETS)}")
-    return dataclasses.replace(PRESETS[name], **changes)
+        raise ValueError(f"stiffness preset {name!r} is not one of {list(PRESETS)}")
+    return replace(PRESETS[name], **changes)
+
+
+def preset_fields(name: str) -> dict:
+    """What a preset sets (policy and fraction range), as config overrides of
+    controller.stiffness: the gains K1, K2, nu stay those of the config."""
+    p = preset(name)
+    return {"policy": p.policy, "max_fraction": p.max_fraction, "min_fraction": p.min_fraction}
+
+
+Law = Callable[[StiffnessConfig, np.ndarray, np.ndarray], np.ndarray]
+
+
+def _combined(p: StiffnessConfig, speed: np.ndarray, force: np.ndarray) -> np.ndarray:
+    num = p.k1_rad_per_s - p.nu_rad_per_s_per_nm * force
+    return np.where(speed > 0, num / speed, np.where(num > 0, np.inf, -np.inf))
+
+
+# policy -> unclipped reference (N,) from joint speeds |qdot| (rad/s) and C-force |F_R| (N*m)
+LAWS: dict[str, Law] = {
+    "max": lambda p, speed, force: np.full(speed.shape, p.max_fraction),
+    "min": lambda p, speed, force: np.full(speed.shape, p.min_fraction),
+    "v_vst": lambda p, speed, force: np.where(speed > 0, p.k1_rad_per_s / speed, np.inf),
+    "cf_vst": lambda p, speed, force: np.where(force > 0, p.k2_nm / force, np.inf),
+    "combined": _combined,
+}
+assert tuple(LAWS) == STIFFNESS_POLICIES
 
 
 def stiffness_fraction(p: StiffnessConfig, qdot: np.ndarray, cforce_nm: np.ndarray) -> np.ndarray:
@@ -36,17 +64,5 @@ def stiffness_fraction(p: StiffnessConfig, qdot: np.ndarray, cforce_nm: np.ndarr
     speed = np.abs(np.asarray(qdot, float))
     force = np.abs(np.asarray(cforce_nm, float))
     with np.errstate(divide="ignore", invalid="ignore"):
-        if p.policy == "max":
-            ref = np.full(speed.shape, p.max_fraction)
-        elif p.policy == "min":
-            ref = np.full(speed.shape, p.min_fraction)
-        elif p.policy == "v_vst":
-            ref = np.where(speed > 0, p.k1_rad_per_s / speed, np.inf)
-        elif p.policy == "cf_vst":
-            ref = np.where(force > 0, p.k2_nm / force, np.inf)
-        elif p.policy == "combined":
-            num = p.k1_rad_per_s - p.nu_rad_per_s_per_nm * force
-            ref = np.where(speed > 0, num / speed, np.where(num > 0, np.inf, -np.inf))
-        else:
-            raise ValueError(f"stiffness policy {p.policy!r} is unknown")
+        ref = LAWS[p.policy](p, speed, force)
     return np.clip(ref, p.min_fraction, p.max_fraction)

@@ -18,21 +18,27 @@ import os
 import tempfile
 import warnings
 import weakref
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
-from ..kinematics import ArmKinematics
+from ..robot.kinematics import MOVING_CAPSULES, ArmKinematics
 from .camera_model import PinholeCamera
 from .grid import CSpaceGrid
 from .raycast import ray_capsule_interval
 
 FORMAT_VERSION = 1
-MOVING_LINKS = (2, 3)  # indices into ArmKinematics.capsules(): upper arm, forearm
 _ARRAYS = ("cell_offsets", "pixel", "front_mm", "back_mm", "full_view", "pixel_offsets",
            "pm_cell", "pm_back_mm")
+
+
+# What reading a damaged, truncated or foreign cache file can raise (a bug elsewhere is not
+# turned into a silent rebuild): bad zip or CRC, missing members, bad JSON, stale key
+# (ValueError), short reads, unreadable file.
+UNUSABLE_CACHE_ERRORS = (ValueError, KeyError, OSError, EOFError, zipfile.BadZipFile)
 
 
 class CacheWarning(UserWarning):
@@ -92,7 +98,7 @@ def table_key(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_
         "format": FORMAT_VERSION,
         "grow_m": round(float(grow_m), 9),
         "arm": {"base_height_m": kin.base_height_m, "upper_arm_m": kin.upper_arm_m,
-                "forearm_m": kin.forearm_m, "radius_m": kin.radius_m[list(MOVING_LINKS)].tolist()},
+                "forearm_m": kin.forearm_m, "radius_m": kin.radius_m[list(MOVING_CAPSULES)].tolist()},
         "camera": camera.key(),
         "grid": grid.key(),
     }
@@ -130,7 +136,7 @@ def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, gro
         caps = kin.capsules(q)
         front = np.full((q.shape[0], camera.n_pixels), np.inf)
         back = np.full((q.shape[0], camera.n_pixels), -np.inf)
-        for link in MOVING_LINKS:
+        for link in MOVING_CAPSULES:
             f, b = ray_capsule_interval(origin, dirs, caps.p0[:, link], caps.p1[:, link],
                                         float(caps.radius_m[link]) + grow_m)
             front, back = np.minimum(front, f), np.maximum(back, b)
@@ -237,7 +243,7 @@ def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceG
             table = load_table(path, key, camera, grid)
             _IN_USE[memo_key] = table
             return table, path
-        except Exception as exc:  # corrupt zip, bad CRC, wrong arrays, stale key
+        except UNUSABLE_CACHE_ERRORS as exc:
             warnings.warn(f"depth table cache {path} is unusable ({exc}); rebuilding it",
                           CacheWarning, stacklevel=2)
     else:

@@ -20,7 +20,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .config import JointConfig
+from ..config import JointConfig
 
 
 @dataclass(frozen=True)
@@ -52,6 +52,11 @@ class VSABank:
         self.p2_pa = np.zeros(n)
         self.p1_cmd_pa = np.zeros(n)
         self.p2_cmd_pa = np.zeros(n)
+        # the next control step's substeps, planned by plan_substeps (lists of per-joint floats)
+        self._drive: list[list[float]] = []
+        self._spring: list[list[float]] = []
+        self._q0 = self.neutral_angle_rad.tolist()
+        self._c = self.damping_nms_per_rad.tolist()
 
     # ------------------------------------------------------------------ state
     def reset(self, stiffness_fraction: np.ndarray | float, q: np.ndarray,
@@ -85,8 +90,6 @@ class VSABank:
         p2 = self.p2_cmd_pa + (self.p2_pa - self.p2_cmd_pa) * decay
         self._drive = (self.torque_gain * (p1 - p2)).tolist()
         self._spring = (self.stiffness_gain * (p1 + p2)).tolist()
-        self._q0 = self.neutral_angle_rad.tolist()
-        self._c = self.damping_nms_per_rad.tolist()
         self.p1_pa[:] = p1[-1]
         self.p2_pa[:] = p2[-1]
 

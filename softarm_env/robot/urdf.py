@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from .config import ArmConfig
+from ..config import ArmConfig
 
 _COLOURS = ("0.55 0.55 0.6 1", "0.2 0.4 0.8 1", "0.9 0.6 0.1 1", "0.9 0.6 0.1 1")
 
@@ -22,7 +22,7 @@ def _inertial(mass: float, xyz: str, ixx: float, iyy: float, izz: float) -> str:
 def _shape(geometry: str, xyz: str, rpy: str, colour: str) -> str:
     origin = f'<origin xyz="{xyz}" rpy="{rpy}"/>'
     return (f'<visual>{origin}<geometry>{geometry}</geometry>'
-            f'<material name="c{abs(hash(colour)) % 997}"><color rgba="{colour}"/></material></visual>'
+            f'<material name="c{_COLOURS.index(colour)}"><color rgba="{colour}"/></material></visual>'
             f"<collision>{origin}<geometry>{geometry}</geometry></collision>")
 
 
@@ -52,7 +52,7 @@ def arm_urdf(cfg: ArmConfig) -> str:
             f'<joint name="{j.name}" type="revolute"><parent link="{parent}"/>'
             f'<child link="{j.name}_link"/><origin xyz="{joint_origin}" rpy="0 0 0"/>'
             f'<axis xyz="{axis}"/><limit lower="{j.lower_limit_rad}" upper="{j.upper_limit_rad}" '
-            f'effort="1000" velocity="100"/></joint>')
+            f'effort="{cfg.urdf_effort_limit_nm:g}" velocity="{cfg.urdf_velocity_limit_rad_per_s:g}"/></joint>')
         parent, joint_origin = f"{j.name}_link", f"{max(length, 0.0)} 0 0"
     parts.append("</robot>")
     return "\n".join(parts)

@@ -13,11 +13,10 @@ from collections import deque
 from typing import Iterable
 
 import numpy as np
-import pybullet as pb
 
-from .config import CameraConfig
-from .perception.camera_model import PinholeCamera
-from .sim import PhysicsClient
+from ..config import CameraConfig
+from ..perception.camera_model import PinholeCamera
+from ..sim import PhysicsClient
 
 
 def pinhole_from_config(cfg: CameraConfig) -> PinholeCamera:
@@ -32,10 +31,8 @@ class DepthCamera:
         self.sim = sim
         self.cfg = cfg
         self.model = pinhole_from_config(cfg)
-        self.view = pb.computeViewMatrix(list(cfg.position_m), list(cfg.look_at_m), list(cfg.up),
-                                         physicsClientId=sim.id)
-        self.projection = pb.computeProjectionMatrixFOV(cfg.vertical_fov_deg, self.model.aspect, cfg.near_m,
-                                                        cfg.far_m, physicsClientId=sim.id)
+        self.view = sim.view_matrix(cfg.position_m, cfg.look_at_m, cfg.up)
+        self.projection = sim.projection_matrix(cfg.vertical_fov_deg, self.model.aspect, cfg.near_m, cfg.far_m)
         self.rng = np.random.default_rng(0)
         self._buffer: deque[tuple[np.ndarray, np.ndarray]] = deque(maxlen=cfg.latency_frames + 1)
 
@@ -46,13 +43,10 @@ class DepthCamera:
     def render(self) -> tuple[np.ndarray, np.ndarray]:
         """Noise-free z-depth (H, W) in metres (+inf beyond range) and segmentation ids."""
         cfg = self.cfg
-        _, _, _, zbuf, seg = pb.getCameraImage(cfg.width_px, cfg.height_px, self.view, self.projection,
-                                               renderer=pb.ER_TINY_RENDERER, shadow=0,
-                                               physicsClientId=self.sim.id)
-        z = np.reshape(np.asarray(zbuf, dtype=np.float64), (cfg.height_px, cfg.width_px))
+        z, seg = self.sim.render_depth(cfg.width_px, cfg.height_px, self.view, self.projection)
         depth = cfg.far_m * cfg.near_m / (cfg.far_m - (cfg.far_m - cfg.near_m) * z)
         depth[(z >= 1.0) | (depth > cfg.max_range_m)] = np.inf
-        return depth, np.reshape(np.asarray(seg), (cfg.height_px, cfg.width_px))
+        return depth, seg
 
     def noise_std_m(self, depth_m: np.ndarray) -> np.ndarray:
         return self.cfg.noise_std_base_m + self.cfg.noise_std_per_m2 * depth_m**2

@@ -7,13 +7,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
-from .config import BodyPartConfig
+from ..config import BodyLayoutConfig, BodyPartConfig
+from ..sim import PhysicsClient, Primitive
 from .motions import MotionScript, PersonConfig, ScenarioConfig, arm_chain
-from .sim import PhysicsClient
 
-_COLOUR = [0.95, 0.75, 0.6, 1.0]
+SKIN_RGBA = (0.95, 0.75, 0.6, 1.0)
+TABLE_RGBA = (0.5, 0.35, 0.2, 1.0)
+PARKED_M = (0.0, 0.0, -10.0)  # where parts wait before their first pose (below the floor)
 
 
 def quat_z_to(direction: np.ndarray) -> np.ndarray:
@@ -28,6 +29,10 @@ def quat_z_to(direction: np.ndarray) -> np.ndarray:
     return np.where(w[..., None] < 1e-9, flipped, q / np.maximum(norm, 1e-12))
 
 
+def part_primitive(part: BodyPartConfig) -> Primitive:
+    return Primitive(part.shape, part.radius_m, part.length_m, tuple(part.half_extents_m))
+
+
 @dataclass
 class PartBody:
     body_id: int
@@ -38,47 +43,30 @@ class PartBody:
 class People:
     """All people of a scenario, plus its fixed bodies."""
 
-    def __init__(self, sim: PhysicsClient, scenario: ScenarioConfig,
-                 body_parts: tuple[BodyPartConfig, ...]) -> None:
+    def __init__(self, sim: PhysicsClient, scenario: ScenarioConfig, body_parts: tuple[BodyPartConfig, ...],
+                 layout: BodyLayoutConfig, lateral_friction: float) -> None:
         self.sim = sim
         self.scenario = scenario
+        self.layout = layout
         self.part_cfg = {p.name: p for p in body_parts}
         self.parts: list[PartBody] = []
         self.fixed_body_ids: list[int] = []
         for i, person in enumerate(scenario.people):
             for name in person.parts:
-                self.parts.append(PartBody(self._create(self.part_cfg[name]), self.part_cfg[name], i))
+                part = self.part_cfg[name]
+                body = sim.create_static_body(part_primitive(part), PARKED_M, SKIN_RGBA, part.contact_stiffness_n_per_m,
+                                              part.contact_damping_ns_per_m, lateral_friction)
+                self.parts.append(PartBody(body, part, i))
         for fixed in scenario.fixed_bodies:
-            shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(fixed.half_extents_m), physicsClientId=sim.id)
-            visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=list(fixed.half_extents_m),
-                                          rgbaColor=[0.5, 0.35, 0.2, 1], physicsClientId=sim.id)
-            body = pb.createMultiBody(0.0, shape, visual, basePosition=list(fixed.position_m), physicsClientId=sim.id)
-            pb.changeDynamics(body, -1, contactStiffness=fixed.contact_stiffness_n_per_m,
-                              contactDamping=fixed.contact_damping_ns_per_m, physicsClientId=sim.id)
-            self.fixed_body_ids.append(body)
+            box = Primitive("box", half_extents_m=tuple(fixed.half_extents_m))
+            self.fixed_body_ids.append(sim.create_static_body(
+                box, fixed.position_m, TABLE_RGBA, fixed.contact_stiffness_n_per_m, fixed.contact_damping_ns_per_m,
+                lateral_friction))
         self.body_ids = [p.body_id for p in self.parts]
         self.part_of_body = {p.body_id: p for p in self.parts}
         self.scripts: list[MotionScript] = []
         self.moving = False
-
-    def _create(self, part: BodyPartConfig) -> int:
-        cid = self.sim.id
-        if part.shape == "capsule":
-            col = pb.createCollisionShape(pb.GEOM_CAPSULE, radius=part.radius_m, height=part.length_m, physicsClientId=cid)
-            vis = pb.createVisualShape(pb.GEOM_CAPSULE, radius=part.radius_m, length=part.length_m,
-                                       rgbaColor=_COLOUR, physicsClientId=cid)
-        elif part.shape == "sphere":
-            col = pb.createCollisionShape(pb.GEOM_SPHERE, radius=part.radius_m, physicsClientId=cid)
-            vis = pb.createVisualShape(pb.GEOM_SPHERE, radius=part.radius_m, rgbaColor=_COLOUR, physicsClientId=cid)
-        else:
-            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(part.half_extents_m), physicsClientId=cid)
-            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=list(part.half_extents_m),
-                                       rgbaColor=_COLOUR, physicsClientId=cid)
-        body = pb.createMultiBody(0.0, col, vis, basePosition=[0, 0, -10], physicsClientId=cid)
-        pb.changeDynamics(body, -1, contactStiffness=part.contact_stiffness_n_per_m,
-                          contactDamping=part.contact_damping_ns_per_m, lateralFriction=0.5,
-                          physicsClientId=cid)
-        return body
+        self._plan: list[list[tuple[list[float], list[float]]]] = []
 
     # ------------------------------------------------------------------ motion
     def reset(self, rng: np.random.Generator) -> None:
@@ -103,9 +91,9 @@ class People:
 
     def apply(self, k: int) -> None:
         """Move every part to its planned pose k."""
-        cid = self.sim.id
+        set_pose = self.sim.set_base_pose
         for part, (pos, quat) in zip(self.parts, self._plan[k]):
-            pb.resetBasePositionAndOrientation(part.body_id, pos, quat, physicsClientId=cid)
+            set_pose(part.body_id, pos, quat)
 
     def _person_poses(self, person: PersonConfig, point: np.ndarray):
         """Positions and quaternions (T, 3) and (T, 4) of the person's parts, in
@@ -127,7 +115,9 @@ class People:
         yaw = np.arctan2(facing[:, 1], facing[:, 0])
         side = np.stack([-facing[:, 1], facing[:, 0], np.zeros(n)], axis=-1)
         facing3 = np.concatenate([facing, np.zeros((n, 1))], axis=-1)
-        torso_c = shoulder + np.array([0.0, 0.0, -0.3]) - 0.2 * side - 0.05 * facing3
+        lay = self.layout
+        torso_c = (shoulder + np.array([0.0, 0.0, -lay.torso_below_shoulder_m]) - lay.torso_sideways_m * side
+                   - lay.torso_behind_shoulder_m * facing3)
         yaw_quat = np.stack([np.zeros(n), np.zeros(n), np.sin(yaw / 2), np.cos(yaw / 2)], axis=-1)
         upright = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
         geometry = {
@@ -135,7 +125,7 @@ class People:
             "forearm": (0.5 * (elbow + wrist), quat_z_to(wrist - elbow)),
             "hand": (wrist + 0.5 * hand_len * fore_dir, quat_z_to(fore_dir)),
             "torso": (torso_c, yaw_quat),
-            "head": (torso_c + np.array([0.0, 0.0, 0.45]), upright),
+            "head": (torso_c + np.array([0.0, 0.0, lay.head_above_torso_m]), upright),
         }
         return [geometry[name][0] for name in person.parts], [geometry[name][1] for name in person.parts]
 

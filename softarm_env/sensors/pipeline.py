@@ -1,5 +1,7 @@
 """The sensing pipeline of one env: cameras -> O_DM frames -> C-obstacle and distances.
 
+Camera frames are due at the cameras' own rates; between frames the last C-obstacle holds.
+
 Owns the pybullet-side cameras and the pure-numpy perception objects; builds or loads the
 cached depth tables at construction.
 """
@@ -11,13 +13,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..config import PerceptionConfig
+from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
+from ..perception.depth_table import inflation_m
+from ..perception.distance import distance_to_segments, grey_segments
+from ..robot.kinematics import ArmKinematics
+from ..sim import PhysicsClient
 from .camera import DepthCamera
-from .config import PerceptionConfig
-from .kinematics import ArmKinematics
-from .perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
-from .perception.depth_table import MOVING_LINKS, inflation_m
-from .perception.distance import distance_to_segments, grey_segments
-from .sim import PhysicsClient
 
 
 @dataclass(frozen=True)
@@ -29,8 +31,18 @@ class Percept:
     cartesian_distance_m: float    # back-projected distance estimate (m)
     frame_time_s: float            # capture time of the frames in use (s)
 
+    def info(self) -> dict:
+        """The env's info keys for this percept."""
+        return {"d_min_m": self.d_min_m, "cartesian_distance_m": self.cartesian_distance_m,
+                "c_obstacle_cells_near": int(self.near.in_obstacle.sum()), "frame_time_s": self.frame_time_s}
 
-class Perception:
+
+# info keys without perception
+NO_PERCEPT_INFO = {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0,
+                   "frame_time_s": np.nan}
+
+
+class SensingPipeline:
     def __init__(self, sim: PhysicsClient, cfg: PerceptionConfig, kin: ArmKinematics,
                  progress: bool = True, keep_depth_frames: bool = False) -> None:
         """keep_depth_frames: render every frame even with no person in the world (for a
@@ -90,11 +102,10 @@ class Perception:
             return Percept(near=NeighbourhoodResult(nothing, np.zeros(0, bool), np.zeros(0)),
                            d_min_m=np.inf, cartesian_distance_m=np.inf, frame_time_s=self.frame_time_s)
         near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True, with_d_min=False)
-        caps = self.kin.capsules(q)
-        links = list(MOVING_LINKS)
+        caps = self.kin.moving_capsules(q)
         # several cameras: the unknown region is the intersection of each camera's obstacle
         # plus grey area, so its distance is at least the largest per-camera one
-        cart = max(distance_to_segments(caps.p0[0, links], caps.p1[0, links], caps.radius_m[links], near, far)
+        cart = max(distance_to_segments(caps.p0[0], caps.p1[0], caps.radius_m, near, far)
                    for near, far in self._segments)
         return Percept(near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart,
                        frame_time_s=self.frame_time_s)

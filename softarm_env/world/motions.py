@@ -6,53 +6,46 @@ person's wrist, or the whole person) from its start.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from importlib import resources
-from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 import yaml
+from pydantic import Field
 
-from .config import BODY_PART_NAMES as PART_NAMES
-from .config import ConfigError, _build
-
-
-
-@dataclass(frozen=True)
-class MotionConfig:
-    kind: str = field(default="static", metadata={"choices": ("static", "approach", "pass_through",
-                                                              "reach_and_retreat", "random_waypoints")})
-    moves: str = field(default="hand", metadata={"choices": ("hand", "body")})
-    end_m: tuple[float, ...] = (0.0, 0.0, 0.0)
-    speed_m_per_s: float = field(default=0.5, metadata={"range": (0.0, 10.0)})
-    start_delay_s: float = field(default=0.0, metadata={"range": (0.0, 3600.0)})
-    hold_s: float = field(default=1.0, metadata={"range": (0.0, 3600.0)})
-    n_waypoints: int = field(default=5, metadata={"range": (1, 1000)})
-    box_low_m: tuple[float, ...] = (0.0, -0.5, 0.2)
-    box_high_m: tuple[float, ...] = (0.6, 0.5, 0.8)
+from ..config import ConfigError, Coord, Settings, Vec3, read_yaml, validate
+from ..names import BodyPartName, MotionKind, MotionMover
 
 
-@dataclass(frozen=True)
-class PersonConfig:
-    parts: tuple[str, ...] = ("hand", "forearm")
-    shoulder_m: tuple[float, ...] = (0.4, -0.8, 0.6)
-    wrist_m: tuple[float, ...] = (0.4, -0.4, 0.45)
-    motion: MotionConfig = field(default_factory=MotionConfig)
+class MotionConfig(Settings):
+    kind: MotionKind = "static"
+    moves: MotionMover = "hand"
+    end_m: Vec3 = (0.0, 0.0, 0.0)
+    speed_m_per_s: float = Field(0.5, ge=0.0, le=10.0)
+    start_delay_s: float = Field(0.0, ge=0.0, le=3600.0)
+    hold_s: float = Field(1.0, ge=0.0, le=3600.0)
+    n_waypoints: int = Field(5, ge=1, le=1000)
+    box_low_m: Vec3 = (0.0, -0.5, 0.2)
+    box_high_m: Vec3 = (0.6, 0.5, 0.8)
 
 
-@dataclass(frozen=True)
-class FixedBodyConfig:
+class PersonConfig(Settings):
+    parts: tuple[BodyPartName, ...] = ("hand", "forearm")
+    shoulder_m: Vec3 = (0.4, -0.8, 0.6)
+    wrist_m: Vec3 = (0.4, -0.4, 0.45)
+    motion: MotionConfig = MotionConfig()
+
+
+class FixedBodyConfig(Settings):
     """A static box (table, wall) in the workspace."""
 
-    position_m: tuple[float, ...] = (0.5, 0.0, 0.1)
-    half_extents_m: tuple[float, ...] = (0.1, 0.1, 0.1)
-    contact_stiffness_n_per_m: float = field(default=75e3, metadata={"range": (1.0, 1e9)})
-    contact_damping_ns_per_m: float = field(default=100.0, metadata={"range": (0.0, 1e7)})
+    position_m: Vec3 = (0.5, 0.0, 0.1)
+    half_extents_m: tuple[Coord, Coord, Coord] = (0.1, 0.1, 0.1)
+    contact_stiffness_n_per_m: float = Field(75e3, ge=1.0, le=1e9)
+    contact_damping_ns_per_m: float = Field(100.0, ge=0.0, le=1e7)
 
 
-@dataclass(frozen=True)
-class ScenarioConfig:
+class ScenarioConfig(Settings):
     people: tuple[PersonConfig, ...] = ()
     fixed_bodies: tuple[FixedBodyConfig, ...] = ()
 
@@ -60,22 +53,29 @@ class ScenarioConfig:
 def load_scenario(name: str, scenarios_file: str = "") -> ScenarioConfig:
     """The named scenario from the built-in library or from `scenarios_file`."""
     if scenarios_file:
-        path = Path(scenarios_file)
-        if not path.is_file():
-            raise ConfigError(f"people.scenarios_file {scenarios_file!r} does not exist")
-        text = path.read_text(encoding="utf-8")
+        library: Any = read_yaml(scenarios_file, "people.scenarios_file")
+        where = f"{scenarios_file!r}"
     else:
-        text = resources.files("softarm_env").joinpath("scenarios.yaml").read_text(encoding="utf-8")
-    library: Mapping[str, Any] = yaml.safe_load(text) or {}
+        text = resources.files("softarm_env.world").joinpath("scenarios.yaml").read_text(encoding="utf-8")
+        library, where = yaml.safe_load(text), "the built-in scenario library"
+    library = library or {}
+    if not isinstance(library, Mapping):
+        raise ConfigError(f"scenario file {where} must hold a mapping of scenario names")
     if name not in library:
-        raise ConfigError(f"people.scenario = {name!r} is not in the scenario library; "
-                          f"known: {sorted(library)}")
-    scenario = _build(ScenarioConfig, library[name] or {}, f"scenario {name!r}")
-    for i, person in enumerate(scenario.people):
-        bad = [p for p in person.parts if p not in PART_NAMES]
-        if bad:
-            raise ConfigError(f"scenario {name!r}.people[{i}].parts has unknown {bad}; known {list(PART_NAMES)}")
-    return scenario
+        raise ConfigError(f"people.scenario = {name!r} is not in {where}; known: {sorted(library)}")
+    return validate(ScenarioConfig, library[name] or {}, where=f"scenario {name!r} in {where}")
+
+
+PathMaker = Callable[[np.ndarray, np.ndarray, MotionConfig, np.random.Generator], np.ndarray]
+# motion kind -> the waypoints (K, 3) of its path, from the start and end points (m)
+_PATHS: dict[str, PathMaker] = {
+    "static": lambda start, end, cfg, rng: start[None, :],
+    "approach": lambda start, end, cfg, rng: np.vstack([start, end]),
+    "pass_through": lambda start, end, cfg, rng: np.vstack([start, end]),
+    "reach_and_retreat": lambda start, end, cfg, rng: np.vstack([start, end, end, start]),
+    "random_waypoints": lambda start, end, cfg, rng: np.vstack(
+        [start, rng.uniform(cfg.box_low_m, cfg.box_high_m, size=(cfg.n_waypoints, 3))]),
+}
 
 
 class MotionScript:
@@ -84,16 +84,7 @@ class MotionScript:
     def __init__(self, cfg: MotionConfig, start_m: np.ndarray, rng: np.random.Generator) -> None:
         self.cfg = cfg
         self.start = np.asarray(start_m, float)
-        end = np.asarray(cfg.end_m, float)
-        if cfg.kind == "random_waypoints":
-            pts = rng.uniform(cfg.box_low_m, cfg.box_high_m, size=(cfg.n_waypoints, 3))
-            self.path = np.vstack([self.start, pts])
-        elif cfg.kind == "reach_and_retreat":
-            self.path = np.vstack([self.start, end, end, self.start])
-        elif cfg.kind in ("approach", "pass_through"):
-            self.path = np.vstack([self.start, end])
-        else:
-            self.path = self.start[None, :]
+        self.path = _PATHS[cfg.kind](self.start, np.asarray(cfg.end_m, float), cfg, rng)
         seg = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
         speed = max(cfg.speed_m_per_s, 1e-9)
         durations = seg / speed

@@ -15,7 +15,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import ArmConfig
+from ..config import ArmConfig
+from ..names import N_JOINTS
+
+# The arm's primitives, in the order `ArmKinematics.capsules` returns them. The column is
+# pybullet's base link (-1); capsule i >= 1 is pybullet link i - 1 (link index = joint index).
+CAPSULE_NAMES = ("column", "yaw_housing", "upper_arm", "forearm")
+# The links that move with q (the column and the yaw housing stay where they are).
+MOVING_CAPSULES = (2, 3)
+MOVING_LINK_INDICES = tuple(i - 1 for i in MOVING_CAPSULES)
 
 
 @dataclass(frozen=True)
@@ -36,7 +44,7 @@ class ArmKinematics:
 
     def __init__(self, cfg: ArmConfig, gravity_m_per_s2: float = 9.81) -> None:
         self.cfg = cfg
-        j1, j2, j3 = cfg.joints
+        j1, j2, j3 = cfg.joints  # N_JOINTS = 3: the formulas below are those of this arm
         self.base_height_m = cfg.base_height_m
         self.upper_arm_m = j2.link_length_m
         self.forearm_m = j3.link_length_m
@@ -46,7 +54,7 @@ class ArmKinematics:
         self.upper_limit_rad = np.array([j.upper_limit_rad for j in cfg.joints])
         self.radius_m = np.array(
             [cfg.base_radius_m, j1.link_radius_m, j2.link_radius_m, j3.link_radius_m])
-        self.link_names = ("column", j1.name, j2.name, j3.name)
+        self.link_names = CAPSULE_NAMES
 
     def points(self, q: np.ndarray) -> dict[str, np.ndarray]:
         """Shoulder, elbow and tip positions (..., 3) for joint angles q (..., 3) in rad."""
@@ -71,6 +79,13 @@ class ArmKinematics:
         p0 = np.stack([floor, pts["shoulder"], pts["shoulder"], pts["elbow"]], axis=1)
         p1 = np.stack([pts["shoulder"], pts["shoulder"], pts["elbow"], pts["tip"]], axis=1)
         return Capsules(p0=p0, p1=p1, radius_m=self.radius_m, names=self.link_names)
+
+    def moving_capsules(self, q: np.ndarray) -> Capsules:
+        """The moving links' primitives only (upper arm, forearm) for configurations q (N, 3)."""
+        caps = self.capsules(q)
+        idx = list(MOVING_CAPSULES)
+        return Capsules(p0=caps.p0[:, idx], p1=caps.p1[:, idx], radius_m=caps.radius_m[idx],
+                        names=tuple(CAPSULE_NAMES[i] for i in idx))
 
     def lowest_point_m(self, q: np.ndarray) -> np.ndarray:
         """Lowest height (N,) of the moving links' surfaces (m), for floor clearance."""

@@ -1,0 +1,77 @@
+"""The action codec: what an action of SoftArmHRC-v0 means and how it becomes a command.
+
+An action is Box[-1, 1]^6 in *normalised command units*: per joint a torque command u_tau
+(tau = u_tau * max torque) and a stiffness command u_s (fraction = s_min + (u_s + 1)/2
+(1 - s_min)). In "residual" mode the command is clip(base + beta * action, -1, 1), base the
+baseline controller's command in the same units; in "absolute" mode it is the action.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from .names import N_ACTIONS, N_JOINTS, ActionMode
+
+
+class ActionCodec:
+    """check -> mix with the base command -> decode to (torque N*m, stiffness N*m/rad)."""
+
+    def __init__(self, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: np.ndarray,
+                 min_stiffness_fraction: float, mode: ActionMode, residual_scale: float) -> None:
+        self.max_torque_nm = np.asarray(max_torque_nm, float)
+        self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
+        self.min_stiffness_fraction = float(min_stiffness_fraction)
+        self.mode = mode
+        self.residual = mode == "residual"
+        self.residual_scale = float(residual_scale)
+        self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS,), dtype=np.float32)
+
+    def check(self, action: Any) -> np.ndarray:
+        """The action as a float64 array (6,) clipped to [-1, 1] (Gymnasium's convention for
+        finite out-of-range values). ValueError for a wrong shape, a complex, non-numeric or
+        non-finite entry, naming it."""
+        raw = np.asarray(action)
+        if raw.dtype.kind not in "biuf":
+            raise ValueError(f"action must be real numbers, got dtype {raw.dtype}: {action!r}")
+        a = raw.astype(np.float64)
+        if a.shape != self.space.shape:
+            raise ValueError(f"action has shape {a.shape}; expected {self.space.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action has non-finite entries at {np.flatnonzero(~np.isfinite(a)).tolist()}: {a}")
+        return np.clip(a, -1.0, 1.0)
+
+    def mix(self, base_command: np.ndarray, action: np.ndarray) -> np.ndarray:
+        """The command (6,) an already checked action gives on top of the base command."""
+        if self.residual:
+            return np.clip(base_command + self.residual_scale * action, -1.0, 1.0)
+        return action
+
+    def decode(self, command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(desired torque (3,) N*m, desired stiffness (3,) N*m/rad) from a command in [-1, 1]."""
+        s_min = self.min_stiffness_fraction
+        torque = command[:N_JOINTS] * self.max_torque_nm
+        fraction = s_min + 0.5 * (command[N_JOINTS:] + 1.0) * (1.0 - s_min)
+        return torque, fraction * self.max_stiffness_nm_per_rad
+
+    def encode(self, torque_nm: np.ndarray, stiffness_fraction: np.ndarray) -> np.ndarray:
+        """The command (6,) for a torque (N*m) and a stiffness fraction, clipped to [-1, 1]
+        (inverse of decode inside the range)."""
+        s_min = self.min_stiffness_fraction
+        u_tau = np.asarray(torque_nm) / self.max_torque_nm
+        if s_min < 1:
+            u_s = 2.0 * (np.asarray(stiffness_fraction) - s_min) / (1.0 - s_min) - 1.0
+        else:
+            u_s = np.ones(N_JOINTS)
+        return np.clip(np.concatenate([u_tau, u_s]), -1.0, 1.0)
+
+    def action_for(self, command: np.ndarray, base_command: np.ndarray) -> np.ndarray:
+        """The action (6,) that makes the env apply `command` given the base command (in
+        residual mode clipped to +-1, i.e. within +-beta of the base)."""
+        if not self.residual:
+            return np.asarray(command, float)
+        if self.residual_scale == 0:
+            return np.zeros(N_ACTIONS)
+        return np.clip((np.asarray(command) - base_command) / self.residual_scale, -1.0, 1.0)

@@ -1,0 +1,32 @@
+"""Every enumeration and count of the package, defined once.
+
+`Literal` types are the source; `get_args(T)` gives their values where a tuple is needed
+(CLI choices, dispatch-table checks), so a name is never spelled in two lists.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, get_args
+
+N_JOINTS = 3  # the SoftArm: base yaw, shoulder pitch, elbow pitch
+N_ACTIONS = 2 * N_JOINTS  # per joint a torque and a stiffness command
+
+JointAxis = Literal["yaw", "pitch"]
+ActionMode = Literal["absolute", "residual"]
+CForceVariant = Literal["none", "static", "md", "pd", "cog"]
+StiffnessPolicy = Literal["max", "min", "v_vst", "cf_vst", "combined"]
+# Named stiffness set-ups of the paper's Table I (plus the combined law): see control.stiffness.PRESETS
+StiffnessPreset = Literal["max", "min", "v_vst", "cf_vsta", "cf_vstb", "combined"]
+CostKind = Literal["limit_exceeded", "limit_ratio"]
+ForceLimitKind = Literal["transient", "quasi_static"]
+BodyPartName = Literal["hand", "forearm", "upper_arm", "head", "torso"]
+BodyPartShape = Literal["capsule", "sphere", "box"]
+MotionKind = Literal["static", "approach", "pass_through", "reach_and_retreat", "random_waypoints"]
+MotionMover = Literal["hand", "body"]  # the wrist moves (elbow by IK), or the whole person
+TruncationReason = Literal["time_limit", "physics_blowup"]
+
+CFORCE_VARIANTS: tuple[str, ...] = get_args(CForceVariant)
+STIFFNESS_POLICIES: tuple[str, ...] = get_args(StiffnessPolicy)
+STIFFNESS_PRESETS: tuple[str, ...] = get_args(StiffnessPreset)
+BODY_PART_NAMES: tuple[str, ...] = get_args(BodyPartName)
+ACTION_MODES: tuple[str, ...] = get_args(ActionMode)

@@ -1,0 +1,133 @@
+"""The observation spec: ONE list of slots, from which the Box, `obs_slices` and the
+README's table all come.
+
+A slot has a name (with its unit), a width, a meaning, its bounds (from the config) and how
+to read it (from the env's `Readings` of the present step). Values are clipped to the
+bounds; +inf distances (nothing seen) read as the camera range.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from gymnasium import spaces
+
+from .config import EnvConfig
+from .names import N_ACTIONS, N_JOINTS
+
+
+@dataclass(frozen=True)
+class Readings:
+    """What the observation is made of at one step (float64, SI units)."""
+
+    q_rad: np.ndarray
+    qdot_rad_per_s: np.ndarray
+    stiffness_fraction: np.ndarray
+    target_rad: np.ndarray
+    d_min_m: float
+    cartesian_distance_m: float
+    cforce_nm: np.ndarray
+    base_action: np.ndarray
+
+
+@dataclass(frozen=True)
+class BoundsContext:
+    """Numbers the slot bounds depend on."""
+
+    lower_limit_rad: np.ndarray
+    upper_limit_rad: np.ndarray
+    max_range_m: float
+    cfg: EnvConfig
+
+
+Bounds = Callable[[BoundsContext], tuple[np.ndarray, np.ndarray]]
+
+
+@dataclass(frozen=True)
+class Slot:
+    name: str
+    width: int
+    meaning: str
+    bounds: Bounds
+    read: Callable[[Readings], np.ndarray | float]
+
+
+def _box(lo: float, hi: float, width: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.full(width, lo), np.full(width, hi)
+
+
+SLOTS: tuple[Slot, ...] = (
+    Slot("joint_angle_rad", N_JOINTS, "joint angles q, rad",
+         lambda c: (c.lower_limit_rad - c.cfg.observation.joint_angle_slack_rad,
+                    c.upper_limit_rad + c.cfg.observation.joint_angle_slack_rad),
+         lambda r: r.q_rad),
+    Slot("joint_speed_rad_per_s", N_JOINTS, "joint speeds, rad/s",
+         lambda c: _box(-c.cfg.sim.blowup_joint_speed_rad_per_s, c.cfg.sim.blowup_joint_speed_rad_per_s, N_JOINTS),
+         lambda r: r.qdot_rad_per_s),
+    Slot("stiffness_fraction", N_JOINTS, "joint stiffness, fraction of the maximum",
+         lambda c: _box(0.0, 1.0, N_JOINTS), lambda r: r.stiffness_fraction),
+    Slot("target_angle_rad", N_JOINTS, "target configuration, rad",
+         lambda c: (c.lower_limit_rad, c.upper_limit_rad), lambda r: r.target_rad),
+    Slot("d_min_m", 1, "depth-space distance estimate at q's grid cell, m (max range = nothing seen)",
+         lambda c: _box(-c.max_range_m, c.max_range_m, 1), lambda r: r.d_min_m),
+    Slot("cartesian_distance_m", 1, "back-projected arm-to-person distance estimate, m",
+         lambda c: _box(0.0, c.max_range_m, 1), lambda r: r.cartesian_distance_m),
+    Slot("cforce_nm", N_JOINTS, "the baseline's C-force F_R per joint, N·m",
+         lambda c: _box(-c.cfg.observation.cforce_limit_nm, c.cfg.observation.cforce_limit_nm, N_JOINTS),
+         lambda r: r.cforce_nm),
+    Slot("base_action", N_ACTIONS, "the baseline's command in normalised command units",
+         lambda c: _box(-1.0, 1.0, N_ACTIONS), lambda r: r.base_action),
+)
+
+
+def obs_slices(slots: tuple[Slot, ...] = SLOTS) -> dict[str, slice]:
+    """name -> slice of the flat observation."""
+    out, start = {}, 0
+    for slot in slots:
+        out[slot.name] = slice(start, start + slot.width)
+        start += slot.width
+    return out
+
+
+class ObservationSpec:
+    """The flat state observation: its Box and its assembly from `Readings`."""
+
+    def __init__(self, context: BoundsContext, slots: tuple[Slot, ...] = SLOTS) -> None:
+        self.slots = slots
+        self.slices = obs_slices(slots)
+        self.max_range_m = context.max_range_m
+        bounds = [slot.bounds(context) for slot in slots]
+        self.low = np.concatenate([lo for lo, _ in bounds]).astype(np.float32)
+        self.high = np.concatenate([hi for _, hi in bounds]).astype(np.float32)
+        self.space = spaces.Box(self.low, self.high, dtype=np.float32)
+
+    def assemble(self, readings: Readings) -> np.ndarray:
+        """The observation (float32) for these readings, clipped to the bounds."""
+        obs = np.concatenate([np.asarray(slot.read(readings), dtype=np.float64).reshape(-1) for slot in self.slots])
+        obs = np.nan_to_num(obs, posinf=self.max_range_m, neginf=-self.max_range_m)
+        return np.clip(obs, self.low, self.high).astype(np.float32)
+
+
+def observation_space(spec: ObservationSpec, cfg: EnvConfig, has_perception: bool,
+                      max_range_m: float) -> spaces.Space:
+    """The state Box, or with observation.include_depth_image a Dict of it ("state") and
+    camera 0's depth image ("depth", (1, H, W) in m)."""
+    if not cfg.observation.include_depth_image:
+        return spec.space
+    if not has_perception:
+        raise ValueError("observation.include_depth_image needs perception.enabled: true")
+    cam = cfg.perception.cameras[0]
+    depth = spaces.Box(0.0, max_range_m, shape=(1, cam.height_px, cam.width_px), dtype=np.float32)
+    return spaces.Dict({"state": spec.space, "depth": depth})
+
+
+def markdown_table(slots: tuple[Slot, ...] = SLOTS) -> str:
+    """The README's observation table."""
+    lines = ["| index | name | meaning |", "|---|---|---|"]
+    for slot in slots:
+        s = obs_slices(slots)[slot.name]
+        index = str(s.start) if slot.width == 1 else f"{s.start}–{s.stop - 1}"
+        lines.append(f"| {index} | `{slot.name}` | {slot.meaning} |")
+    return "\n".join(lines)

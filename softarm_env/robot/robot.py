@@ -1,0 +1,133 @@
+"""The SoftArm in a pybullet world: its body, its VSA joints, and the physics substep loop.
+
+`ArmBody` is the pybullet body (joint state in, joint torques out, contacts); velocity
+motors are disabled at load, so the only joint torques are the ones applied, and pybullet
+keeps a torque for one step only, so the loop re-applies it at every physics substep.
+`SoftArmRobot` composes the body, the muscle pairs (`VSABank`), the kinematic model and
+the pressure lag, and runs one control step as `substeps` physics steps.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+
+from ..config import ArmConfig, SimConfig
+from ..names import N_JOINTS
+from ..sim import Contact, PhysicsClient
+from .kinematics import ArmKinematics
+from .urdf import arm_urdf
+from .vsa import Allocation, VSABank
+
+BeforeSubstep = Callable[[int], None]               # k: pose the world for substep k
+ContactSink = Callable[[float, list[Contact]], None]  # (time s, contacts of that substep)
+
+
+class ArmBody:
+    """Joint-level access to the arm body loaded from the generated URDF."""
+
+    def __init__(self, sim: PhysicsClient, cfg: ArmConfig, lateral_friction: float) -> None:
+        self.sim = sim
+        self.body_id = sim.load_urdf_text(arm_urdf(cfg))
+        self.joint_indices = list(range(sim.num_joints(self.body_id)))
+        sim.set_link_dynamics(self.body_id, [-1] + self.joint_indices, lateral_friction,
+                              cfg.contact_stiffness_n_per_m, cfg.contact_damping_ns_per_m)
+        sim.disable_velocity_motors(self.body_id, self.joint_indices)
+
+    def reset(self, q_rad: np.ndarray, qdot_rad_per_s: np.ndarray | None = None) -> None:
+        qdot = np.zeros(N_JOINTS) if qdot_rad_per_s is None else qdot_rad_per_s
+        self.sim.reset_joint_states(self.body_id, self.joint_indices, q_rad, qdot)
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Joint angles (3,) in rad and speeds (3,) in rad/s."""
+        q, qdot = self.sim.joint_states(self.body_id, self.joint_indices)
+        return np.array(q), np.array(qdot)
+
+    def joint_state_lists(self) -> tuple[list[float], list[float]]:
+        """Joint angles and speeds as Python lists (the physics loop's fast path)."""
+        return self.sim.joint_states(self.body_id, self.joint_indices)
+
+    def apply_torques(self, torque_nm) -> None:
+        """Joint torques (N*m, array or list) for the next physics step only."""
+        forces = torque_nm.tolist() if isinstance(torque_nm, np.ndarray) else torque_nm
+        self.sim.set_joint_torques(self.body_id, self.joint_indices, forces)
+
+    def contacts(self) -> list[Contact]:
+        """Contacts of the moving links from the last step."""
+        return self.sim.contacts(self.body_id)
+
+    def link_world_positions(self) -> np.ndarray:
+        """Link frame origins (3, 3) in the world frame (m)."""
+        return self.sim.link_world_positions(self.body_id, self.joint_indices)
+
+
+class SoftArmRobot:
+    """The arm body, its VSA bank and kinematics; one control step = `substeps` physics
+    steps with the VSA torque re-applied at each, pressures following their commands
+    through the first-order lag (closed form per control step)."""
+
+    def __init__(self, sim: PhysicsClient, arm_cfg: ArmConfig, sim_cfg: SimConfig,
+                 holdable_torque_fraction: float) -> None:
+        self.sim = sim
+        self.kinematics = ArmKinematics(arm_cfg, sim_cfg.gravity_m_per_s2)
+        self.vsa = VSABank(arm_cfg.joints)
+        self.body = ArmBody(sim, arm_cfg, sim_cfg.lateral_friction)
+        self.physics_dt_s = sim_cfg.physics_dt_s
+        self.substeps = sim_cfg.substeps
+        self.blowup_speed_rad_per_s = sim_cfg.blowup_joint_speed_rad_per_s
+        self.holdable_torque_fraction = holdable_torque_fraction
+        self._lag = self.vsa.lag_factor(sim_cfg.physics_dt_s)
+        self.q = np.zeros(N_JOINTS)
+        self.qdot = np.zeros(N_JOINTS)
+
+    def holdable(self, q: np.ndarray) -> np.ndarray:
+        """Whether q (N, 3) can be held against gravity at full stiffness within the
+        holdable fraction of the torque range: (N,) bool."""
+        lo, hi = self.vsa.torque_range_nm(self.vsa.max_pressure_pa, q)
+        g = self.kinematics.gravity_torque(q)
+        m = self.holdable_torque_fraction
+        return np.all((g >= m * lo) & (g <= m * hi), axis=-1)
+
+    def reset(self, q_rad: np.ndarray) -> None:
+        """Place the arm at rest at q, full stiffness, pressures holding it against gravity."""
+        self.body.reset(q_rad)
+        self.vsa.reset(1.0, q_rad, self.kinematics.gravity_torque(q_rad))
+        self.q, self.qdot = self.body.joint_state()
+
+    def command(self, torque_nm: np.ndarray, stiffness_nm_per_rad: np.ndarray) -> Allocation:
+        """Pressure commands for the desired torque and stiffness at the present q."""
+        alloc = self.vsa.allocate(torque_nm, stiffness_nm_per_rad, self.q)
+        self.vsa.command(alloc)
+        return alloc
+
+    def run_control_step(self, t0_s: float, before_substep: BeforeSubstep | None,
+                         on_contacts: ContactSink) -> tuple[float, bool]:
+        """Advance one control step from time t0_s; returns (time at its end in s, whether
+        the physics blew up: a non-finite state or a joint faster than the blow-up speed)."""
+        dt, limit = self.physics_dt_s, self.blowup_speed_rad_per_s
+        q, qdot = self.q.tolist(), self.qdot.tolist()
+        body, vsa, sim = self.body, self.vsa, self.sim
+        vsa.plan_substeps(self.substeps, self._lag)
+        t_s, blowup = t0_s, False
+        for k in range(self.substeps):
+            t_s += dt
+            if before_substep is not None:
+                before_substep(k)
+            body.apply_torques(vsa.substep_torque(k, q, qdot))
+            sim.step()
+            q, qdot = body.joint_state_lists()
+            contacts = body.contacts()
+            if contacts:
+                on_contacts(t_s, contacts)
+            if not all(math.isfinite(v) and abs(v) <= limit for v in qdot) or not all(map(math.isfinite, q)):
+                blowup = True
+                break
+        self.q = np.nan_to_num(np.array(q))
+        self.qdot = np.nan_to_num(np.array(qdot))
+        return t_s, blowup
+
+    @property
+    def stiffness_fraction(self) -> np.ndarray:
+        return self.vsa.stiffness_fraction

@@ -1,0 +1,7 @@
+"""Sensors: the simulated depth cameras (rendered through the sim) and the sensing pipeline
+that turns their frames into the C-obstacle and distance estimates the controllers read."""
+
+from .camera import DepthCamera
+from .pipeline import NO_PERCEPT_INFO, Percept, SensingPipeline
+
+__all__ = ["NO_PERCEPT_INFO", "DepthCamera", "Percept", "SensingPipeline"]
