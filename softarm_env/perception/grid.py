@@ -20,6 +20,8 @@ class CSpaceGrid:
         self.axes = [np.linspace(lo, hi, n) for lo, hi, n in zip(self.lower_rad, self.upper_rad, self.shape)]
         self.step_rad = span / (np.array(self.shape) - 1)
         self.n_cells = int(np.prod(self.shape))
+        self._stencils: dict[float, np.ndarray] = {}              # radius -> index offsets
+        self._cell_neighbourhoods: dict[tuple[int, float], np.ndarray] = {}  # (cell, radius) -> cells
 
     def cells(self) -> np.ndarray:
         """All cell centres (n_cells, 3), rad."""
@@ -37,7 +39,7 @@ class CSpaceGrid:
     def _stencil(self, radius_rad: float) -> np.ndarray:
         """Index offsets (M, 3) of every cell that can lie within radius_rad of a point in
         the cell at offset 0 (cached per radius)."""
-        cache = self.__dict__.setdefault("_stencils", {})
+        cache = self._stencils
         if radius_rad not in cache:
             reach = np.ceil(radius_rad / self.step_rad + 0.5).astype(int)
             axes = [np.arange(-r, r + 1) for r in reach]
@@ -61,7 +63,7 @@ class CSpaceGrid:
     def cell_neighbourhood(self, cell: int, radius_rad: float) -> np.ndarray:
         """Flat indices of the cells within radius_rad of the centre of `cell` (memoised:
         the online C-obstacle query snaps q to its cell)."""
-        memo = self.__dict__.setdefault("_cell_neighbourhoods", {})
+        memo = self._cell_neighbourhoods
         key = (int(cell), float(radius_rad))
         if key not in memo:
             if len(memo) > 200_000:
