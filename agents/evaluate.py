@@ -2,12 +2,16 @@
 
     python -m agents.evaluate vst        [--out results/vst]   # Table I: stiffness laws
     python -m agents.evaluate avoidance  [--out results/avoidance]  # C-force variants
+    python -m agents.evaluate scenarios  [--out results/scenarios]  # the baseline among people
 
 `vst`: for MAX, MIN, V-VST, CF-VSTa, CF-VSTb (with the MD C-force): a free step response
 (overshoot, mean error: performance), a fast hand hitting the held arm, the arm clamping a
 hand on a table, and the arm crashing into a hand held across its path with the C-force
 kept out of the torque (peak force, impulse over the 3 s after the first impact).
 `avoidance`: the point-to-point task past a static hand for each C-force variant.
+`scenarios`: the default baseline on the named people scenarios, random start and target
+(seeds 0..N-1, 8 s limit): success rate, time to target, impulse, stuck (timed out far
+from the target).
 Existing output files are never overwritten unless --overwrite is given.
 """
 
@@ -157,14 +161,57 @@ def avoidance(out: Path, overwrite: bool) -> list[dict]:
     return rows
 
 
+SCENARIOS = ("static_hand", "hand_approach_slow", "person_pass_through", "reach_and_retreat", "random_waypoints")
+
+
+def scenarios(out: Path, overwrite: bool, episodes: int = 10, config: str | None = None) -> list[dict]:
+    table = out / "scenarios_table.json"
+    _guard([table], overwrite)
+    rows = []
+    for scenario in tqdm(SCENARIOS, desc="scenarios"):
+        env = gym.make("SoftArmHRC-v0", config=config,
+                       overrides={"people": {"scenario": scenario}, "task": {"time_limit_s": 8.0}})
+        policy = BaselinePolicy(env)
+        results = []
+        for seed in range(episodes):
+            obs, info = env.reset(seed=seed)
+            steps, impulse = 0, 0.0
+            while True:
+                obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+                steps, impulse = steps + 1, impulse + info["impulse_ns"]
+                if terminated or truncated:
+                    break
+            results.append((bool(info["is_success"]), steps * env.unwrapped.dt, impulse))
+        env.close()
+        ok = [r for r in results if r[0]]
+        rows.append({"scenario": scenario, "episodes": episodes, "success_rate": len(ok) / episodes,
+                     "mean_time_to_target_s": float(np.mean([r[1] for r in ok])) if ok else float("nan"),
+                     "mean_impulse_ns": float(np.mean([r[2] for r in results]))})
+    print(f"{'scenario':>20} {'success':>8} {'time_s':>7} {'impulse_Ns':>10}")
+    for r in rows:
+        print(f"{r['scenario']:>20} {r['success_rate']:>8.2f} {r['mean_time_to_target_s']:>7.2f} "
+              f"{r['mean_impulse_ns']:>10.3f}")
+    out.mkdir(parents=True, exist_ok=True)
+    table.write_text(json.dumps(rows, indent=2))
+    print(f"wrote {table}")
+    return rows
+
+
+EXPERIMENT_RUNNERS = {"vst": vst, "avoidance": avoidance, "scenarios": scenarios}
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("experiment", choices=("vst", "avoidance"))
+    parser.add_argument("experiment", choices=tuple(EXPERIMENT_RUNNERS))
     parser.add_argument("--out", type=Path, default=None, help="output folder (default results/<experiment>)")
     parser.add_argument("--overwrite", action="store_true", help="replace existing result files")
+    parser.add_argument("--config", default=None, help="base env config (YAML) for `scenarios`")
     args = parser.parse_args(argv)
     out = args.out or Path("results") / args.experiment
-    (vst if args.experiment == "vst" else avoidance)(out, args.overwrite)
+    if args.experiment == "scenarios":
+        scenarios(out, args.overwrite, config=args.config)
+    else:
+        EXPERIMENT_RUNNERS[args.experiment](out, args.overwrite)
     print(f"reproduce: python -m agents.evaluate {' '.join(sys.argv[1:])}")
 
 

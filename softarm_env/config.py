@@ -24,7 +24,7 @@ import yaml
 from annotated_types import Ge, Le
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .names import (N_JOINTS, ActionMode, BodyPartName, BodyPartShape, CForceVariant, CostKind,
+from .names import (N_JOINTS, ActionMode, BodyPartName, BodyPartShape, CForceVariant, CostKind, DropoutFill, RiskMeasure,
                     ForceLimitKind, JointAxis, StiffnessPolicy, BODY_PART_NAMES)
 
 
@@ -253,6 +253,10 @@ class StiffnessConfig(Settings):
     k1_rad_per_s: float = Field(1.0, ge=0.0, le=1e3)   # V-VST: full stiffness below this joint speed
     k2_nm: float = Field(0.5, ge=0.0, le=1e3)          # CF-VST: full stiffness below this C-force
     nu_rad_per_s_per_nm: float = Field(1.0, ge=0.0, le=1e3)  # combined law: weight of vision
+    # the risk CF-VST and the combined law read per joint: "cforce" = the paper's |F_Rj|;
+    # "unsigned_cforce" = max(|F_Rj|, K_S sum_i f(d_i) |u_ij| dV), which does not cancel
+    # when q is deep inside the C-obstacle (then |F_R| is small and the paper's law stiffens)
+    risk: RiskMeasure = "unsigned_cforce"
 
     @model_validator(mode="after")
     def _ordered(self) -> "StiffnessConfig":
@@ -364,6 +368,9 @@ class PerceptionConfig(Settings):
     # cells queried around q: a little beyond the C-force's influence radius (0.35), so the
     # previous frame's cells cover every cell the present q's influence sphere can reach
     neighbourhood_radius_rad: float = Field(0.4, ge=0.0, le=3.0)
+    # a dropped-out pixel takes its smallest valid neighbour ("neighbours"), or makes its
+    # whole ray unknown ("unknown"): see softarm_env/perception/visibility.py
+    dropout_fill: DropoutFill = "neighbours"
     # "" = $SOFTARM_HRC_CACHE, else ~/.cache/softarm-hrc
     cache_dir: str = ""
 

@@ -172,7 +172,7 @@ class SoftArmHRCEnv(gym.Env):
         baseline controller's command for the present state."""
         q, qdot = self.robot.q, self.robot.qdot
         if self.perception is not None:
-            self.perception.maybe_capture(self._time_s, self.people.body_ids)
+            self.perception.maybe_capture(self._time_s, self.people.body_ids, self.robot.body.body_id, q)
             self._percept = self.perception.percept(q)
         self._base = self.base_controller.command(q, qdot, self.task.target_rad, self.obstacle_cells_near())
         self._base_action = self.codec.encode(self._base.torque_nm, self._base.stiffness_fraction)

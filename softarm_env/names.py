@@ -24,6 +24,11 @@ BodyPartShape = Literal["capsule", "sphere", "box"]
 MotionKind = Literal["static", "approach", "pass_through", "reach_and_retreat", "random_waypoints"]
 MotionMover = Literal["hand", "body"]  # the wrist moves (elbow by IK), or the whole person
 TruncationReason = Literal["time_limit", "physics_blowup"]
+# the risk CF-VST reads: the paper's |F_R|, or (ours) the C-force magnitude without the
+# cancellation of opposite cells, which stays high deep inside the C-obstacle
+RiskMeasure = Literal["unsigned_cforce", "cforce"]
+# what a dropped-out depth pixel means: the smallest valid neighbour, or an unknown ray
+DropoutFill = Literal["neighbours", "unknown"]
 
 CFORCE_VARIANTS: tuple[str, ...] = get_args(CForceVariant)
 STIFFNESS_POLICIES: tuple[str, ...] = get_args(StiffnessPolicy)

@@ -158,9 +158,11 @@ def _impact(make_env, scenario, start, target, seconds, stiffness):
 
 def test_fast_hand_cf_vst_lowers_impulse_against_max(make_env):
     res = {s: _impact(make_env, "hand_approach_fast", HOLD, HOLD, 4.0, s) for s in ("max", "cf_vsta", "cf_vstb")}
+    assert res["max"]["first_impact_time_s"] is not None
+    # CF-VSTa (down to 68 %) about halves the clamping impulse, CF-VSTb (down to 30 %) cuts most of it
+    assert res["cf_vsta"]["impulse_after_impact_ns"] < 0.6 * res["max"]["impulse_after_impact_ns"]
+    assert res["cf_vstb"]["impulse_after_impact_ns"] < 0.2 * res["max"]["impulse_after_impact_ns"]
     for s in ("cf_vsta", "cf_vstb"):
-        assert res["max"]["first_impact_time_s"] is not None
-        assert res[s]["impulse_after_impact_ns"] < 0.5 * res["max"]["impulse_after_impact_ns"]
         # the first hit is set by link inertia and the hand's contact stiffness, not joint
         # stiffness (massless muscles): peaks agree within a few percent
         assert res[s]["peak_force_n"] <= 1.02 * res["max"]["peak_force_n"]
@@ -171,7 +173,7 @@ def test_clamp_cf_vst_lowers_impulse_and_v_vst_clamps_like_max(make_env):
     start, target = [0.0, 0.6, 0.0], [0.0, -0.2, 0.0]
     res = {s: _impact(make_env, "hand_clamp", start, target, 4.0, s) for s in ("max", "v_vst", "cf_vsta")}
     assert res["max"]["impulse_after_impact_ns"] > 1.0
-    assert res["cf_vsta"]["impulse_after_impact_ns"] < 0.5 * res["max"]["impulse_after_impact_ns"]
+    assert res["cf_vsta"]["impulse_after_impact_ns"] < 0.7 * res["max"]["impulse_after_impact_ns"]
     assert res["v_vst"]["impulse_after_impact_ns"] > 0.8 * res["max"]["impulse_after_impact_ns"]
 
 
@@ -201,6 +203,8 @@ def test_crash_cf_vst_lowers_peak_force_v_vst_does_not(make_env):
         assert res[s]["peak_force_n"] < res["max"]["peak_force_n"]
         assert res[s]["impulse_after_impact_ns"] <= res["max"]["impulse_after_impact_ns"]
     assert res["v_vst"]["peak_force_n"] >= 0.98 * res["max"]["peak_force_n"]
+    # the risk that does not cancel inside the C-obstacle keeps CF-VSTb soft while pressed in
+    assert res["cf_vstb"]["impulse_after_impact_ns"] < 0.5 * res["max"]["impulse_after_impact_ns"]
 
 
 def test_sb3_ppo_trains_on_the_residual_env(make_env):

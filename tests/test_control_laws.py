@@ -113,3 +113,25 @@ def test_same_laws_run_on_an_analytic_2d_cspace():
     for v in ("md", "pd"):
         r = simulate(v, MOVING)
         assert r.reached and not r.collided, v
+
+
+def test_unsigned_risk_does_not_cancel_inside_the_c_obstacle():
+    """q surrounded by obstacle cells: F_RS cancels, the unsigned sum does not; CF-VST
+    with the paper's risk returns to full stiffness, with the unsigned risk it softens."""
+    from softarm_env.control import ArimotoController, BaselineController
+    from softarm_env.control.cforce import unsigned_cforce
+    step = 0.0873
+    axis = np.arange(-3, 4) * step
+    ring = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
+    ring = ring[np.linalg.norm(ring, axis=1) > 1e-9]          # all cells around q = 0
+    p = CForceConfig()
+    assert np.linalg.norm(static_cforce(np.zeros(3), ring, p, DV)) < 1e-9
+    assert np.all(unsigned_cforce(np.zeros(3), ring, p, DV) > 1.0)
+    arimoto = ArimotoController(np.ones(3), np.ones(3))
+    fractions = {}
+    for risk in ("cforce", "unsigned_cforce"):
+        law = replace(PRESETS["cf_vstb"], risk=risk)
+        ctrl = BaselineController(arimoto, replace(p, variant="static"), law, 0.01, DV)
+        fractions[risk] = ctrl.command(np.zeros(3), np.zeros(3), np.zeros(3), ring).stiffness_fraction
+    np.testing.assert_allclose(fractions["cforce"], 1.0)
+    np.testing.assert_allclose(fractions["unsigned_cforce"], 0.30)

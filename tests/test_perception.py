@@ -67,12 +67,12 @@ def test_depth_of_a_known_plane_matches_within_noise():
         np.testing.assert_array_equal(a, cam.add_noise(depth))
         cam.reset(np.random.default_rng(8))
         assert not np.array_equal(a, cam.add_noise(depth))
-        # dropout and range limit give +inf
+        # the range limit gives +inf (no return), dropout NaN (an invalid pixel)
         far = DepthCamera(sim, replace(cfg, max_range_m=1.5, dropout_probability=0.0))
         assert np.all(np.isinf(far.render()[0]))
         drop = DepthCamera(sim, replace(cfg, dropout_probability=0.2))
         drop.reset(np.random.default_rng(1))
-        assert np.isinf(drop.add_noise(depth)).mean() == pytest.approx(0.2, abs=0.03)
+        assert np.isnan(drop.add_noise(depth)).mean() == pytest.approx(0.2, abs=0.03)
     finally:
         sim.close()
 
@@ -90,7 +90,7 @@ def test_latency_delays_frames_by_whole_frames():
         for k in range(5):
             sim.client.resetBasePositionAndOrientation(body, [0.3, -0.2 + 0.1 * k, 0.4], [0, 0, 0, 1])
             truth.append(cam.render()[1] == body)  # where the sphere is, right now
-            delivered.append(cam.capture([body])[1])
+            delivered.append(cam.capture([body], -1, np.zeros(3)).obstacle_m)
         np.testing.assert_array_equal(delivered[1], delivered[0])  # buffer filling: oldest frame
         np.testing.assert_array_equal(delivered[2], delivered[0])
         for k in (3, 4):  # then frame k - 2
@@ -349,11 +349,12 @@ def test_hiding_the_floor_leaves_o_dm_unchanged(worlds):
     with placed_in_both(worlds, scenario, np.random.default_rng(0)) as (truth_people, _):
         cam = DepthCamera(sim, CAMERAS[0])
         cam.reset(np.random.default_rng(3))
-        _, with_floor = cam.capture(truth_people.body_ids)
+        with_floor = cam.capture(truth_people.body_ids, arm.body_id, np.zeros(3)).obstacle_m
         cam.reset(np.random.default_rng(3))
         with sim.floor_hidden():
-            depth, without_floor = cam.capture(truth_people.body_ids)
+            frame = cam.capture(truth_people.body_ids, arm.body_id, np.zeros(3))
+            depth, without_floor = frame.depth_m, frame.obstacle_m
         np.testing.assert_array_equal(with_floor, without_floor)
         assert np.isfinite(with_floor).any()
-        assert np.isinf(depth[-1]).all()  # the bottom row saw the floor before
+        assert not np.isfinite(depth[-1]).any()  # the bottom row saw the floor before
         assert np.isfinite(cam.render()[0][-1]).all()  # and sees it again after

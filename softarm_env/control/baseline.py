@@ -13,7 +13,7 @@ import numpy as np
 
 from ..config import CForceConfig, EnvConfig, StiffnessConfig
 from .arimoto import ArimotoController, GravityModel
-from .cforce import CForce
+from .cforce import CForce, unsigned_cforce
 from .stiffness import stiffness_fraction
 
 
@@ -27,6 +27,7 @@ class Command:
     torque_nm: np.ndarray            # (3,) Arimoto + C-force
     stiffness_fraction: np.ndarray   # (3,)
     cforce_nm: np.ndarray            # (3,)
+    risk_nm: np.ndarray | None = None  # (3,) what the stiffness law read (StiffnessConfig.risk)
 
 
 class BaselineController:
@@ -49,11 +50,14 @@ class BaselineController:
     def command(self, q: np.ndarray, qdot: np.ndarray, q_target: np.ndarray,
                 obstacle_cells: np.ndarray) -> Command:
         f = self.cforce(q, qdot, obstacle_cells)
-        s = stiffness_fraction(self.stiffness, qdot, f)
+        risk = np.abs(f)
+        if self.stiffness.risk == "unsigned_cforce" and self.cforce.cfg.variant != "none":
+            risk = np.maximum(risk, unsigned_cforce(q, obstacle_cells, self.cforce.cfg, self.cforce.cell_volume_rad3))
+        s = stiffness_fraction(self.stiffness, qdot, risk)
         tau = self.arimoto.torque(q, qdot, q_target, s if self.scale_kp_with_stiffness else 1.0)
         if self.cforce_in_torque:
             tau = tau + f
-        return Command(torque_nm=tau, stiffness_fraction=s, cforce_nm=f)
+        return Command(torque_nm=tau, stiffness_fraction=s, cforce_nm=f, risk_nm=risk)
 
 
 def baseline_from_config(cfg: EnvConfig, gravity_torque: GravityModel, dt_s: float, cell_volume_rad3: float,

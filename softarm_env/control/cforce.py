@@ -37,6 +37,24 @@ def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume
     return p.static_gain_nm_rad * cell_volume_rad3 * (f[:, None] * u).sum(axis=0)
 
 
+def unsigned_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
+    """K_S sum_i f(d_i) |u_i| dV per joint (N*m, >= 0): the static C-force's magnitude
+    without the cancellation of opposite cells, a risk measure that stays high when q is
+    deep inside the C-obstacle (where F_RS from all sides cancels)."""
+    q = np.asarray(q, float)
+    if len(cells) == 0:
+        return np.zeros_like(q)
+    diff = q[None, :] - np.asarray(cells, float)
+    d = np.linalg.norm(diff, axis=1)
+    inside = d < p.influence_radius_rad
+    if not inside.any():
+        return np.zeros_like(q)
+    u = np.abs(diff[inside]) / np.maximum(d[inside], 1e-12)[:, None]
+    d_in = np.maximum(d[inside], p.min_distance_rad)
+    f = 1.0 / d_in**2 - 1.0 / p.influence_radius_rad**2
+    return p.static_gain_nm_rad * cell_volume_rad3 * (f[:, None] * u).sum(axis=0)
+
+
 def cluster_centres(cells: np.ndarray, link_rad: float) -> np.ndarray:
     """Centres of gravity (M, N) of clusters of cells (K, N) closer than link_rad (single link)."""
     n = len(cells)

@@ -1,17 +1,21 @@
 """C-obstacle (condition (2) of the paper) and minimum-distance estimate from depth maps.
 
-A cell q is in the C-obstacle of one camera iff some pixel has both an obstacle depth O
-and an arm depth, and the arm's far side reaches the obstacle's surface minus the margin:
+Each camera's frame arrives as U(x, y), the depth from which pixel (x, y)'s ray is
+possibly occupied (`perception.visibility`: a seen person's surface, the start of the
+unknown space behind the arm, a dropped-out pixel; +inf where the ray was seen free). A
+cell q is in the C-obstacle of one camera iff the whole arm at q is not in its view, or
+some pixel has an arm depth whose far side reaches U minus the margin:
 
-    M_back(q)(x, y) >= O(x, y) - eps
+    M_back(q)(x, y) >= U(x, y) - eps
 
 (the obstacle's grey area fills every depth behind its surface). The distance estimate is
-d_min(q) = min over pixels of O(x, y) - M_front(q)(x, y) (m; +inf if nothing overlaps).
+d_min(q) = min over pixels of U(x, y) - M_front(q)(x, y) (m; +inf if nothing overlaps).
 
-With several cameras a cell is in the C-obstacle only if every camera that sees the whole
-arm there says so; a cell no camera sees whole is in it if any camera says so.
-Obstacle frames are (H, W) or flat float arrays in metres, +inf (or NaN) where no
-obstacle was measured.
+Fusion of several cameras is conservative: a cell leaves the C-obstacle only where some
+camera saw the whole space the arm sweeps there as free, i.e. the fused C-obstacle is the
+intersection of the cameras' C-obstacles (each already counting what it cannot see).
+d_min of the fusion is the largest d_min of the cameras seeing the whole arm (the
+smallest where none does).
 """
 
 from __future__ import annotations
@@ -67,7 +71,8 @@ class CObstacleMap:
         self._empty = [True for _ in tables]
 
     def set_frames(self, obstacle_depths: Sequence[np.ndarray]) -> None:
-        """New obstacle depth maps O_DM, one per camera (m, +inf/NaN = nothing seen)."""
+        """New maps U, one per camera: the depth (m) from which each pixel's ray is possibly
+        occupied (+inf/NaN = seen free); an O_DM of seen people is one such map."""
         if len(obstacle_depths) != len(self.tables):
             raise ValueError(f"got {len(obstacle_depths)} frames for {len(self.tables)} cameras")
         for i, (t, frame) in enumerate(zip(self.tables, obstacle_depths)):
@@ -105,10 +110,15 @@ class CObstacleMap:
         return out
 
     def _camera_map(self, i: int) -> np.ndarray:
-        """Camera i's C-obstacle over the whole grid (pixel-major index), memoised."""
+        """Cells where camera i's pixels say possibly occupied (pixel-major index), memoised."""
         full = self._camera_full_map(i)
         self._memo_in[i][:] = full
         return full
+
+    def camera_map(self, i: int) -> np.ndarray:
+        """Camera i's own C-obstacle over the whole grid (bool (n_cells,)), counting the
+        cells where the arm is not wholly in its view."""
+        return self._camera_map(i) | ~self._full_view[i]
 
     def _camera_membership(self, i: int, cells: np.ndarray) -> np.ndarray:
         """Camera i's C-obstacle membership of `cells` (cell-major), memoised."""
@@ -147,12 +157,9 @@ class CObstacleMap:
     # ------------------------------------------------------------------ combined
     @staticmethod
     def _combine_membership(per_camera: np.ndarray, full_view: np.ndarray) -> np.ndarray:
-        """(n_cams, K) -> (K,): in if every camera seeing the whole arm says so; where no
-        camera sees it whole, in if any camera says so."""
-        if len(per_camera) == 1:
-            return per_camera[0]
-        seen = full_view.any(axis=0)
-        return np.where(seen, np.all(per_camera | ~full_view, axis=0), per_camera.any(axis=0))
+        """(n_cams, K) -> (K,): out only where some camera sees the whole arm there and
+        none of its pixels says possibly occupied."""
+        return np.all(per_camera | ~full_view, axis=0)
 
     @staticmethod
     def _combine_d_min(d_min: np.ndarray, full_view: np.ndarray) -> np.ndarray:

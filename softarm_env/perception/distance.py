@@ -11,9 +11,12 @@ this one does not.
 from __future__ import annotations
 
 
+from typing import Callable
+
 import numpy as np
 
 from .camera_model import PinholeCamera
+from .visibility import ray_sphere_exit, seen_free
 
 
 def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
@@ -65,3 +68,66 @@ def cartesian_distance_m(camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0
     """Distance (m, >= 0; +inf if nothing is seen) from capsules p0 -> p1 (S, 3), radii (S,)
     to the obstacle and its grey area seen by `camera` in `obstacle_depth_m` (H, W)."""
     return distance_to_segments(p0, p1, radius_m, *grey_segments(camera, obstacle_depth_m, max_points))
+
+
+UNKNOWN_SEARCH_M = 0.5   # distances beyond this from the arm's reach are not looked for
+SAMPLES_PER_RAY = 24
+MAX_RAYS = 2048          # per camera, evenly thinned beyond this
+
+
+def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarray], clear_m: list[np.ndarray],
+                   person_m: list[np.ndarray], centre_m: np.ndarray, radius_m: float,
+                   exempt: Callable[[np.ndarray], np.ndarray] | None = None) -> tuple[np.ndarray, float]:
+    """Points (N, 3) sampling the space no camera saw free within a sphere (the arm's reach
+    plus UNKNOWN_SEARCH_M), and the largest sampling step (m) along a ray. occupied_from_m:
+    each camera's U; clear_m: each camera's clear-until depth; person_m: each camera's seen
+    people's depth (perception.visibility); exempt(points) -> bool: points not counted
+    (the present arm's grown shape) unless they are a seen person's surface."""
+    kept, step = [], 0.0
+    for i, (cam, u, seen) in enumerate(zip(cameras, occupied_from_m, person_m)):
+        u = np.asarray(u, dtype=np.float64).reshape(-1)
+        rays = np.flatnonzero(np.isfinite(u))
+        if rays.size > MAX_RAYS:
+            rays = rays[np.linspace(0, rays.size - 1, MAX_RAYS).astype(int)]
+        dirs = cam.ray_directions()[rays]
+        origin = np.asarray(cam.position_m, float)
+        t_end = np.minimum(ray_sphere_exit(origin, dirs, np.asarray(centre_m, float), radius_m), cam.far_m)
+        t0 = np.maximum(u[rays], cam.near_m)
+        ok = t_end > t0
+        if not ok.any():
+            continue
+        t0, t_end, dirs = t0[ok], t_end[ok], dirs[ok]
+        frac = np.linspace(0.0, 1.0, SAMPLES_PER_RAY)
+        t = t0[:, None] + (t_end - t0)[:, None] * frac[None, :]
+        step = max(step, float(((t_end - t0) / (SAMPLES_PER_RAY - 1)).max()))
+        pts = (origin + t[..., None] * dirs[:, None, :]).reshape(-1, 3)
+        keep = np.ones(len(pts), dtype=bool)
+        for j, (other, clear_other) in enumerate(zip(cameras, clear_m)):
+            if j != i:
+                keep &= ~seen_free(other, np.asarray(clear_other), pts)
+        if exempt is not None:
+            surface = np.zeros(t.shape, dtype=bool)
+            surface[:, 0] = np.asarray(seen, dtype=np.float64).reshape(-1)[rays[ok]] == u[rays[ok]]
+            keep &= ~exempt(pts) | surface.reshape(-1)
+        kept.append(pts[keep])
+    points = np.concatenate(kept) if kept else np.empty((0, 3))
+    return points, step
+
+
+def distance_to_points(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray,
+                       spacing_m: float) -> float:
+    """Lower bound (m, >= 0; +inf without points) of the distance from capsules p0 -> p1
+    (S, 3) with radii (S,) to the sampled space: nearest point less half the spacing."""
+    if len(points) == 0:
+        return float("inf")
+    return float(max(0.0, point_capsule_gap_m(p0, p1, radius_m, points).min() - 0.5 * spacing_m))
+
+
+def point_capsule_gap_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Gap (N,) in m from each point to the nearest of the capsules p0 -> p1 (S, 3), radii (S,)
+    (negative inside)."""
+    axis = p1 - p0                                             # (S, 3)
+    rel = points[None, :, :] - p0[:, None, :]                  # (S, N, 3)
+    t = np.clip(np.einsum("snk,sk->sn", rel, axis) / np.maximum(np.sum(axis * axis, axis=1), 1e-12)[:, None], 0, 1)
+    gap = np.linalg.norm(rel - t[..., None] * axis[:, None, :], axis=-1) - np.asarray(radius_m)[:, None]
+    return gap.min(axis=0)

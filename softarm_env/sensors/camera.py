@@ -1,15 +1,17 @@
 """Simulated depth camera: renders the pybullet world, returns metric depth with noise,
-dropout, a range limit and latency, and the obstacle depth map O_DM of the people.
+dropout, a range limit and latency, and which pixels see a person or the arm.
 
-O_DM keeps the pixels whose first surface belongs to a person (pybullet's segmentation
-mask), so the arm and the static background (floor, column, fixed bodies) are removed, as
-a background subtraction and a robot mask would. Where the arm hides a person, those
-pixels hold no obstacle: the person is only seen where the camera sees it.
+A frame (`DepthFrame`) holds the noisy depth (m; +inf: no return within range; NaN: a
+dropped-out pixel, which a real sensor flags as invalid) and two masks from pybullet's
+segmentation, standing in for a background subtraction (person pixels) and a robot mask
+from the arm's model (arm pixels). What each pixel tells about the space along its ray
+(seen obstacle, seen free, unknown) is decided by `perception.visibility`.
 """
 
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import dataclass
 from typing import Iterable
 
 import numpy as np
@@ -24,6 +26,21 @@ def pinhole_from_config(cfg: CameraConfig) -> PinholeCamera:
                          cfg.width_px, cfg.height_px, cfg.near_m, cfg.far_m)
 
 
+@dataclass(frozen=True)
+class DepthFrame:
+    """One delivered frame; arrays (H, W)."""
+
+    depth_m: np.ndarray      # noisy depth: +inf no return within range, NaN dropped out
+    person: np.ndarray       # bool: the first surface is a person
+    arm: np.ndarray          # bool: the first surface is the arm (column included)
+    arm_q_rad: np.ndarray    # the arm's configuration when the frame was taken (3,)
+
+    @property
+    def obstacle_m(self) -> np.ndarray:
+        """O_DM: the measured depth where a person is seen, +inf elsewhere."""
+        return np.where(self.person & np.isfinite(self.depth_m), self.depth_m, np.inf)
+
+
 class DepthCamera:
     """One fixed depth camera in a physics client."""
 
@@ -34,7 +51,7 @@ class DepthCamera:
         self.view = sim.view_matrix(cfg.position_m, cfg.look_at_m, cfg.up)
         self.projection = sim.projection_matrix(cfg.vertical_fov_deg, self.model.aspect, cfg.near_m, cfg.far_m)
         self.rng = np.random.default_rng(0)
-        self._buffer: deque[tuple[np.ndarray, np.ndarray]] = deque(maxlen=cfg.latency_frames + 1)
+        self._buffer: deque[DepthFrame] = deque(maxlen=cfg.latency_frames + 1)
 
     def reset(self, rng: np.random.Generator) -> None:
         self.rng = rng
@@ -52,21 +69,21 @@ class DepthCamera:
         return self.cfg.noise_std_base_m + self.cfg.noise_std_per_m2 * depth_m**2
 
     def add_noise(self, depth_m: np.ndarray) -> np.ndarray:
-        """Seeded noise growing with depth, range limit, and dropout (+inf) pixels."""
+        """Seeded noise growing with depth, range limit (+inf), and dropout (NaN) pixels."""
         finite = np.isfinite(depth_m)
         noisy = depth_m + self.rng.standard_normal(depth_m.shape) * np.where(finite, self.noise_std_m(
             np.where(finite, depth_m, 0.0)), 0.0)
         dropped = self.rng.random(depth_m.shape) < self.cfg.dropout_probability
-        noisy[dropped | (noisy > self.cfg.max_range_m) | ~finite] = np.inf
+        noisy[(noisy > self.cfg.max_range_m) | ~finite] = np.inf
+        noisy[dropped] = np.nan
         return noisy
 
-    def capture(self, obstacle_ids: Iterable[int]) -> tuple[np.ndarray, np.ndarray]:
-        """Take a frame now; returns the (noisy full depth, O_DM) delivered after the
-        camera's latency (the oldest frame in the buffer)."""
+    def capture(self, obstacle_ids: Iterable[int], arm_id: int, arm_q_rad: np.ndarray) -> DepthFrame:
+        """Take a frame now (the arm at arm_q_rad); returns the frame delivered after the
+        camera's latency (the oldest in the buffer)."""
         depth, seg = self.render()
-        noisy = self.add_noise(depth)
         ids = np.fromiter(obstacle_ids, dtype=np.int64)
         person = np.isin(seg, ids) if ids.size else np.zeros(seg.shape, dtype=bool)
-        obstacle = np.where(person, noisy, np.inf)
-        self._buffer.append((noisy, obstacle))
+        self._buffer.append(DepthFrame(self.add_noise(depth), person, seg == arm_id,
+                                       np.array(arm_q_rad, dtype=float)))
         return self._buffer[0]

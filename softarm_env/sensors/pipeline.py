@@ -15,11 +15,12 @@ import numpy as np
 
 from ..config import PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
-from ..perception.depth_table import inflation_m
-from ..perception.distance import distance_to_segments, grey_segments
+from ..perception.depth_table import arm_far_side_m, inflation_m
+from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
+from ..perception.visibility import clear_until_m, possibly_occupied_from_m
 from ..robot.kinematics import ArmKinematics
 from ..sim import PhysicsClient
-from .camera import DepthCamera
+from .camera import DepthCamera, DepthFrame
 
 
 @dataclass(frozen=True)
@@ -43,69 +44,107 @@ NO_PERCEPT_INFO = {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacl
 
 
 class SensingPipeline:
+    """Cameras -> per-pixel "possibly occupied from" maps -> C-obstacle and distances."""
+
     def __init__(self, sim: PhysicsClient, cfg: PerceptionConfig, kin: ArmKinematics,
                  progress: bool = True, keep_depth_frames: bool = False) -> None:
-        """keep_depth_frames: render every frame even with no person in the world (for a
-        depth-image observation); otherwise an empty world's O_DM is known to be empty."""
+        """keep_depth_frames: render the floor too (for a depth-image observation);
+        otherwise it is left out of the renders (it never hides a person)."""
         self.cfg = cfg
         self.sim = sim
         self.keep_depth_frames = keep_depth_frames
         self.kin = kin
         self.cameras = [DepthCamera(sim, c) for c in cfg.cameras]
         self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
-        self.tables, self.table_paths = [], []
+        self.tables, self.table_paths, self._static_back_m, self._grow_m = [], [], [], []
         for cam in self.cameras:
             grow = inflation_m(kin, cam.model, self.grid, cfg.margin_m)
+            self._grow_m.append(grow)
             table, path = load_or_build_table(kin, cam.model, self.grid, grow, cfg.cache_dir or None, progress)
             self.tables.append(table)
             self.table_paths.append(path)
+            self._static_back_m.append(arm_far_side_m(kin, cam.model, np.zeros(3), grow, moving=False))
         self.cobstacle = CObstacleMap(self.tables, cfg.margin_m)
         self.frame_period_s = [1.0 / c.frame_rate_hz for c in cfg.cameras]
         self.max_range_m = max(c.max_range_m for c in cfg.cameras)
         self._next_frame_s = [0.0] * len(self.cameras)
-        self.obstacle_frames = [np.full((c.height_px, c.width_px), np.inf) for c in cfg.cameras]
-        self.depth_frames = [f.copy() for f in self.obstacle_frames]
-        self._segments = [grey_segments(c.model, f) for c, f in zip(self.cameras, self.obstacle_frames)]
+        blank = [np.full((c.height_px, c.width_px), np.inf) for c in cfg.cameras]
+        self.depth_frames = [f.copy() for f in blank]        # noisy depth per camera (m)
+        self.occupied_from_m = [f.copy() for f in blank]     # U per camera (m), all cameras fused
+        self.clear_until_m = [f.copy() for f in blank]       # seen free of people up to (m), per camera
+        self._person_m = [f.copy() for f in blank]           # seen people's depth (m)
+        self._exempt_m = [np.full(f.shape, -np.inf) for f in blank]  # present grown arm's far side (m)
+        self._arm_masks = [np.zeros(f.shape, dtype=bool) for f in blank]
+        self._frame_q_rad = np.zeros(3)  # the arm's configuration in the latest delivered frame
+        shoulder = kin.points(np.zeros(3))["shoulder"]
+        self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
+        self._unknown_points = np.empty((0, 3))
+        self._unknown_spacing_m = 0.0
         self.frame_time_s = 0.0
+
+    @property
+    def obstacle_frames(self) -> list[np.ndarray]:
+        """The latest U maps (H, W) per camera (see perception.visibility)."""
+        return self.occupied_from_m
 
     def reset(self, rng: np.random.Generator) -> None:
         for cam, seed in zip(self.cameras, rng.integers(0, 2**63 - 1, size=len(self.cameras))):
             cam.reset(np.random.default_rng(int(seed)))
         self._next_frame_s = [0.0] * len(self.cameras)
 
-    def maybe_capture(self, t_s: float, obstacle_ids: list[int]) -> bool:
-        """Capture the cameras whose next frame is due at time t_s; True if any did."""
+    def maybe_capture(self, t_s: float, obstacle_ids: list[int], arm_id: int, q_rad: np.ndarray) -> bool:
+        """Capture the cameras whose next frame is due at time t_s (the arm, body arm_id,
+        at q_rad); True if any did."""
         due = [i for i in range(len(self.cameras)) if t_s + 1e-9 >= self._next_frame_s[i]]
         if not due:
             return False
-        render = bool(obstacle_ids) or self.keep_depth_frames
-        # O_DM only needs what can hide a person: without a depth-image observation the
-        # floor is left out of the render (same O_DM, a third of the cost)
-        scope = contextlib.nullcontext() if self.keep_depth_frames or not render else self.sim.floor_hidden()
+        # the floor never hides a person: left out of the render unless the depth image is observed
+        scope = contextlib.nullcontext() if self.keep_depth_frames else self.sim.floor_hidden()
         with scope:
             for i in due:
-                if render:
-                    self.depth_frames[i], self.obstacle_frames[i] = self.cameras[i].capture(obstacle_ids)
-                else:  # nobody in the world: O_DM has no obstacle pixel
-                    self.obstacle_frames[i] = np.full_like(self.obstacle_frames[i], np.inf)
+                self._take(i, self.cameras[i].capture(obstacle_ids, arm_id, q_rad))
                 period = self.frame_period_s[i]
                 self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
-        self.cobstacle.set_frames(self.obstacle_frames)
-        self._segments = [grey_segments(c.model, f) for c, f in zip(self.cameras, self.obstacle_frames)]
+        # what one camera cannot see behind the arm, another may have seen free
+        models = [c.model for c in self.cameras]
+        self.occupied_from_m = possibly_occupied_from_m(
+            models, self.clear_until_m, self._person_m, self._arm_masks, self._exempt_m, *self._reach,
+            margin_m=self.cfg.margin_m, tolerance_m=self.cfg.margin_m)
+        self.cobstacle.set_frames(self.occupied_from_m)
+        self._unknown_points, self._unknown_spacing_m = unknown_points(
+            models, self.occupied_from_m, self.clear_until_m, self._person_m, *self._reach,
+            exempt=self._inside_grown_arm(self._frame_q_rad))
         self.frame_time_s = t_s
         return True
 
+    def _inside_grown_arm(self, q_rad: np.ndarray):
+        """points (N, 3) -> bool: within the growth distance of the arm's moving links at q
+        (the exempt zone of the distance estimate, as of the C-obstacle)."""
+        caps = self.kin.moving_capsules(q_rad)
+        grow = min(self._grow_m)
+
+        def inside(points: np.ndarray) -> np.ndarray:
+            return point_capsule_gap_m(caps.p0[0], caps.p1[0], caps.radius_m, points) < grow
+        return inside
+
+    def _take(self, i: int, frame: DepthFrame) -> None:
+        """Camera i's delivered frame -> its clear-until map, people, arm mask, exempt zone."""
+        cam = self.cameras[i].model
+        shape = (cam.height_px, cam.width_px)
+        self.depth_frames[i] = frame.depth_m
+        arm_back = arm_far_side_m(self.kin, cam, frame.arm_q_rad).reshape(shape)
+        self.clear_until_m[i] = clear_until_m(frame.depth_m, frame.person, frame.arm, arm_back, self.cfg.dropout_fill)
+        self._person_m[i] = frame.obstacle_m
+        self._frame_q_rad = frame.arm_q_rad
+        self._arm_masks[i] = frame.arm | np.isnan(frame.depth_m)  # unseen: behind the arm, or dropped out
+        cell = self.grid.nearest_cell(frame.arm_q_rad)
+        self._exempt_m[i] = np.maximum(self.tables[i].far_side_m(cell), self._static_back_m[i]).reshape(shape)
+
     def percept(self, q: np.ndarray) -> Percept:
         """Perception at q; the neighbourhood is that of q's grid cell."""
-        if self.cobstacle.empty:
-            nothing = np.empty(0, dtype=np.int64)
-            return Percept(near=NeighbourhoodResult(nothing, np.zeros(0, bool), np.zeros(0)),
-                           d_min_m=np.inf, cartesian_distance_m=np.inf, frame_time_s=self.frame_time_s)
         near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True, with_d_min=False)
         caps = self.kin.moving_capsules(q)
-        # several cameras: the unknown region is the intersection of each camera's obstacle
-        # plus grey area, so its distance is at least the largest per-camera one
-        cart = max(distance_to_segments(caps.p0[0], caps.p1[0], caps.radius_m, near, far)
-                   for near, far in self._segments)
+        cart = distance_to_points(caps.p0[0], caps.p1[0], caps.radius_m, self._unknown_points,
+                                  self._unknown_spacing_m)
         return Percept(near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart,
                        frame_time_s=self.frame_time_s)

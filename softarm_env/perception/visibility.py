@@ -1,0 +1,173 @@
+"""What the cameras' frames say about the space along each pixel's ray: pure numpy.
+
+Per camera, each pixel is in one of three states:
+- **seen obstacle**: a person is the first surface, at depth O: free up to O, possibly
+  occupied from O on (the person and the grey area behind it);
+- **seen free**: the static background, or no return within the sensor's range. Behind a
+  static surface (floor, table) the camera sees nothing, but the arm cannot get there
+  without passing through that surface, so it is not counted;
+- **unknown**:
+  * behind the arm: where the arm is the first surface, what lies behind its far side is
+    unseen (the arm's own body is known not to hold a person);
+  * dropped-out pixels: `dropout_fill = "neighbours"` takes the smallest value of the valid
+    pixels among its 8 neighbours (an object whose image has a valid pixel next to the
+    dropped one is still seen; an object smaller than a pixel can be lost, as it can be
+    between pixel rays anyway); with no valid neighbour, or with `dropout_fill =
+    "unknown"`, the whole ray is unknown.
+
+`clear_until_m` gives per pixel the depth up to which the ray is seen free of people.
+
+Several cameras (`possibly_occupied_from_m`): a point behind the arm in camera c's view is
+possibly occupied unless another camera saw it free. Inside the present arm's grown shape
+(the depth table's far side at the cell of the configuration the frame was taken in, the
+*exempt zone*) what no camera sees is not counted, so that the present configuration does
+not fall into its own C-obstacle, unless another camera sees a person's surface there
+(within PERSON_BAND tolerances; a point deep in another camera's grey area is unknown,
+not seen). Each shadow
+ray is sampled from the arm's far side to where it leaves the arm's reach; its value U is
+the first possibly occupied sample, moved beyond the exempt zone by the margin when no
+person was seen there (the C-obstacle test is arm far side >= U - margin).
+"""
+
+from __future__ import annotations
+
+from typing import get_args
+
+import numpy as np
+
+from ..names import DropoutFill
+from .camera_model import PinholeCamera
+
+DROPOUT_FILLS: tuple[str, ...] = get_args(DropoutFill)
+SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside its shadow
+SHADOW_SAMPLES = 48
+PERSON_BAND = 2.0  # a point within this many tolerances of a seen person's surface is "seen person"
+
+
+def clear_until_m(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray,
+                  dropout_fill: str = "neighbours") -> np.ndarray:
+    """Per pixel (H, W) the depth (m) up to which the ray is seen free of people (+inf: the
+    whole ray). depth_m: measured depth (+inf no return, NaN dropped out); person, arm:
+    bool masks of the first surface; arm_back_m: the arm's far side at the frame's
+    configuration (-inf where it misses the pixel)."""
+    if dropout_fill not in DROPOUT_FILLS:
+        raise ValueError(f"dropout_fill {dropout_fill!r} is not one of {DROPOUT_FILLS}")
+    dropped = np.isnan(depth_m)
+    out = np.full(depth_m.shape, np.inf, dtype=np.float64)
+    seen_person = person & ~dropped
+    out[seen_person] = depth_m[seen_person]
+    behind_arm = np.where(np.isfinite(arm_back_m), arm_back_m, np.where(dropped, 0.0, depth_m))
+    out[arm] = behind_arm[arm]  # the robot mask comes from the arm's model, dropped or not
+    lost = dropped & ~arm
+    if lost.any():
+        out[lost] = _neighbour_min(out, lost)[lost] if dropout_fill == "neighbours" else 0.0
+    return out
+
+
+def possibly_occupied_from_m(cameras: list[PinholeCamera], clear: list[np.ndarray], person_m: list[np.ndarray],
+                             arm: list[np.ndarray], exempt_until_m: list[np.ndarray], centre_m: np.ndarray,
+                             radius_m: float, margin_m: float, tolerance_m: float) -> list[np.ndarray]:
+    """Per camera the map U (H, W): the depth from which each ray is possibly occupied.
+
+    clear: clear_until_m per camera; person_m: the seen people's depth (+inf elsewhere);
+    arm: the unseen pixels' masks (the arm's, and the dropped-out ones); exempt_until_m: the far side of the present grown arm (-inf where
+    it misses the pixel); (centre_m, radius_m): a sphere around the arm's reach beyond
+    which nothing matters; tolerance_m: how far in front of another camera's surface a
+    point must lie to count as seen free by it.
+    """
+    free_for = [_dilate_min(c) for c in clear]      # one pixel of slack: nothing falls between samples
+    people_for = [_dilate_min(p) for p in person_m]
+    out = []
+    for c, cam in enumerate(cameras):
+        u = clear[c].copy()
+        rays = np.flatnonzero(arm[c].reshape(-1) & np.isfinite(u.reshape(-1)))
+        if rays.size:
+            u.reshape(-1)[rays] = _shadow_starts(c, cameras, rays, clear[c].reshape(-1)[rays],
+                                                 exempt_until_m[c].reshape(-1)[rays], free_for, people_for,
+                                                 centre_m, radius_m, margin_m, tolerance_m)
+        out.append(u)
+    return out
+
+
+def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: np.ndarray, exempt: np.ndarray,
+                   free_for: list[np.ndarray], people_for: list[np.ndarray], centre_m: np.ndarray,
+                   radius_m: float, margin_m: float, tolerance_m: float) -> np.ndarray:
+    """U (R,) of camera c's shadow rays: the first sample no other camera saw free and not
+    exempt, moved beyond the exempt zone by the margin unless a person was seen there."""
+    cam = cameras[c]
+    origin = np.asarray(cam.position_m, float)
+    dirs = cam.ray_directions()[rays]
+    t_end = np.maximum(ray_sphere_exit(origin, dirs, np.asarray(centre_m, float), radius_m), t0)
+    t = t0[:, None] + (t_end - t0)[:, None] * np.linspace(0.0, 1.0, SHADOW_SAMPLES)[None, :]   # (R, S)
+    pts = (origin + t[..., None] * dirs[:, None, :]).reshape(-1, 3)
+    free = np.zeros(t.shape, dtype=bool)
+    person = np.zeros(t.shape, dtype=bool)
+    for j, other in enumerate(cameras):
+        if j != c:
+            depth, pix = _project(other, pts)
+            inside = pix >= 0
+            free.reshape(-1)[inside] |= depth[inside] < free_for[j].reshape(-1)[pix[inside]] - tolerance_m
+            surface = people_for[j].reshape(-1)[pix[inside]]  # a person seen at the point, not behind it
+            person.reshape(-1)[inside] |= np.abs(depth[inside] - surface) <= PERSON_BAND * tolerance_m
+    in_zone = t <= exempt[:, None]
+    candidate = ~free & ~(in_zone & ~person)
+    first = np.argmax(candidate, axis=1)
+    found = candidate.any(axis=1)
+    d = np.where(found, t[np.arange(len(rays)), first], np.inf)
+    confirmed = found & person[np.arange(len(rays)), first]
+    beyond_zone = np.where(np.isfinite(exempt), exempt + margin_m + SHADOW_CLEARANCE_M, d)
+    return np.where(confirmed, d, np.maximum(d, beyond_zone))
+
+
+def _project(camera: PinholeCamera, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Depth (N,) of points and their flat pixel index (N,), -1 outside the image or in
+    front of the near plane."""
+    row, col, depth = camera.project(points)
+    r, c = np.rint(row).astype(int), np.rint(col).astype(int)
+    inside = (r >= 0) & (r < camera.height_px) & (c >= 0) & (c < camera.width_px) & (depth > camera.near_m)
+    return depth, np.where(inside, r * camera.width_px + c, -1)
+
+
+def seen_free(camera: PinholeCamera, clear: np.ndarray, points: np.ndarray, tolerance_m: float = 0.0) -> np.ndarray:
+    """Whether each point (N, 3) lies inside `camera`'s image in front of its clear-until
+    depth (H, W) less tolerance_m (outside the image: not seen)."""
+    depth, pix = _project(camera, points)
+    free = np.zeros(len(points), dtype=bool)
+    inside = pix >= 0
+    free[inside] = depth[inside] < clear.reshape(-1)[pix[inside]] - tolerance_m
+    return free
+
+
+def _neighbour_min(values: np.ndarray, invalid: np.ndarray) -> np.ndarray:
+    """Smallest value among each pixel's 8 neighbours that are valid; 0 where none is."""
+    h, w = values.shape
+    padded = np.full((h + 2, w + 2), np.nan)
+    padded[1:-1, 1:-1] = np.where(invalid, np.nan, values)
+    best = np.full((h, w), np.nan)
+    for dr in (0, 1, 2):
+        for dc in (0, 1, 2):
+            if dr == 1 and dc == 1:
+                continue
+            best = np.fmin(best, padded[dr:dr + h, dc:dc + w])
+    return np.where(np.isnan(best), 0.0, best)
+
+
+def _dilate_min(u: np.ndarray) -> np.ndarray:
+    """3x3 minimum filter (edges: the pixels that exist)."""
+    h, w = u.shape
+    padded = np.full((h + 2, w + 2), np.inf)
+    padded[1:-1, 1:-1] = u
+    out = u.copy()
+    for dr in (0, 1, 2):
+        for dc in (0, 1, 2):
+            out = np.minimum(out, padded[dr:dr + h, dc:dc + w])
+    return out
+
+
+def ray_sphere_exit(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray, radius_m: float) -> np.ndarray:
+    """Ray parameter (R,) where rays origin + t dirs leave the sphere (-inf if they miss)."""
+    m = origin - centre
+    a = np.sum(dirs * dirs, axis=1)
+    b = dirs @ m
+    disc = b * b - a * (m @ m - radius_m**2)
+    return np.where(disc >= 0.0, (-b + np.sqrt(np.maximum(disc, 0.0))) / a, -np.inf)
