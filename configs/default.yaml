@@ -93,6 +93,7 @@ reward:
   progress_weight_per_rad: 1.0
   success_bonus: 10.0
   impulse_weight_per_ns: 1.0
+  time_penalty_per_s: 0.0
 render:
   width_px: 320
   height_px: 240
@@ -161,10 +162,47 @@ perception:
   - 0.0873
   margin_m: 0.05
   neighbourhood_radius_rad: 0.4
+  dropout_fill: neighbours
   cache_dir: ''
 people:
   scenario: empty
   scenarios_file: ''
+  random:
+    kind_weights:
+    - 0.3
+    - 0.25
+    - 0.25
+    - 0.1
+    - 0.1
+    speed_m_per_s:
+    - 0.1
+    - 2.0
+    start_delay_s:
+    - 0.0
+    - 1.5
+    hold_s:
+    - 0.3
+    - 2.0
+    reach_box_low_m:
+    - 0.05
+    - -0.55
+    - 0.15
+    reach_box_high_m:
+    - 0.65
+    - 0.55
+    - 0.8
+    approach_distance_m:
+    - 0.5
+    - 0.9
+    stand_distance_m:
+    - 0.75
+    - 1.0
+    pass_distance_m:
+    - 0.35
+    - 0.9
+    shoulder_height_m:
+    - 1.25
+    - 1.45
   body_parts:
   - name: hand
     shape: capsule
@@ -255,6 +293,7 @@ controller:
     k1_rad_per_s: 1.0
     k2_nm: 0.5
     nu_rad_per_s_per_nm: 1.0
+    risk: unsigned_cforce
 impact:
   cost: limit_exceeded
   force_limit: transient

@@ -305,11 +305,13 @@ class ObservationConfig(Settings):
 
 
 class RewardConfig(Settings):
-    """reward = progress + success + impact, each term weighted here."""
+    """reward = progress + success + impact + time, each term weighted here."""
 
     progress_weight_per_rad: float = Field(1.0, ge=0.0, le=1e6)
     success_bonus: float = Field(10.0, ge=0.0, le=1e6)
     impulse_weight_per_ns: float = Field(1.0, ge=0.0, le=1e6)
+    # a cost per second of episode, so that standing still short of the target does not pay
+    time_penalty_per_s: float = Field(0.0, ge=0.0, le=1e6)
 
 
 class RenderConfig(Settings):
@@ -428,15 +430,44 @@ class BodyLayoutConfig(Settings):
     head_above_torso_m: float = Field(0.45, ge=0.0, le=2.0)
 
 
+class RandomPeopleConfig(Settings):
+    """The scenario distribution of `people.scenario: random` (metres, seconds)."""
+
+    kind_weights: tuple[float, float, float, float, float] = (0.3, 0.25, 0.25, 0.1, 0.1)  # names.SCENARIO_KINDS order
+    speed_m_per_s: tuple[float, float] = (0.1, 2.0)
+    start_delay_s: tuple[float, float] = (0.0, 1.5)
+    hold_s: tuple[float, float] = (0.3, 2.0)
+    # where hands go: a box around the arm's reach
+    reach_box_low_m: Vec3 = (0.05, -0.55, 0.15)
+    reach_box_high_m: Vec3 = (0.65, 0.55, 0.8)
+    approach_distance_m: tuple[float, float] = (0.5, 0.9)   # a hand starts this far from its point
+    stand_distance_m: tuple[float, float] = (0.75, 1.0)     # a reaching person stands this far from the base
+    pass_distance_m: tuple[float, float] = (0.35, 0.9)      # a passing person's closest approach to the base
+    shoulder_height_m: tuple[float, float] = (1.25, 1.45)
+
+    @model_validator(mode="after")
+    def _ranges(self) -> "RandomPeopleConfig":
+        for name in ("speed_m_per_s", "start_delay_s", "hold_s", "approach_distance_m", "stand_distance_m",
+                     "pass_distance_m", "shoulder_height_m"):
+            lo, hi = getattr(self, name)
+            if not 0.0 <= lo <= hi:
+                raise ValueError(f"{name} = {(lo, hi)} must be a range 0 <= low <= high")
+        if min(self.kind_weights) < 0 or sum(self.kind_weights) <= 0:
+            raise ValueError(f"kind_weights = {self.kind_weights} must be >= 0 and not all 0")
+        return self
+
+
 class PeopleConfig(Settings):
     """Which scenario (people and their scripted motions) populates the workspace.
 
     `scenario` names an entry of the built-in scenario library
-    (softarm_env/world/scenarios.yaml) or of `scenarios_file` if given.
+    (softarm_env/world/scenarios.yaml) or of `scenarios_file` if given; "random" draws a
+    scenario per episode from the distribution `random` (softarm_env/world/generator.py).
     """
 
     scenario: str = "empty"
     scenarios_file: str = ""
+    random: RandomPeopleConfig = RandomPeopleConfig()
     body_parts: tuple[BodyPartConfig, ...] = DEFAULT_BODY_PARTS
     layout: BodyLayoutConfig = BodyLayoutConfig()
 
@@ -536,7 +567,7 @@ def _tuples(data: Any) -> Any:
     """YAML lists -> tuples, recursively (the models hold tuples; strict mode wants them)."""
     if isinstance(data, Mapping):
         return {k: _tuples(v) for k, v in data.items()}
-    if isinstance(data, list):
+    if isinstance(data, (list, tuple)):
         return tuple(_tuples(v) for v in data)
     return data
 

@@ -52,7 +52,7 @@ class SoftArmHRCEnv(gym.Env):
         self.robot = SoftArmRobot(self.sim, cfg.arm, cfg.sim, cfg.task.holdable_torque_fraction)
         kin = self.robot.kinematics
         self.task = PointToPointTask(cfg.task, cfg.reward, kin, self.robot.holdable)
-        self.people = People(self.sim, load_scenario(cfg.people.scenario, cfg.people.scenarios_file),
+        self.people = People(self.sim, load_scenario(cfg.people.scenario, cfg.people.scenarios_file, cfg.people.random),
                              cfg.people.body_parts, cfg.people.layout, cfg.sim.lateral_friction)
         self.perception = (SensingPipeline(self.sim, cfg.perception, kin,
                                            keep_depth_frames=cfg.observation.include_depth_image)
@@ -121,7 +121,7 @@ class SoftArmHRCEnv(gym.Env):
         self.impact.reset()
         self.base_controller.reset()
         self._perceive_and_plan()
-        info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(),
+        info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(), "scenario": self.people.kind,
                 "distance_to_target_rad": self._distance, "base_action": self._base_action.copy(),
                 **self._percept_info()}
         return self._observation(), info
@@ -142,7 +142,7 @@ class SoftArmHRCEnv(gym.Env):
         q, qdot = self.robot.q, self.robot.qdot
         distance = self._distance if blowup else self.task.distance_rad(q)
         success = not blowup and self.task.is_success(q, qdot)
-        terms = self.task.reward_terms(self._distance, distance, success, impact["impulse_ns"])
+        terms = self.task.reward_terms(self._distance, distance, success, impact["impulse_ns"], self.dt)
         self._distance = distance
         terminated = success and self.config.task.terminate_on_success
         reason = "physics_blowup" if blowup else (

@@ -24,6 +24,8 @@ BodyPartShape = Literal["capsule", "sphere", "box"]
 MotionKind = Literal["static", "approach", "pass_through", "reach_and_retreat", "random_waypoints"]
 MotionMover = Literal["hand", "body"]  # the wrist moves (elbow by IK), or the whole person
 TruncationReason = Literal["time_limit", "physics_blowup"]
+# the kinds of people scenario `people.scenario: random` draws (world/generator.py)
+SCENARIO_KINDS = ("hand_approach", "pass_through", "reach_and_retreat", "clamp_on_table", "nobody")
 # the risk CF-VST reads: the paper's |F_R|, or (ours) the C-force magnitude without the
 # cancellation of opposite cells, which stays high deep inside the C-obstacle
 RiskMeasure = Literal["unsigned_cforce", "cforce"]

@@ -69,11 +69,12 @@ class PointToPointTask:
                 and float(np.linalg.norm(qdot)) <= self.cfg.success_max_speed_rad_per_s)
 
     def reward_terms(self, previous_distance_rad: float, distance_rad: float, success: bool,
-                     impulse_ns: float) -> dict[str, float]:
-        """Named reward terms; the reward is their sum."""
+                     impulse_ns: float, dt_s: float) -> dict[str, float]:
+        """Named reward terms of one step of dt_s; the reward is their sum."""
         w = self.reward_cfg
         return {
             "reward_progress": w.progress_weight_per_rad * (previous_distance_rad - distance_rad),
             "reward_success": w.success_bonus if success else 0.0,
             "reward_impact": -w.impulse_weight_per_ns * impulse_ns,
+            "reward_time": -w.time_penalty_per_s * dt_s,
         }

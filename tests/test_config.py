@@ -26,6 +26,15 @@ def test_a_list_replaces_the_list():
     assert len(cfg.perception.cameras) == 2 and cfg.perception.cameras[1].width_px == 64
 
 
+def test_a_yaml_list_longer_than_the_defaults(tmp_path):
+    path = tmp_path / "three.yaml"
+    path.write_text("perception:\n  cameras:\n    - {}\n    - {position_m: [1.2, 1.5, 1.3]}\n"
+                    "    - {position_m: [-0.6, -0.3, 1.8], width_px: 80}\n")
+    cfg = load_config(path)
+    assert len(cfg.perception.cameras) == 3
+    assert cfg.perception.cameras[2].position_m == (-0.6, -0.3, 1.8) and cfg.perception.cameras[2].width_px == 80
+
+
 def test_body_parts_must_all_be_named():
     with pytest.raises(ConfigError, match="body_parts names"):
         load_config({"people": {"body_parts": [{"name": "hand"}]}})

@@ -93,7 +93,7 @@ def test_thousand_random_steps_finite_and_reward_terms_sum(make_env):
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
         assert np.all(np.isfinite(obs)) and env.observation_space.contains(obs)
         terms = [v for k, v in info.items() if k.startswith("reward_")]
-        assert len(terms) == 3 and reward == pytest.approx(sum(terms), abs=1e-12)
+        assert len(terms) == 4 and reward == pytest.approx(sum(terms), abs=1e-12)
         if terminated or truncated:
             obs, _ = env.reset()
 

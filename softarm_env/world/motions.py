@@ -6,14 +6,12 @@ person's wrist, or the whole person) from its start.
 
 from __future__ import annotations
 
-from importlib import resources
-from typing import Any, Callable, Mapping
+from typing import Callable
 
 import numpy as np
-import yaml
 from pydantic import Field
 
-from ..config import ConfigError, Coord, Settings, Vec3, read_yaml, validate
+from ..config import Coord, Settings, Vec3
 from ..names import BodyPartName, MotionKind, MotionMover
 
 
@@ -48,22 +46,6 @@ class FixedBodyConfig(Settings):
 class ScenarioConfig(Settings):
     people: tuple[PersonConfig, ...] = ()
     fixed_bodies: tuple[FixedBodyConfig, ...] = ()
-
-
-def load_scenario(name: str, scenarios_file: str = "") -> ScenarioConfig:
-    """The named scenario from the built-in library or from `scenarios_file`."""
-    if scenarios_file:
-        library: Any = read_yaml(scenarios_file, "people.scenarios_file")
-        where = f"{scenarios_file!r}"
-    else:
-        text = resources.files("softarm_env.world").joinpath("scenarios.yaml").read_text(encoding="utf-8")
-        library, where = yaml.safe_load(text), "the built-in scenario library"
-    library = library or {}
-    if not isinstance(library, Mapping):
-        raise ConfigError(f"scenario file {where} must hold a mapping of scenario names")
-    if name not in library:
-        raise ConfigError(f"people.scenario = {name!r} is not in {where}; known: {sorted(library)}")
-    return validate(ScenarioConfig, library[name] or {}, where=f"scenario {name!r} in {where}")
 
 
 PathMaker = Callable[[np.ndarray, np.ndarray, MotionConfig, np.random.Generator], np.ndarray]

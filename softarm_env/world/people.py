@@ -10,6 +10,7 @@ import numpy as np
 
 from ..config import BodyLayoutConfig, BodyPartConfig
 from ..sim import PhysicsClient, Primitive
+from .generator import ScenarioGenerator
 from .motions import MotionScript, PersonConfig, ScenarioConfig, arm_chain
 
 SKIN_RGBA = (0.95, 0.75, 0.6, 1.0)
@@ -41,36 +42,64 @@ class PartBody:
 
 
 class People:
-    """All people of a scenario, plus its fixed bodies."""
+    """All people of a scenario, plus its fixed bodies.
 
-    def __init__(self, sim: PhysicsClient, scenario: ScenarioConfig, body_parts: tuple[BodyPartConfig, ...],
-                 layout: BodyLayoutConfig, lateral_friction: float) -> None:
+    `source` is a fixed scenario, or a `ScenarioGenerator` that draws one per reset; then
+    the bodies of its template (the largest scenario) are created once and the parts a
+    drawn scenario does not use wait out of range (PARKED_M).
+    """
+
+    def __init__(self, sim: PhysicsClient, source: ScenarioConfig | ScenarioGenerator,
+                 body_parts: tuple[BodyPartConfig, ...], layout: BodyLayoutConfig, lateral_friction: float) -> None:
         self.sim = sim
-        self.scenario = scenario
+        self.generator = source if isinstance(source, ScenarioGenerator) else None
+        template = source.template if self.generator else source
+        self.scenario = template
+        self.kind = "fixed" if self.generator is None else "nobody"
         self.layout = layout
         self.part_cfg = {p.name: p for p in body_parts}
-        self.parts: list[PartBody] = []
+        self._bodies: dict[tuple[int, str], PartBody] = {}   # (person index, part name) -> body
         self.fixed_body_ids: list[int] = []
-        for i, person in enumerate(scenario.people):
+        for i, person in enumerate(template.people):
             for name in person.parts:
                 part = self.part_cfg[name]
                 body = sim.create_static_body(part_primitive(part), PARKED_M, SKIN_RGBA, part.contact_stiffness_n_per_m,
                                               part.contact_damping_ns_per_m, lateral_friction)
-                self.parts.append(PartBody(body, part, i))
-        for fixed in scenario.fixed_bodies:
+                self._bodies[(i, name)] = PartBody(body, part, i)
+        for fixed in template.fixed_bodies:
             box = Primitive("box", half_extents_m=tuple(fixed.half_extents_m))
             self.fixed_body_ids.append(sim.create_static_body(
                 box, fixed.position_m, TABLE_RGBA, fixed.contact_stiffness_n_per_m, fixed.contact_damping_ns_per_m,
                 lateral_friction))
-        self.body_ids = [p.body_id for p in self.parts]
-        self.part_of_body = {p.body_id: p for p in self.parts}
+        self.parts: list[PartBody] = list(self._bodies.values())  # the parts in use, in scenario order
+        self.part_of_body = {p.body_id: p for p in self._bodies.values()}
         self.scripts: list[MotionScript] = []
         self.moving = False
         self._plan: list[list[tuple[list[float], list[float]]]] = []
 
+    @property
+    def body_ids(self) -> list[int]:
+        """Bodies of the parts in use (what the cameras see as people)."""
+        return [p.body_id for p in self.parts]
+
+    def _use(self, scenario: ScenarioConfig) -> None:
+        """Map a drawn scenario onto the template's bodies; park what it does not use."""
+        self.scenario = scenario
+        self.parts = [self._bodies[(i, name)] for i, person in enumerate(scenario.people) for name in person.parts]
+        in_use = {p.body_id for p in self.parts}
+        for part in self._bodies.values():
+            if part.body_id not in in_use:
+                self.sim.set_base_pose(part.body_id, list(PARKED_M), [0.0, 0.0, 0.0, 1.0])
+        for k, body in enumerate(self.fixed_body_ids):
+            placed = scenario.fixed_bodies[k].position_m if k < len(scenario.fixed_bodies) else PARKED_M
+            self.sim.set_base_pose(body, list(placed), [0.0, 0.0, 0.0, 1.0])
+
     # ------------------------------------------------------------------ motion
     def reset(self, rng: np.random.Generator) -> None:
-        """New seeded motions; people placed at their t = 0 pose."""
+        """New seeded motions (and a new scenario if drawn); people placed at their t = 0 pose."""
+        if self.generator is not None:
+            self.kind, scenario = self.generator.sample(rng)
+            self._use(scenario)
         self.scripts = []
         for person in self.scenario.people:
             start = person.wrist_m if person.motion.moves == "hand" else person.shoulder_m

@@ -1,0 +1,251 @@
+"""Training a residual policy on SoftArmHRC-v0 with stable-baselines3: config, run folder,
+vectorised envs, callbacks. `train.py` is the CLI over `train(config, run_dir)`.
+
+A run folder holds: `train.yaml` (the training config it ran), `env.yaml` (the exact env
+config, loadable as `config=`), `tb/` (TensorBoard logs), `checkpoints/`, `eval.csv` (the
+held-out evaluations), `best_model.zip` (best on the selection rule) and `final_model.zip`.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import time
+from pathlib import Path
+from typing import Any, Literal
+
+import gymnasium as gym
+import numpy as np
+from pydantic import Field
+
+from softarm_env.config import EnvConfig, Settings, config_to_dict, load_config, merge, read_yaml, validate
+
+ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
+
+
+class PPOParams(Settings):
+    n_steps: int = Field(1024, ge=8)
+    batch_size: int = Field(256, ge=8)
+    n_epochs: int = Field(10, ge=1)
+    learning_rate: float = Field(3e-4, gt=0.0)
+    gamma: float = Field(0.99, gt=0.0, le=1.0)
+    gae_lambda: float = Field(0.95, gt=0.0, le=1.0)
+    clip_range: float = Field(0.2, gt=0.0)
+    ent_coef: float = Field(0.0, ge=0.0)
+    # a small initial action noise: the residual starts at the baseline and explores near it
+    log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
+    net_arch: tuple[int, ...] = (64, 64)
+
+
+class SACParams(Settings):
+    learning_rate: float = Field(3e-4, gt=0.0)
+    buffer_size: int = Field(200_000, ge=1000)
+    batch_size: int = Field(256, ge=8)
+    learning_starts: int = Field(2000, ge=0)
+    gamma: float = Field(0.99, gt=0.0, le=1.0)
+    log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
+    net_arch: tuple[int, ...] = (64, 64)
+
+
+class TrainConfig(Settings):
+    """One training run (`configs/train/default.yaml`)."""
+
+    algo: Literal["ppo", "sac"] = "ppo"
+    total_timesteps: int = Field(300_000, ge=1)
+    seed: int = Field(0, ge=0)
+    n_envs: int = Field(2, ge=1, le=64)
+    vec_env: Literal["subproc", "dummy"] = "subproc"
+    # env config: a YAML path ("" = defaults) and overrides on top (scenario distribution, reward, ...)
+    env_config: str = ""
+    env: dict[str, Any] = {}
+    # held-out evaluation: the training distribution with other seeds
+    eval_freq_steps: int = Field(25_000, ge=1)
+    eval_episodes: int = Field(20, ge=1)
+    eval_seed: int = Field(1_000_000, ge=0)
+    # best-model selection: the lowest mean impulse among evaluations whose success rate is
+    # at least the baseline's minus this; if none, the highest success rate
+    success_tolerance: float = Field(0.05, ge=0.0, le=1.0)
+    checkpoint_freq_steps: int = Field(50_000, ge=1)
+    ppo: PPOParams = PPOParams()
+    sac: SACParams = SACParams()
+    progress_bar: bool = True
+
+    def env_config_model(self) -> EnvConfig:
+        """The exact env config the run trains on (raises ConfigError naming bad keys)."""
+        return load_config(self.env_config or None, self.env or None)
+
+
+def load_train_config(path: str | os.PathLike | None, overrides: dict | None = None) -> TrainConfig:
+    """TrainConfig from a YAML file (None = defaults) with overrides; the env config is
+    checked too, so a bad config fails before training starts."""
+    data = {} if path is None else (read_yaml(path, "training config") or {})
+    where = f"training config {os.fspath(path)!r}" if path else "training config"
+    cfg = validate(TrainConfig, merge(data, overrides or {}), where)
+    cfg.env_config_model()
+    return cfg
+
+
+def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int):
+    """n_envs monitored copies of the env in a Subproc- or DummyVecEnv, seeded seed, seed+1, ..."""
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    env_dict = config_to_dict(env_cfg)
+
+    def factory():
+        return Monitor(gym.make(ENV_ID, config=env_dict), info_keywords=("is_success",))
+
+    vec = (SubprocVecEnv if kind == "subproc" and n_envs > 1 else DummyVecEnv)([factory] * n_envs)
+    vec.seed(seed)
+    return vec
+
+
+def run_episodes(policy, env: gym.Env, seeds: list[int]) -> list[dict]:
+    """Episodes of `policy` (SB3 predict()) on `env`, one per seed: success, time (s),
+    impulse (N s), peak force (N), cost, scenario kind."""
+    out = []
+    for seed in seeds:
+        obs, info = env.reset(seed=seed)
+        kind = info.get("scenario", "")
+        steps, impulse, peak, cost = 0, 0.0, 0.0, 0.0
+        while True:
+            action, _ = policy.predict(obs, deterministic=True)
+            obs, _, terminated, truncated, info = env.step(action)
+            steps += 1
+            impulse += info["impulse_ns"]
+            peak = max(peak, info["peak_contact_force_n"])
+            cost += info["cost"]
+            if terminated or truncated:
+                break
+        out.append({"seed": seed, "scenario": kind, "success": bool(info["is_success"]),
+                    "time_s": steps * env.unwrapped.dt, "impulse_ns": impulse, "peak_force_n": peak,
+                    "cost": cost, "violation": cost > 0})
+    return out
+
+
+class SafetyEvalCallback:
+    """Every eval_freq steps: the deterministic policy on held-out episodes; keeps the best
+    model by impulse subject to success (see TrainConfig.success_tolerance) and writes a
+    row to eval.csv. Built lazily as an SB3 callback (see `make`)."""
+
+    @staticmethod
+    def make(env_cfg: EnvConfig, cfg: TrainConfig, run_dir: Path):
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        from .baselines import BaselinePolicy
+
+        class _Callback(BaseCallback):
+            def _on_training_start(self) -> None:
+                self.env = gym.make(ENV_ID, config=config_to_dict(env_cfg))
+                self.seeds = [cfg.eval_seed + i for i in range(cfg.eval_episodes)]
+                base = run_episodes(BaselinePolicy(env_cfg), self.env, self.seeds)
+                self.baseline = _summary(base)
+                self.best: tuple | None = None
+                self.next_eval = cfg.eval_freq_steps
+                self.csv = run_dir / "eval.csv"
+                new = not self.csv.exists()
+                with self.csv.open("a", newline="") as fh:
+                    w = csv.writer(fh)
+                    if new:
+                        w.writerow(["timesteps", "success_rate", "mean_time_s", "mean_impulse_ns", "mean_peak_n",
+                                    "wall_s", "best"])
+                    w.writerow([0, *self._row(self.baseline), round(time.time() - T0, 1), "baseline"])
+
+            def _row(self, s: dict) -> list:
+                return [round(s["success_rate"], 4), round(s["mean_time_s"], 4), round(s["mean_impulse_ns"], 5),
+                        round(s["mean_peak_n"], 3)]
+
+            def _on_step(self) -> bool:
+                if self.num_timesteps < self.next_eval:
+                    return True
+                self.next_eval += cfg.eval_freq_steps
+                s = _summary(run_episodes(self.model, self.env, self.seeds))
+                ok = s["success_rate"] >= self.baseline["success_rate"] - cfg.success_tolerance
+                key = (ok, -s["mean_impulse_ns"] if ok else s["success_rate"])
+                better = self.best is None or key > self.best
+                if better:
+                    self.best = key
+                    self.model.save(run_dir / "best_model.zip")
+                for name, value in s.items():
+                    self.logger.record(f"heldout/{name}", value)
+                with self.csv.open("a", newline="") as fh:
+                    csv.writer(fh).writerow([self.num_timesteps, *self._row(s), round(time.time() - T0, 1),
+                                             "yes" if better else ""])
+                return True
+
+            def _on_training_end(self) -> None:
+                self.env.close()
+
+        return _Callback()
+
+
+T0 = time.time()
+
+
+def _summary(rows: list[dict]) -> dict:
+    success = [r for r in rows if r["success"]]
+    return {"success_rate": len(success) / len(rows),
+            "mean_time_s": float(np.mean([r["time_s"] for r in rows])),
+            "mean_impulse_ns": float(np.mean([r["impulse_ns"] for r in rows])),
+            "mean_peak_n": float(np.mean([r["peak_force_n"] for r in rows]))}
+
+
+def build_model(cfg: TrainConfig, vec, run_dir: Path):
+    """A new PPO or SAC model on `vec` logging to run_dir/tb."""
+    from stable_baselines3 import PPO, SAC
+
+    tb = str(run_dir / "tb")
+    if cfg.algo == "ppo":
+        p = cfg.ppo
+        return PPO("MlpPolicy", vec, n_steps=p.n_steps, batch_size=p.batch_size, n_epochs=p.n_epochs,
+                   learning_rate=p.learning_rate, gamma=p.gamma, gae_lambda=p.gae_lambda, clip_range=p.clip_range,
+                   ent_coef=p.ent_coef, seed=cfg.seed, device="cpu", tensorboard_log=tb, verbose=0,
+                   policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init})
+    p = cfg.sac
+    return SAC("MlpPolicy", vec, learning_rate=p.learning_rate, buffer_size=p.buffer_size, batch_size=p.batch_size,
+               learning_starts=p.learning_starts, gamma=p.gamma, seed=cfg.seed, device="cpu", tensorboard_log=tb,
+               verbose=0, policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init})
+
+
+def prepare_run_dir(run_dir: Path, overwrite: bool, resume: bool) -> None:
+    """Create the run folder; refuse an existing one unless overwrite (or resuming it)."""
+    if run_dir.exists() and any(run_dir.iterdir()) and not (overwrite or resume):
+        raise FileExistsError(f"run folder {run_dir} exists; pass --overwrite to replace it or --resume "
+                              "a checkpoint in it")
+    if overwrite and run_dir.exists() and not resume:
+        import shutil
+        shutil.rmtree(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+
+
+def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = None) -> Path:
+    """Train; returns the path of the final model. Saves the configs first, so a run that
+    is stopped can be resumed from its latest checkpoint."""
+    import yaml
+    from stable_baselines3 import PPO, SAC
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+
+    env_cfg = cfg.env_config_model()
+    (run_dir / "train.yaml").write_text(yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
+    (run_dir / "env.yaml").write_text(
+        "# the exact env config of this run: gym.make('SoftArmHRC-v0', config='env.yaml')\n"
+        + yaml.safe_dump(config_to_dict(env_cfg), sort_keys=False))
+    vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed)
+    try:
+        if resume is not None:
+            model = (PPO if cfg.algo == "ppo" else SAC).load(resume, env=vec, device="cpu",
+                                                              tensorboard_log=str(run_dir / "tb"))
+        else:
+            model = build_model(cfg, vec, run_dir)
+        per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)
+        callbacks = CallbackList([
+            CheckpointCallback(per_env, str(run_dir / "checkpoints"), name_prefix="model"),
+            SafetyEvalCallback.make(env_cfg, cfg, run_dir)])
+        remaining = cfg.total_timesteps - (model.num_timesteps if resume is not None else 0)
+        model.learn(total_timesteps=max(remaining, 1), callback=callbacks, progress_bar=cfg.progress_bar,
+                    reset_num_timesteps=resume is None, tb_log_name=cfg.algo)
+        final = run_dir / "final_model.zip"
+        model.save(final)
+    finally:
+        vec.close()
+    return final

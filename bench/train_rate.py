@@ -1,0 +1,55 @@
+"""SB3 PPO training steps per second on SoftArmHRC-v0 with a person in the scene, with 1 env
+and with 2 envs in a SubprocVecEnv, next to panda-gym's PandaReach-v3 under the same PPO
+settings when panda-gym is installed. Noisy machine: compare the ratios within one run.
+
+    python bench/train_rate.py [--steps 8192]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+import warnings
+
+
+def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None) -> float:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    vec = make_vec_env(env_id, n_envs=n_envs, seed=0, env_kwargs=env_kwargs,
+                       vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
+    model = PPO("MlpPolicy", vec, n_steps=1024 // n_envs, batch_size=256, n_epochs=10, device="cpu", seed=0)
+    model.learn(1024)  # warm-up: workers started, tables loaded
+    t0 = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False)
+    out = steps / (time.perf_counter() - t0)
+    vec.close()
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--steps", type=int, default=8192)
+    args = parser.parse_args()
+    warnings.simplefilter("ignore")
+    person = {"config": {"people": {"scenario": "random"}}}
+    rows = [(f"SoftArmHRC-v0, random people, {n} env{'s' if n > 1 else ''}", rate("softarm_env:SoftArmHRC-v0", n,
+                                                                               args.steps, person))
+            for n in (1, 2)]
+    try:
+        import panda_gym  # noqa: F401
+        rows += [(f"PandaReach-v3, {n} env{'s' if n > 1 else ''}", rate("panda_gym:PandaReach-v3", n, args.steps))
+                 for n in (1, 2)]
+    except ImportError:
+        rows.append(("PandaReach-v3", float("nan")))
+    print(f"{'configuration':<48} {'PPO steps/s':>12}")
+    for name, r in rows:
+        print(f"{name:<48} {r:>12.0f}")
+    print(f"2 envs / 1 env: {rows[1][1] / rows[0][1]:.2f}")
+    print(f"reproduce: python {' '.join(sys.argv)}")
+
+
+if __name__ == "__main__":
+    main()

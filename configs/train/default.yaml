@@ -1,0 +1,31 @@
+# Training config of `python train.py` (keys: agents/training.py TrainConfig).
+# The env trains on the scenario distribution `people.scenario: random` (README: "Training").
+algo: ppo
+total_timesteps: 300000
+seed: 0
+n_envs: 2
+vec_env: subproc
+env_config: ""            # a YAML env config; "" = the defaults
+env:                      # overrides on top
+  people: {scenario: random}
+  reward:
+    progress_weight_per_rad: 5.0
+    success_bonus: 30.0
+    impulse_weight_per_ns: 5.0
+    time_penalty_per_s: 2.0
+eval_freq_steps: 50000
+eval_episodes: 20
+eval_seed: 1000000
+success_tolerance: 0.05
+checkpoint_freq_steps: 50000
+ppo:
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  log_std_init: -1.5
+  net_arch: [64, 64]

@@ -1,0 +1,67 @@
+"""Training end to end with a tiny budget: config -> model file -> held-out evaluation
+table, resume from a checkpoint, and the CLI's refusals."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from agents.suite import Case, evaluate, load_policy, write_table
+from agents.training import TrainConfig, load_train_config, prepare_run_dir, train
+from softarm_env.config import ConfigError, load_config
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY_ENV = {"perception": {"enabled": False}, "task": {"time_limit_s": 0.3}}
+
+
+def tiny(**changes) -> TrainConfig:
+    base = {"total_timesteps": 128, "n_envs": 1, "vec_env": "dummy", "env": TINY_ENV, "eval_freq_steps": 64,
+            "eval_episodes": 2, "checkpoint_freq_steps": 64, "progress_bar": False,
+            "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1}}
+    return load_train_config(None, {**base, **changes})
+
+
+def test_train_evaluate_and_resume(tmp_path):
+    run = tmp_path / "run"
+    prepare_run_dir(run, overwrite=False, resume=False)
+    final = train(tiny(), run)
+    assert final.is_file() and (run / "best_model.zip").is_file()
+    assert load_config(run / "env.yaml").task.time_limit_s == 0.3  # the exact env config, loadable
+    rows = (run / "eval.csv").read_text().splitlines()
+    assert rows[1].startswith("0,") and rows[1].endswith("baseline") and len(rows) >= 3
+    checkpoints = sorted((run / "checkpoints").glob("*.zip"))
+    assert checkpoints
+    # resume from the checkpoint to a larger budget
+    resumed = train(tiny(total_timesteps=256), run, resume=checkpoints[-1])
+    from stable_baselines3 import PPO
+    assert PPO.load(resumed).num_timesteps >= 256
+    # the model through the held-out evaluation, next to the baseline
+    env_cfg = load_config(run / "env.yaml")
+    cases = [Case("empty", 5), Case("empty", 6)]
+    results = {spec: evaluate(load_policy(spec, env_cfg)[0], env_cfg, cases, episode_s=0.3)
+               for spec in ("baseline", str(final))}
+    md = write_table(results, tmp_path)
+    assert "baseline" in md and str(final) in md and (tmp_path / "suite.csv").is_file()
+    assert all(np.isfinite(r["impulse_ns"]) for rows in results.values() for r in rows)
+
+
+def test_existing_run_folder_is_refused(tmp_path):
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "final_model.zip").write_text("a user's model")
+    with pytest.raises(FileExistsError, match="--overwrite"):
+        prepare_run_dir(tmp_path / "run", overwrite=False, resume=False)
+    assert (tmp_path / "run" / "final_model.zip").read_text() == "a user's model"
+
+
+def test_bad_training_configs_fail_before_training_naming_the_key():
+    with pytest.raises(ConfigError, match="n_step"):
+        load_train_config(None, {"ppo": {"n_step": 5}})
+    with pytest.raises(ConfigError, match="bogus"):
+        load_train_config(None, {"env": {"task": {"bogus": 1}}})
+    with pytest.raises(ConfigError, match="algo"):
+        load_train_config(None, {"algo": "dqn"})
+
+
+def test_default_training_config_loads():
+    cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
+    assert cfg.env_config_model().people.scenario == "random"

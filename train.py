@@ -1,0 +1,53 @@
+"""Train a residual policy on SoftArmHRC-v0 with stable-baselines3 (PPO by default, SAC).
+
+    python train.py                                    # configs/train/default.yaml -> runs/<name>
+    python train.py --config configs/train/default.yaml --out runs/my_run --total-timesteps 100000
+    python train.py --out runs/my_run --resume runs/my_run/checkpoints/model_100000_steps.zip
+    tensorboard --logdir runs/my_run/tb
+
+The run folder (see agents/training.py) gets the training and env configs first, then
+TensorBoard logs, checkpoints, held-out evaluations (eval.csv), best_model.zip (lowest
+impulse at the baseline's success rate) and final_model.zip. An existing run folder is
+never overwritten unless --overwrite is given. Evaluate a model on the held-out suite with
+`python -m agents.suite --policy runs/my_run/best_model.zip --env-config runs/my_run/env.yaml`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from agents.training import load_train_config, prepare_run_dir, train
+
+DEFAULT_CONFIG = Path(__file__).resolve().parent / "configs" / "train" / "default.yaml"
+
+
+def main(argv: list[str] | None = None) -> Path:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", default=str(DEFAULT_CONFIG), help="training config (YAML)")
+    parser.add_argument("--out", default=None, help="run folder (default runs/<algo>_seed<seed>)")
+    parser.add_argument("--total-timesteps", type=int, default=None)
+    parser.add_argument("--seed", type=int, default=None)
+    parser.add_argument("--n-envs", type=int, default=None)
+    parser.add_argument("--resume", default=None, help="a checkpoint .zip to continue from")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
+    args = parser.parse_args(argv)
+    overrides = {k: v for k, v in (("total_timesteps", args.total_timesteps), ("seed", args.seed),
+                                   ("n_envs", args.n_envs)) if v is not None}
+    cfg = load_train_config(args.config, overrides)  # fails here, naming the key, before any work
+    run_dir = Path(args.out or f"runs/{cfg.algo}_seed{cfg.seed}")
+    if args.resume is not None and not Path(args.resume).is_file():
+        raise SystemExit(f"--resume {args.resume!r}: no such checkpoint")
+    try:
+        prepare_run_dir(run_dir, args.overwrite, resume=args.resume is not None)
+    except FileExistsError as exc:
+        raise SystemExit(str(exc)) from None
+    final = train(cfg, run_dir, resume=args.resume)
+    print(f"final model {final}; best model {run_dir / 'best_model.zip'}; evaluations {run_dir / 'eval.csv'}")
+    print(f"reproduce: python train.py {' '.join(sys.argv[1:])}")
+    return final
+
+
+if __name__ == "__main__":
+    main()
