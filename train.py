@@ -18,7 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from agents.training import load_train_config, prepare_run_dir, train
+from agents.training import load_train_config, plot_run, prepare_run_dir, train
 
 DEFAULT_CONFIG = Path(__file__).resolve().parent / "configs" / "train" / "default.yaml"
 
@@ -44,7 +44,9 @@ def main(argv: list[str] | None = None) -> Path:
     except FileExistsError as exc:
         raise SystemExit(str(exc)) from None
     final = train(cfg, run_dir, resume=args.resume)
-    print(f"final model {final}; best model {run_dir / 'best_model.zip'}; evaluations {run_dir / 'eval.csv'}")
+    curve = plot_run(run_dir)
+    print(f"final model {final}; best model {run_dir / 'best_model.zip'}; evaluations {run_dir / 'eval.csv'}; "
+          f"learning curve {curve}")
     print(f"reproduce: python train.py {' '.join(sys.argv[1:])}")
     return final
 

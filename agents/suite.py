@@ -5,8 +5,9 @@
 
 Policies: `baseline` (the env's configured baseline: the zero residual), `baseline:<cforce>:
 <stiffness preset>` (another combination), `zero` (the zero residual, = baseline), `random`,
-or an SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` next to it, e.g.
-models/ppo_residual.yaml, unless --env-config is given).
+or an SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` of the same name
+next to it, e.g. models/ppo_residual.yaml, or the run folder's env.yaml, unless
+--env-config is given).
 
 The suite: episodes drawn from the training distribution (`people.scenario: random`) with
 seeds 2,000,000 + i (training and its held-out checks use other seeds), plus the named
@@ -193,8 +194,9 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     existing = [str(p) for p in outputs if p.exists()]
     if existing and not args.overwrite:
         raise SystemExit(f"refusing to overwrite {', '.join(existing)}; pass --overwrite or another --out")
-    env_path = args.env_config or next((str(Path(p).with_suffix(".yaml")) for p in args.policy
-                                        if p.endswith(".zip") and Path(p).with_suffix(".yaml").is_file()), None)
+    env_path = args.env_config or next((str(c) for p in args.policy if p.endswith(".zip")
+                                        for c in (Path(p).with_suffix(".yaml"), Path(p).parent / "env.yaml")
+                                        if c.is_file()), None)
     env_cfg = load_config(env_path)
     cases = suite(args.episodes, args.per_named)
     results = {}

@@ -9,6 +9,7 @@ held-out evaluations), `best_model.zip` (best on the selection rule) and `final_
 from __future__ import annotations
 
 import csv
+import json
 import os
 import time
 from pathlib import Path
@@ -138,18 +139,25 @@ class SafetyEvalCallback:
             def _on_training_start(self) -> None:
                 self.env = gym.make(ENV_ID, config=config_to_dict(env_cfg))
                 self.seeds = [cfg.eval_seed + i for i in range(cfg.eval_episodes)]
-                base = run_episodes(BaselinePolicy(env_cfg), self.env, self.seeds)
-                self.baseline = _summary(base)
-                self.best: tuple | None = None
-                self.next_eval = cfg.eval_freq_steps
+                self.selection = run_dir / "selection.json"
                 self.csv = run_dir / "eval.csv"
-                new = not self.csv.exists()
-                with self.csv.open("a", newline="") as fh:
+                f = cfg.eval_freq_steps
+                self.next_eval = (self.model.num_timesteps // f + 1) * f
+                if self.selection.exists():  # resumed: the baseline and the best so far carry over
+                    saved = json.loads(self.selection.read_text())
+                    self.baseline, self.best = saved["baseline"], tuple(saved["best"]) if saved["best"] else None
+                    return
+                self.baseline = _summary(run_episodes(BaselinePolicy(env_cfg), self.env, self.seeds))
+                self.best = None
+                self._save_selection()
+                with self.csv.open("w", newline="") as fh:
                     w = csv.writer(fh)
-                    if new:
-                        w.writerow(["timesteps", "success_rate", "mean_time_s", "mean_impulse_ns", "mean_peak_n",
-                                    "wall_s", "best"])
+                    w.writerow(["timesteps", "success_rate", "mean_time_s", "mean_impulse_ns", "mean_peak_n",
+                                "wall_s", "best"])
                     w.writerow([0, *self._row(self.baseline), round(time.time() - T0, 1), "baseline"])
+
+            def _save_selection(self) -> None:
+                self.selection.write_text(json.dumps({"baseline": self.baseline, "best": self.best}))
 
             def _row(self, s: dict) -> list:
                 return [round(s["success_rate"], 4), round(s["mean_time_s"], 4), round(s["mean_impulse_ns"], 5),
@@ -166,6 +174,7 @@ class SafetyEvalCallback:
                 if better:
                     self.best = key
                     self.model.save(run_dir / "best_model.zip")
+                    self._save_selection()
                 for name, value in s.items():
                     self.logger.record(f"heldout/{name}", value)
                 with self.csv.open("a", newline="") as fh:
@@ -212,7 +221,9 @@ def prepare_run_dir(run_dir: Path, overwrite: bool, resume: bool) -> None:
     if run_dir.exists() and any(run_dir.iterdir()) and not (overwrite or resume):
         raise FileExistsError(f"run folder {run_dir} exists; pass --overwrite to replace it or --resume "
                               "a checkpoint in it")
-    if overwrite and run_dir.exists() and not resume:
+    if overwrite and run_dir.exists() and any(run_dir.iterdir()) and not resume:
+        if not (run_dir / "train.yaml").is_file():
+            raise FileExistsError(f"{run_dir} is not a run folder (no train.yaml); not deleting it")
         import shutil
         shutil.rmtree(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -235,11 +246,15 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
         if resume is not None:
             model = (PPO if cfg.algo == "ppo" else SAC).load(resume, env=vec, device="cpu",
                                                               tensorboard_log=str(run_dir / "tb"))
+            buffer = Path(str(resume).replace("model_", "model_replay_buffer_").replace(".zip", ".pkl"))
+            if cfg.algo == "sac" and buffer.is_file():
+                model.load_replay_buffer(buffer)
         else:
             model = build_model(cfg, vec, run_dir)
         per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)
         callbacks = CallbackList([
-            CheckpointCallback(per_env, str(run_dir / "checkpoints"), name_prefix="model"),
+            CheckpointCallback(per_env, str(run_dir / "checkpoints"), name_prefix="model",
+                               save_replay_buffer=cfg.algo == "sac"),
             SafetyEvalCallback.make(env_cfg, cfg, run_dir)])
         remaining = cfg.total_timesteps - (model.num_timesteps if resume is not None else 0)
         model.learn(total_timesteps=max(remaining, 1), callback=callbacks, progress_bar=cfg.progress_bar,
@@ -249,3 +264,33 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     finally:
         vec.close()
     return final
+
+
+def plot_run(run_dir: Path, out: Path | None = None) -> Path:
+    """learning_curve.png of a run: the held-out checks (success rate, mean impulse, mean
+    time) against training steps, the baseline as a dashed line."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = list(csv.DictReader((Path(run_dir) / "eval.csv").open()))
+    base = next(r for r in rows if r["best"] == "baseline")
+    rows = [r for r in rows if r["best"] != "baseline"]
+    steps = [int(r["timesteps"]) for r in rows]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    for ax, key, label in zip(axes, ("success_rate", "mean_impulse_ns", "mean_time_s"),
+                              ("success rate", "mean impulse (N s)", "mean episode time (s)")):
+        ax.plot(steps, [float(r[key]) for r in rows], "o-", label="residual policy")
+        ax.axhline(float(base[key]), ls="--", color="k", label="baseline")
+        best = [(int(r["timesteps"]), float(r[key])) for r in rows if r["best"] == "yes"]
+        if best:
+            ax.plot(*best[-1], "r*", ms=12, label="best model")
+        ax.set_xlabel("training steps")
+        ax.set_title(label)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"held-out checks of {run_dir}")
+    fig.tight_layout()
+    out = out or Path(run_dir) / "learning_curve.png"
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out

@@ -68,9 +68,11 @@ def test_one_camera_shadow_starts_beyond_the_present_grown_arm():
     clear[10, 10] = 2.0                  # the arm's far side
     arm = np.zeros((h, w), bool)
     arm[10, 10] = True
-    exempt = np.full((h, w), -np.inf)
-    exempt[10, 10] = 2.06                # the grown arm's far side
+    near, far = np.full((h, w), np.inf), np.full((h, w), -np.inf)
+    near[10, 10], far[10, 10] = 1.9, 2.06     # the grown arm's near and far side
     person = np.full((h, w), np.inf)
-    (u,) = possibly_occupied_from_m([cam], [clear], [person], [arm], [exempt], np.zeros(3), 5.0, 0.05, 0.05)
-    assert u[10, 10] == pytest.approx(2.06 + 0.05 + 1e-3)
+    (u,), (start,) = possibly_occupied_from_m([cam], [clear], [person], [arm], [(near, far)], np.zeros(3), 5.0,
+                                              0.05, 0.05)
+    assert u[10, 10] == pytest.approx(2.06 + 0.05 + 1e-3)   # the C-obstacle test subtracts the margin
+    assert start[10, 10] == pytest.approx(2.06 + 1e-3)       # where unseen space starts
     assert np.isinf(u[0, 0])

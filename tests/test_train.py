@@ -29,12 +29,19 @@ def test_train_evaluate_and_resume(tmp_path):
     assert load_config(run / "env.yaml").task.time_limit_s == 0.3  # the exact env config, loadable
     rows = (run / "eval.csv").read_text().splitlines()
     assert rows[1].startswith("0,") and rows[1].endswith("baseline") and len(rows) >= 3
-    checkpoints = sorted((run / "checkpoints").glob("*.zip"))
+    n_rows = len(rows)
+    from agents.training import plot_run
+    assert plot_run(run).is_file()
+    checkpoints = sorted((run / "checkpoints").glob("*.zip"), key=lambda p: int(p.stem.split("_")[1]))
     assert checkpoints
     # resume from the checkpoint to a larger budget
     resumed = train(tiny(total_timesteps=256), run, resume=checkpoints[-1])
     from stable_baselines3 import PPO
     assert PPO.load(resumed).num_timesteps >= 256
+    rows = (run / "eval.csv").read_text().splitlines()
+    assert sum(r.endswith("baseline") for r in rows) == 1        # the baseline is not evaluated again
+    resumed_at = int(checkpoints[-1].stem.split("_")[1])
+    assert int(rows[n_rows].split(",")[0]) > resumed_at          # the next check comes after the resumed step
     # the model through the held-out evaluation, next to the baseline
     env_cfg = load_config(run / "env.yaml")
     cases = [Case("empty", 5), Case("empty", 6)]

@@ -11,7 +11,7 @@ env:                      # overrides on top
   reward:
     progress_weight_per_rad: 5.0
     success_bonus: 30.0
-    impulse_weight_per_ns: 5.0
+    impulse_weight_per_ns: 10.0
     time_penalty_per_s: 2.0
 eval_freq_steps: 50000
 eval_episodes: 20

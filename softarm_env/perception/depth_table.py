@@ -88,6 +88,13 @@ class ManipulatorDepthTable:
         out[self.pixel[a:b]] = self.back_mm[a:b] * 1e-3
         return out
 
+    def near_side_m(self, cell: int) -> np.ndarray:
+        """The grown arm's near side (P,) in m at one cell, +inf where it covers no pixel."""
+        a, b = self.cell_offsets[cell], self.cell_offsets[cell + 1]
+        out = np.full(self.camera.n_pixels, np.inf)
+        out[self.pixel[a:b]] = self.front_mm[a:b] * 1e-3
+        return out
+
     def depth_maps(self, cell: int) -> tuple[np.ndarray, np.ndarray]:
         """Dense (near side, far side) depth maps (H, W) of one cell, +inf where no arm."""
         a, b = self.cell_offsets[cell], self.cell_offsets[cell + 1]
@@ -170,20 +177,21 @@ def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, gro
         pm_cell=entry_cell[order].astype(np.uint32), pm_back_mm=back_mm[order])
 
 
-def arm_far_side_m(kin: ArmKinematics, camera: PinholeCamera, q_rad: np.ndarray, grow_m: float = 0.0,
-                   moving: bool = True) -> np.ndarray:
-    """Far side (P,) in m of the whole arm (column and yaw housing included) at q, its
-    capsules grown by grow_m; only the parts that do not move if not `moving`; -inf where
-    it covers no pixel."""
+def arm_sides_m(kin: ArmKinematics, camera: PinholeCamera, q_rad: np.ndarray, grow_m: float = 0.0,
+                moving: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Near and far side (P,) each, in m, of the whole arm (column and yaw housing
+    included) at q, its capsules grown by grow_m; only the parts that do not move if not
+    `moving`; +inf / -inf where it covers no pixel."""
     caps = kin.capsules(np.asarray(q_rad, float)[None])
+    front = np.full(camera.n_pixels, np.inf)
     back = np.full(camera.n_pixels, -np.inf)
     for part in range(caps.p0.shape[1]):
         if part in MOVING_CAPSULES and not moving:
             continue
-        _, b = ray_capsule_interval(np.asarray(camera.position_m, float), camera.ray_directions(),
+        f, b = ray_capsule_interval(np.asarray(camera.position_m, float), camera.ray_directions(),
                                     caps.p0[:, part], caps.p1[:, part], float(caps.radius_m[part]) + grow_m)
-        back = np.maximum(back, b[0])
-    return back
+        front, back = np.minimum(front, f[0]), np.maximum(back, b[0])
+    return front, back
 
 
 def _fully_in_view(kin: ArmKinematics, camera: PinholeCamera, q: np.ndarray) -> np.ndarray:

@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 
 from .camera_model import PinholeCamera
-from .visibility import ray_sphere_exit, seen_free
+from .visibility import dilate_min, ray_sphere_exit, seen_free
 
 
 def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
@@ -77,12 +77,16 @@ MAX_RAYS = 2048          # per camera, evenly thinned beyond this
 
 def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarray], clear_m: list[np.ndarray],
                    person_m: list[np.ndarray], centre_m: np.ndarray, radius_m: float,
-                   exempt: Callable[[np.ndarray], np.ndarray] | None = None) -> tuple[np.ndarray, float]:
+                   exempt: list[Callable[[np.ndarray], np.ndarray]] | None = None,
+                   tolerance_m: float = 0.0) -> tuple[np.ndarray, float]:
     """Points (N, 3) sampling the space no camera saw free within a sphere (the arm's reach
     plus UNKNOWN_SEARCH_M), and the largest sampling step (m) along a ray. occupied_from_m:
-    each camera's U; clear_m: each camera's clear-until depth; person_m: each camera's seen
-    people's depth (perception.visibility); exempt(points) -> bool: points not counted
-    (the present arm's grown shape) unless they are a seen person's surface."""
+    the depth where each camera's possibly occupied space starts (S of
+    visibility.possibly_occupied_from_m); clear_m: each camera's clear-until depth; person_m:
+    each camera's seen people's depth; exempt[c](points) -> bool: points of camera c's rays
+    not counted (the present arm's grown shape in c's frame) unless they are a seen person's
+    surface. Seen free: as in the C-obstacle (one pixel of slack, tolerance_m)."""
+    slack = [dilate_min(np.asarray(c, dtype=np.float64)) for c in clear_m]
     kept, step = [], 0.0
     for i, (cam, u, seen) in enumerate(zip(cameras, occupied_from_m, person_m)):
         u = np.asarray(u, dtype=np.float64).reshape(-1)
@@ -102,13 +106,13 @@ def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarra
         step = max(step, float(((t_end - t0) / (SAMPLES_PER_RAY - 1)).max()))
         pts = (origin + t[..., None] * dirs[:, None, :]).reshape(-1, 3)
         keep = np.ones(len(pts), dtype=bool)
-        for j, (other, clear_other) in enumerate(zip(cameras, clear_m)):
+        for j, other in enumerate(cameras):
             if j != i:
-                keep &= ~seen_free(other, np.asarray(clear_other), pts)
+                keep &= ~seen_free(other, slack[j], pts, tolerance_m)
         if exempt is not None:
             surface = np.zeros(t.shape, dtype=bool)
             surface[:, 0] = np.asarray(seen, dtype=np.float64).reshape(-1)[rays[ok]] == u[rays[ok]]
-            keep &= ~exempt(pts) | surface.reshape(-1)
+            keep &= ~exempt[i](pts) | surface.reshape(-1)
         kept.append(pts[keep])
     points = np.concatenate(kept) if kept else np.empty((0, 3))
     return points, step

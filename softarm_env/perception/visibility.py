@@ -57,7 +57,8 @@ def clear_until_m(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_
     seen_person = person & ~dropped
     out[seen_person] = depth_m[seen_person]
     behind_arm = np.where(np.isfinite(arm_back_m), arm_back_m, np.where(dropped, 0.0, depth_m))
-    out[arm] = behind_arm[arm]  # the robot mask comes from the arm's model, dropped or not
+    shadow = arm & ~seen_person  # a person in front of the arm is seen, not hidden
+    out[shadow] = behind_arm[shadow]  # the robot mask comes from the arm's model, dropped or not
     lost = dropped & ~arm
     if lost.any():
         out[lost] = _neighbour_min(out, lost)[lost] if dropout_fill == "neighbours" else 0.0
@@ -65,35 +66,44 @@ def clear_until_m(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_
 
 
 def possibly_occupied_from_m(cameras: list[PinholeCamera], clear: list[np.ndarray], person_m: list[np.ndarray],
-                             arm: list[np.ndarray], exempt_until_m: list[np.ndarray], centre_m: np.ndarray,
-                             radius_m: float, margin_m: float, tolerance_m: float) -> list[np.ndarray]:
-    """Per camera the map U (H, W): the depth from which each ray is possibly occupied.
+                             arm: list[np.ndarray], exempt_m: list[tuple[np.ndarray, np.ndarray]],
+                             centre_m: np.ndarray, radius_m: float, margin_m: float,
+                             tolerance_m: float) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Per camera (U, S), maps (H, W) in m: U the depth from which each ray counts as
+    possibly occupied in the C-obstacle test (arm far side >= U - margin), S where the
+    possibly occupied space really starts (for the Cartesian distance).
 
     clear: clear_until_m per camera; person_m: the seen people's depth (+inf elsewhere);
-    arm: the unseen pixels' masks (the arm's, and the dropped-out ones); exempt_until_m: the far side of the present grown arm (-inf where
-    it misses the pixel); (centre_m, radius_m): a sphere around the arm's reach beyond
-    which nothing matters; tolerance_m: how far in front of another camera's surface a
-    point must lie to count as seen free by it.
+    arm: the unseen pixels' masks (the arm's, and the dropped-out ones); exempt_m: (near
+    side, far side) of the present grown arm (+-inf where it misses the pixel);
+    (centre_m, radius_m): a sphere around the arm's reach beyond which nothing matters;
+    tolerance_m: how far in front of another camera's surface a point must lie to count as
+    seen free by it.
     """
-    free_for = [_dilate_min(c) for c in clear]      # one pixel of slack: nothing falls between samples
-    people_for = [_dilate_min(p) for p in person_m]
-    out = []
+    free_for = [dilate_min(c) for c in clear]      # one pixel of slack: nothing falls between samples
+    people_for = [dilate_min(p) for p in person_m]
+    us, ss = [], []
     for c, cam in enumerate(cameras):
-        u = clear[c].copy()
+        u, s = clear[c].copy(), clear[c].copy()
         rays = np.flatnonzero(arm[c].reshape(-1) & np.isfinite(u.reshape(-1)))
         if rays.size:
-            u.reshape(-1)[rays] = _shadow_starts(c, cameras, rays, clear[c].reshape(-1)[rays],
-                                                 exempt_until_m[c].reshape(-1)[rays], free_for, people_for,
-                                                 centre_m, radius_m, margin_m, tolerance_m)
-        out.append(u)
-    return out
+            zone = (exempt_m[c][0].reshape(-1)[rays], exempt_m[c][1].reshape(-1)[rays])
+            u.reshape(-1)[rays], s.reshape(-1)[rays] = _shadow_starts(
+                c, cameras, rays, clear[c].reshape(-1)[rays], zone, free_for, people_for, centre_m, radius_m,
+                margin_m, tolerance_m)
+        us.append(u)
+        ss.append(s)
+    return us, ss
 
 
-def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: np.ndarray, exempt: np.ndarray,
-                   free_for: list[np.ndarray], people_for: list[np.ndarray], centre_m: np.ndarray,
-                   radius_m: float, margin_m: float, tolerance_m: float) -> np.ndarray:
-    """U (R,) of camera c's shadow rays: the first sample no other camera saw free and not
-    exempt, moved beyond the exempt zone by the margin unless a person was seen there."""
+def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: np.ndarray,
+                   zone: tuple[np.ndarray, np.ndarray], free_for: list[np.ndarray], people_for: list[np.ndarray],
+                   centre_m: np.ndarray, radius_m: float, margin_m: float,
+                   tolerance_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """(U, S) (R,) of camera c's unseen rays: from the last sample seen free before the
+    first one no other camera saw free and not exempt; U moved beyond the exempt zone by
+    the margin unless a person was seen there."""
+    zone_near, zone_far = zone
     cam = cameras[c]
     origin = np.asarray(cam.position_m, float)
     dirs = cam.ray_directions()[rays]
@@ -109,14 +119,18 @@ def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: n
             free.reshape(-1)[inside] |= depth[inside] < free_for[j].reshape(-1)[pix[inside]] - tolerance_m
             surface = people_for[j].reshape(-1)[pix[inside]]  # a person seen at the point, not behind it
             person.reshape(-1)[inside] |= np.abs(depth[inside] - surface) <= PERSON_BAND * tolerance_m
-    in_zone = t <= exempt[:, None]
+    in_zone = (t >= zone_near[:, None]) & (t <= zone_far[:, None])
     candidate = ~free & ~(in_zone & ~person)
     first = np.argmax(candidate, axis=1)
     found = candidate.any(axis=1)
-    d = np.where(found, t[np.arange(len(rays)), first], np.inf)
-    confirmed = found & person[np.arange(len(rays)), first]
-    beyond_zone = np.where(np.isfinite(exempt), exempt + margin_m + SHADOW_CLEARANCE_M, d)
-    return np.where(confirmed, d, np.maximum(d, beyond_zone))
+    idx = np.arange(len(rays))
+    # occupied space may begin right after the last sample seen free
+    d = np.where(found, t[idx, np.maximum(first - 1, 0)], np.inf)
+    confirmed = found & person[idx, first]
+    has_zone = np.isfinite(zone_far)
+    start = np.where(confirmed | ~has_zone, d, np.maximum(d, zone_far + SHADOW_CLEARANCE_M))
+    u = np.where(confirmed | ~has_zone, d, np.maximum(d, zone_far + margin_m + SHADOW_CLEARANCE_M))
+    return u, start
 
 
 def _project(camera: PinholeCamera, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -152,7 +166,7 @@ def _neighbour_min(values: np.ndarray, invalid: np.ndarray) -> np.ndarray:
     return np.where(np.isnan(best), 0.0, best)
 
 
-def _dilate_min(u: np.ndarray) -> np.ndarray:
+def dilate_min(u: np.ndarray) -> np.ndarray:
     """3x3 minimum filter (edges: the pixels that exist)."""
     h, w = u.shape
     padded = np.full((h + 2, w + 2), np.inf)

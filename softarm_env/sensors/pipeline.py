@@ -15,7 +15,7 @@ import numpy as np
 
 from ..config import PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
-from ..perception.depth_table import arm_far_side_m, inflation_m
+from ..perception.depth_table import arm_sides_m, inflation_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
 from ..perception.visibility import clear_until_m, possibly_occupied_from_m
 from ..robot.kinematics import ArmKinematics
@@ -56,14 +56,14 @@ class SensingPipeline:
         self.kin = kin
         self.cameras = [DepthCamera(sim, c) for c in cfg.cameras]
         self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
-        self.tables, self.table_paths, self._static_back_m, self._grow_m = [], [], [], []
+        self.tables, self.table_paths, self._static_sides_m, self._grow_m = [], [], [], []
         for cam in self.cameras:
             grow = inflation_m(kin, cam.model, self.grid, cfg.margin_m)
             self._grow_m.append(grow)
             table, path = load_or_build_table(kin, cam.model, self.grid, grow, cfg.cache_dir or None, progress)
             self.tables.append(table)
             self.table_paths.append(path)
-            self._static_back_m.append(arm_far_side_m(kin, cam.model, np.zeros(3), grow, moving=False))
+            self._static_sides_m.append(arm_sides_m(kin, cam.model, np.zeros(3), grow, moving=False))
         self.cobstacle = CObstacleMap(self.tables, cfg.margin_m)
         self.frame_period_s = [1.0 / c.frame_rate_hz for c in cfg.cameras]
         self.max_range_m = max(c.max_range_m for c in cfg.cameras)
@@ -73,9 +73,11 @@ class SensingPipeline:
         self.occupied_from_m = [f.copy() for f in blank]     # U per camera (m), all cameras fused
         self.clear_until_m = [f.copy() for f in blank]       # seen free of people up to (m), per camera
         self._person_m = [f.copy() for f in blank]           # seen people's depth (m)
-        self._exempt_m = [np.full(f.shape, -np.inf) for f in blank]  # present grown arm's far side (m)
+        # the present grown arm's (near, far) side per camera (m): the exempt zone
+        self._exempt_m = [(np.full(f.shape, np.inf), np.full(f.shape, -np.inf)) for f in blank]
+        self._unknown_start_m = [f.copy() for f in blank]    # S per camera (m): where unseen space starts
         self._arm_masks = [np.zeros(f.shape, dtype=bool) for f in blank]
-        self._frame_q_rad = np.zeros(3)  # the arm's configuration in the latest delivered frame
+        self._frame_q_rad = [np.zeros(3) for _ in blank]  # the arm's configuration in each camera's frame
         shoulder = kin.points(np.zeros(3))["shoulder"]
         self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
         self._unknown_points = np.empty((0, 3))
@@ -107,13 +109,13 @@ class SensingPipeline:
                 self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
         # what one camera cannot see behind the arm, another may have seen free
         models = [c.model for c in self.cameras]
-        self.occupied_from_m = possibly_occupied_from_m(
+        self.occupied_from_m, self._unknown_start_m = possibly_occupied_from_m(
             models, self.clear_until_m, self._person_m, self._arm_masks, self._exempt_m, *self._reach,
             margin_m=self.cfg.margin_m, tolerance_m=self.cfg.margin_m)
         self.cobstacle.set_frames(self.occupied_from_m)
         self._unknown_points, self._unknown_spacing_m = unknown_points(
-            models, self.occupied_from_m, self.clear_until_m, self._person_m, *self._reach,
-            exempt=self._inside_grown_arm(self._frame_q_rad))
+            models, self._unknown_start_m, self.clear_until_m, self._person_m, *self._reach,
+            exempt=[self._inside_grown_arm(q) for q in self._frame_q_rad], tolerance_m=self.cfg.margin_m)
         self.frame_time_s = t_s
         return True
 
@@ -132,13 +134,15 @@ class SensingPipeline:
         cam = self.cameras[i].model
         shape = (cam.height_px, cam.width_px)
         self.depth_frames[i] = frame.depth_m
-        arm_back = arm_far_side_m(self.kin, cam, frame.arm_q_rad).reshape(shape)
+        arm_back = arm_sides_m(self.kin, cam, frame.arm_q_rad)[1].reshape(shape)
         self.clear_until_m[i] = clear_until_m(frame.depth_m, frame.person, frame.arm, arm_back, self.cfg.dropout_fill)
         self._person_m[i] = frame.obstacle_m
-        self._frame_q_rad = frame.arm_q_rad
+        self._frame_q_rad[i] = frame.arm_q_rad
         self._arm_masks[i] = frame.arm | np.isnan(frame.depth_m)  # unseen: behind the arm, or dropped out
         cell = self.grid.nearest_cell(frame.arm_q_rad)
-        self._exempt_m[i] = np.maximum(self.tables[i].far_side_m(cell), self._static_back_m[i]).reshape(shape)
+        near_static, far_static = self._static_sides_m[i]
+        self._exempt_m[i] = (np.minimum(self.tables[i].near_side_m(cell), near_static).reshape(shape),
+                             np.maximum(self.tables[i].far_side_m(cell), far_static).reshape(shape))
 
     def percept(self, q: np.ndarray) -> Percept:
         """Perception at q; the neighbourhood is that of q's grid cell."""
