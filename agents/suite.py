@@ -34,7 +34,7 @@ import softarm_env  # noqa: F401
 from softarm_env.config import EnvConfig, config_to_dict, load_config, merge
 
 from .baselines import BaselinePolicy, baseline_overrides
-from .training import run_episodes
+from .training import load_model, run_episodes
 
 NAMED = ("static_hand", "hand_approach_slow", "hand_approach_fast", "person_pass_through", "reach_and_retreat",
          "random_waypoints", "hand_clamp")
@@ -77,13 +77,10 @@ def load_policy(spec: str, env_cfg: EnvConfig):
     path = Path(spec)
     if path.suffix != ".zip" or not path.is_file():
         raise SystemExit(f"--policy {spec!r}: not baseline[:cforce:stiffness], zero, random or an existing .zip")
-    from stable_baselines3 import PPO, SAC
-    for algo in (PPO, SAC):
-        try:
-            return algo.load(path, device="cpu"), env_cfg
-        except (KeyError, ValueError, TypeError, AttributeError):
-            continue
-    raise SystemExit(f"--policy {spec!r}: not a PPO or SAC model")
+    try:
+        return load_model(path), env_cfg
+    except ValueError as exc:
+        raise SystemExit(f"--policy {spec!r}: {exc}") from None
 
 
 def evaluate(policy, env_cfg: EnvConfig, cases: list[Case], name: str = "", episode_s: float = EPISODE_S) -> list[dict]:

@@ -67,6 +67,9 @@ class TrainConfig(Settings):
     # at least the baseline's minus this; if none, the highest success rate
     success_tolerance: float = Field(0.05, ge=0.0, le=1.0)
     checkpoint_freq_steps: int = Field(50_000, ge=1)
+    # running mean/std normalisation of observations and rewards (SB3 VecNormalize); the
+    # statistics are saved next to every model as <model>_vecnormalize.pkl
+    normalize: bool = True
     ppo: PPOParams = PPOParams()
     sac: SACParams = SACParams()
     progress_bar: bool = True
@@ -86,10 +89,12 @@ def load_train_config(path: str | os.PathLike | None, overrides: dict | None = N
     return cfg
 
 
-def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int):
-    """n_envs monitored copies of the env in a Subproc- or DummyVecEnv, seeded seed, seed+1, ..."""
+def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int, normalize: bool = False,
+                 gamma: float = 0.99):
+    """n_envs monitored copies of the env in a Subproc- or DummyVecEnv, seeded seed, seed+1,
+    ..., optionally in a VecNormalize."""
     from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
     env_dict = config_to_dict(env_cfg)
 
@@ -98,7 +103,48 @@ def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int):
 
     vec = (SubprocVecEnv if kind == "subproc" and n_envs > 1 else DummyVecEnv)([factory] * n_envs)
     vec.seed(seed)
-    return vec
+    return VecNormalize(vec, gamma=gamma, clip_obs=10.0) if normalize else vec
+
+
+def stats_path(model_path: str | os.PathLike) -> Path:
+    """Where the observation-normalisation statistics of a model file live."""
+    p = Path(model_path)
+    return p.with_name(p.stem + "_vecnormalize.pkl")
+
+
+class NormalizedPolicy:
+    """An SB3 model fed observations normalised with saved VecNormalize statistics."""
+
+    def __init__(self, model, stats) -> None:
+        self.model, self.stats = model, stats
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return self.model.predict(self.stats.normalize_obs(obs), state, episode_start, deterministic)
+
+
+def load_model(path: str | os.PathLike):
+    """A PPO or SAC model file as a policy with predict(), with its VecNormalize statistics
+    (<stem>_vecnormalize.pkl) when they exist."""
+    import pickle
+
+    from stable_baselines3 import PPO, SAC
+
+    model = None
+    for algo in (PPO, SAC):
+        try:
+            model = algo.load(path, device="cpu")
+            break
+        except (KeyError, ValueError, TypeError, AttributeError):
+            continue
+    if model is None:
+        raise ValueError(f"{path} is not a PPO or SAC model file")
+    stats = stats_path(path)
+    if stats.is_file():
+        with stats.open("rb") as fh:
+            vecnorm = pickle.load(fh)
+        vecnorm.training = False
+        return NormalizedPolicy(model, vecnorm)
+    return model
 
 
 def run_episodes(policy, env: gym.Env, seeds: list[int]) -> list[dict]:
@@ -167,13 +213,17 @@ class SafetyEvalCallback:
                 if self.num_timesteps < self.next_eval:
                     return True
                 self.next_eval += cfg.eval_freq_steps
-                s = _summary(run_episodes(self.model, self.env, self.seeds))
+                vecnorm = self.model.get_vec_normalize_env()
+                policy = self.model if vecnorm is None else NormalizedPolicy(self.model, vecnorm)
+                s = _summary(run_episodes(policy, self.env, self.seeds))
                 ok = s["success_rate"] >= self.baseline["success_rate"] - cfg.success_tolerance
                 key = (ok, -s["mean_impulse_ns"] if ok else s["success_rate"])
                 better = self.best is None or key > self.best
                 if better:
                     self.best = key
                     self.model.save(run_dir / "best_model.zip")
+                    if vecnorm is not None:
+                        vecnorm.save(stats_path(run_dir / "best_model.zip"))
                     self._save_selection()
                 for name, value in s.items():
                     self.logger.record(f"heldout/{name}", value)
@@ -241,9 +291,14 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     (run_dir / "env.yaml").write_text(
         "# the exact env config of this run: gym.make('SoftArmHRC-v0', config='env.yaml')\n"
         + yaml.safe_dump(config_to_dict(env_cfg), sort_keys=False))
-    vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed)
+    gamma = cfg.ppo.gamma if cfg.algo == "ppo" else cfg.sac.gamma
+    vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed, cfg.normalize, gamma)
     try:
         if resume is not None:
+            saved_stats = Path(str(resume).replace("model_", "model_vecnormalize_").replace(".zip", ".pkl"))
+            if cfg.normalize and saved_stats.is_file():
+                from stable_baselines3.common.vec_env import VecNormalize
+                vec = VecNormalize.load(str(saved_stats), vec.venv)
             model = (PPO if cfg.algo == "ppo" else SAC).load(resume, env=vec, device="cpu",
                                                               tensorboard_log=str(run_dir / "tb"))
             buffer = Path(str(resume).replace("model_", "model_replay_buffer_").replace(".zip", ".pkl"))
@@ -254,13 +309,15 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
         per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)
         callbacks = CallbackList([
             CheckpointCallback(per_env, str(run_dir / "checkpoints"), name_prefix="model",
-                               save_replay_buffer=cfg.algo == "sac"),
+                               save_replay_buffer=cfg.algo == "sac", save_vecnormalize=cfg.normalize),
             SafetyEvalCallback.make(env_cfg, cfg, run_dir)])
         remaining = cfg.total_timesteps - (model.num_timesteps if resume is not None else 0)
         model.learn(total_timesteps=max(remaining, 1), callback=callbacks, progress_bar=cfg.progress_bar,
                     reset_num_timesteps=resume is None, tb_log_name=cfg.algo)
         final = run_dir / "final_model.zip"
         model.save(final)
+        if cfg.normalize:
+            vec.save(stats_path(final))
     finally:
         vec.close()
     return final

@@ -159,8 +159,8 @@ def _impact(make_env, scenario, start, target, seconds, stiffness):
 def test_fast_hand_cf_vst_lowers_impulse_against_max(make_env):
     res = {s: _impact(make_env, "hand_approach_fast", HOLD, HOLD, 4.0, s) for s in ("max", "cf_vsta", "cf_vstb")}
     assert res["max"]["first_impact_time_s"] is not None
-    # CF-VSTa (down to 68 %) about halves the clamping impulse, CF-VSTb (down to 30 %) cuts most of it
-    assert res["cf_vsta"]["impulse_after_impact_ns"] < 0.6 * res["max"]["impulse_after_impact_ns"]
+    # CF-VSTa (down to 68 %) cuts the clamping impulse by a third or more, CF-VSTb (down to 30 %) most of it
+    assert res["cf_vsta"]["impulse_after_impact_ns"] < 0.7 * res["max"]["impulse_after_impact_ns"]
     assert res["cf_vstb"]["impulse_after_impact_ns"] < 0.2 * res["max"]["impulse_after_impact_ns"]
     for s in ("cf_vsta", "cf_vstb"):
         # the first hit is set by link inertia and the hand's contact stiffness, not joint

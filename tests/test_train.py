@@ -26,6 +26,9 @@ def test_train_evaluate_and_resume(tmp_path):
     prepare_run_dir(run, overwrite=False, resume=False)
     final = train(tiny(), run)
     assert final.is_file() and (run / "best_model.zip").is_file()
+    from agents.training import NormalizedPolicy, load_model
+    assert (run / "final_model_vecnormalize.pkl").is_file() and (run / "best_model_vecnormalize.pkl").is_file()
+    assert isinstance(load_model(final), NormalizedPolicy)  # the statistics travel with the model
     assert load_config(run / "env.yaml").task.time_limit_s == 0.3  # the exact env config, loadable
     rows = (run / "eval.csv").read_text().splitlines()
     assert rows[1].startswith("0,") and rows[1].endswith("baseline") and len(rows) >= 3

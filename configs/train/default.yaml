@@ -1,7 +1,7 @@
 # Training config of `python train.py` (keys: agents/training.py TrainConfig).
 # The env trains on the scenario distribution `people.scenario: random` (README: "Training").
 algo: ppo
-total_timesteps: 300000
+total_timesteps: 250000
 seed: 0
 n_envs: 2
 vec_env: subproc
@@ -18,6 +18,7 @@ eval_episodes: 20
 eval_seed: 1000000
 success_tolerance: 0.05
 checkpoint_freq_steps: 50000
+normalize: true          # VecNormalize of observations and rewards (statistics saved with each model)
 ppo:
   n_steps: 1024
   batch_size: 256
