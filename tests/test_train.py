@@ -75,3 +75,18 @@ def test_bad_training_configs_fail_before_training_naming_the_key():
 def test_default_training_config_loads():
     cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
     assert cfg.env_config_model().people.scenario == "random"
+
+
+def test_an_episode_video_is_written(tmp_path):
+    import imageio.v2 as imageio
+
+    from agents.video import record
+    out = tmp_path / "episode.gif"
+    cfg = tmp_path / "env.yaml"
+    cfg.write_text("perception: {enabled: false}\nrender: {width_px: 160, height_px: 120}\n")
+    n = record("baseline", out, scenario="static_hand", seed=0, every=10, env_config=str(cfg), seconds=0.3)
+    frames = imageio.mimread(out)
+    assert n == len(frames) >= 3 and frames[0].shape[:2] == (120, 160)
+    rgb = frames[0][..., :3].astype(int)
+    skin = (abs(rgb[..., 0] - 242) < 30) & (abs(rgb[..., 1] - 191) < 30) & (abs(rgb[..., 2] - 153) < 30)
+    assert skin.sum() > 20  # the person's hand and forearm are in the picture
