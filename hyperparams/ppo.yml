@@ -5,13 +5,13 @@
 #       -conf hyperparams/ppo.yml --env-kwargs "config:{'people': {'scenario': 'random'}}"
 SoftArmHRC-v0:
   n_envs: 2
-  n_timesteps: !!float 3e5
+  n_timesteps: !!float 2e5
   policy: 'MlpPolicy'
   n_steps: 1024
   batch_size: 256
   n_epochs: 10
   learning_rate: !!float 3e-4
-  gamma: 0.99
+  gamma: 0.998
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0

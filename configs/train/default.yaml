@@ -1,7 +1,7 @@
 # Training config of `python train.py` (keys: agents/training.py TrainConfig).
 # The env trains on the scenario distribution `people.scenario: random` (README: "Training").
 algo: ppo
-total_timesteps: 250000
+total_timesteps: 200000
 seed: 0
 n_envs: 2
 vec_env: subproc
@@ -24,7 +24,7 @@ ppo:
   batch_size: 256
   n_epochs: 10
   learning_rate: 0.0003
-  gamma: 0.99
+  gamma: 0.998             # 100 Hz control: a horizon of about 5 s, the episode
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
