@@ -1,7 +1,7 @@
 # Training config of `python train.py` (keys: agents/training.py TrainConfig).
 # The env trains on the scenario distribution `people.scenario: random` (README: "Training").
 algo: ppo
-total_timesteps: 200000
+total_timesteps: 150000
 seed: 0
 n_envs: 2
 vec_env: subproc
@@ -11,20 +11,20 @@ env:                      # overrides on top
   reward:
     progress_weight_per_rad: 5.0
     success_bonus: 30.0
-    impulse_weight_per_ns: 10.0
-    time_penalty_per_s: 2.0
-eval_freq_steps: 50000
+    impulse_weight_per_ns: 2.0
+    time_penalty_per_s: 1.0
+eval_freq_steps: 25000
 eval_episodes: 20
 eval_seed: 1000000
 success_tolerance: 0.05
 checkpoint_freq_steps: 50000
-normalize: true          # VecNormalize of observations and rewards (statistics saved with each model)
+normalize: false         # true: VecNormalize of observations and rewards (statistics saved with each model)
 ppo:
   n_steps: 1024
   batch_size: 256
   n_epochs: 10
   learning_rate: 0.0003
-  gamma: 0.998             # 100 Hz control: a horizon of about 5 s, the episode
+  gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
