@@ -21,19 +21,28 @@ from ..config import CForceConfig
 from ..names import CFORCE_VARIANTS
 
 
-def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
-    """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
-    q = np.asarray(q, float)
+def _influence(q: np.ndarray, cells: np.ndarray, p: CForceConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """(q - c_i) (K, N), f(d_i) (K,) and d_i of the cells within the influence radius, or
+    None if there is none: the shared part of the C-force sums."""
     if len(cells) == 0:
-        return np.zeros_like(q)
+        return None
     diff = q[None, :] - np.asarray(cells, float)
     d = np.linalg.norm(diff, axis=1)
     inside = d < p.influence_radius_rad
     if not inside.any():
-        return np.zeros_like(q)
-    u = diff[inside] / np.maximum(d[inside], 1e-12)[:, None]
+        return None
     d_in = np.maximum(d[inside], p.min_distance_rad)
-    f = 1.0 / d_in**2 - 1.0 / p.influence_radius_rad**2
+    return diff[inside], np.maximum(d[inside], 1e-12), 1.0 / d_in**2 - 1.0 / p.influence_radius_rad**2
+
+
+def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
+    """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
+    q = np.asarray(q, float)
+    near = _influence(q, cells, p)
+    if near is None:
+        return np.zeros_like(q)
+    diff, d, f = near
+    u = diff / d[:, None]
     return p.static_gain_nm_rad * cell_volume_rad3 * (f[:, None] * u).sum(axis=0)
 
 
@@ -42,16 +51,11 @@ def unsigned_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volu
     without the cancellation of opposite cells, a risk measure that stays high when q is
     deep inside the C-obstacle (where F_RS from all sides cancels)."""
     q = np.asarray(q, float)
-    if len(cells) == 0:
+    near = _influence(q, cells, p)
+    if near is None:
         return np.zeros_like(q)
-    diff = q[None, :] - np.asarray(cells, float)
-    d = np.linalg.norm(diff, axis=1)
-    inside = d < p.influence_radius_rad
-    if not inside.any():
-        return np.zeros_like(q)
-    u = np.abs(diff[inside]) / np.maximum(d[inside], 1e-12)[:, None]
-    d_in = np.maximum(d[inside], p.min_distance_rad)
-    f = 1.0 / d_in**2 - 1.0 / p.influence_radius_rad**2
+    diff, d, f = near
+    u = np.abs(diff) / d[:, None]
     return p.static_gain_nm_rad * cell_volume_rad3 * (f[:, None] * u).sum(axis=0)
 
 
