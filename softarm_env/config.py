@@ -573,15 +573,23 @@ def _tuples(data: Any) -> Any:
 
 
 def merge(base: Any, override: Any) -> Any:
-    """`override` merged into `base` (plain data). Mappings merge key by key; a list of
-    mappings replaces the list, entry i merged on top of the current entry i (the
-    defaults where there is none); anything else replaces."""
+    """`override` merged into `base` (plain data). Mappings merge key by key. A list of
+    mappings whose entries all carry a `name` that the current entries have (body parts)
+    merges by name: each named entry onto the current one of that name, the others kept. Any
+    other list of mappings replaces the list, entry i merged on top of the current entry i
+    (the defaults where there is none); anything else replaces."""
     if isinstance(base, Mapping) and isinstance(override, Mapping):
         out = dict(base)
         for key, value in override.items():
             out[key] = merge(base[key], value) if key in base else value
         return out
     if isinstance(base, (list, tuple)) and isinstance(override, (list, tuple)):
+        names = [b.get("name") for b in base if isinstance(b, Mapping)]
+        if (override and len(names) == len(base) and all(isinstance(n, str) for n in names)
+                and all(isinstance(v, Mapping) and isinstance(v.get("name"), str) and v["name"] in names
+                        for v in override)):
+            by_name = {v["name"]: v for v in override}
+            return tuple(merge(b, by_name[b["name"]]) if b["name"] in by_name else b for b in base)
         return tuple(merge(base[i], v) if i < len(base) and isinstance(base[i], Mapping) else v
                      for i, v in enumerate(override))
     return override

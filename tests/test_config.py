@@ -35,9 +35,21 @@ def test_a_yaml_list_longer_than_the_defaults(tmp_path):
     assert cfg.perception.cameras[2].position_m == (-0.6, -0.3, 1.8) and cfg.perception.cameras[2].width_px == 80
 
 
+def test_body_parts_merge_by_name():
+    """Named entries update the part of that name, whatever their order; the others stay."""
+    cfg = load_config({"people": {"body_parts": [{"name": "torso", "transient_force_limit_n": 99.0},
+                                                 {"name": "hand", "radius_m": 0.05}]}})
+    parts = {p.name: p for p in cfg.people.body_parts}
+    default = {p.name: p for p in EnvConfig().people.body_parts}
+    assert parts["torso"].transient_force_limit_n == 99.0 and parts["torso"].region == default["torso"].region
+    assert parts["hand"].radius_m == 0.05 and parts["hand"].region == default["hand"].region
+    assert parts["head"] == default["head"] and len(parts) == 5
+
+
 def test_body_parts_must_all_be_named():
+    from softarm_env.config import PeopleConfig, validate
     with pytest.raises(ConfigError, match="body_parts names"):
-        load_config({"people": {"body_parts": [{"name": "hand"}]}})
+        validate(PeopleConfig, {"body_parts": [{"name": "hand"}]})
 
 
 def test_unknown_key_is_named():
