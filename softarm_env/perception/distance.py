@@ -40,36 +40,6 @@ def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndar
     return np.linalg.norm(p - q, axis=-1)
 
 
-def grey_segments(camera: PinholeCamera, obstacle_depth_m: np.ndarray,
-                  max_points: int = 4096) -> tuple[np.ndarray, np.ndarray]:
-    """(seen surface points, far ends) (V, 3) of the obstacle pixels' grey-area segments;
-    evenly thinned to max_points to bound the cost at high resolution."""
-    depth = np.asarray(obstacle_depth_m, dtype=np.float64).reshape(-1)
-    valid = np.flatnonzero(np.isfinite(depth))
-    if valid.size > max_points:
-        valid = valid[np.linspace(0, valid.size - 1, max_points).astype(int)]
-    dirs = camera.ray_directions()[valid]
-    origin = np.asarray(camera.position_m, float)
-    return origin + depth[valid, None] * dirs, origin + camera.far_m * dirs
-
-
-def distance_to_segments(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray,
-                         near_pts: np.ndarray, far_pts: np.ndarray) -> float:
-    """Distance (m, >= 0; +inf if there is no segment) from capsules p0 -> p1 (S, 3) with
-    radii (S,) to the segments near_pts -> far_pts (V, 3)."""
-    if len(near_pts) == 0:
-        return float("inf")
-    dist = segment_distance(p0[:, None, :], p1[:, None, :], near_pts[None], far_pts[None])  # (S, V)
-    return float(max(0.0, np.min(dist - np.asarray(radius_m)[:, None])))
-
-
-def cartesian_distance_m(camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0: np.ndarray,
-                         p1: np.ndarray, radius_m: np.ndarray, max_points: int = 4096) -> float:
-    """Distance (m, >= 0; +inf if nothing is seen) from capsules p0 -> p1 (S, 3), radii (S,)
-    to the obstacle and its grey area seen by `camera` in `obstacle_depth_m` (H, W)."""
-    return distance_to_segments(p0, p1, radius_m, *grey_segments(camera, obstacle_depth_m, max_points))
-
-
 UNKNOWN_SEARCH_M = 0.5   # distances beyond this from the arm's reach are not looked for
 SAMPLES_PER_RAY = 24
 MAX_RAYS = 2048          # per camera, evenly thinned beyond this
@@ -135,3 +105,14 @@ def point_capsule_gap_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, po
     t = np.clip(np.einsum("snk,sk->sn", rel, axis) / np.maximum(np.sum(axis * axis, axis=1), 1e-12)[:, None], 0, 1)
     gap = np.linalg.norm(rel - t[..., None] * axis[:, None, :], axis=-1) - np.asarray(radius_m)[:, None]
     return gap.min(axis=0)
+
+
+def cartesian_distance_m(camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0: np.ndarray,
+                         p1: np.ndarray, radius_m: np.ndarray) -> float:
+    """One camera's estimate (m, >= 0; +inf if nothing is seen): the distance from capsules
+    p0 -> p1 (S, 3), radii (S,) to the obstacle and its grey area in `obstacle_depth_m`
+    (H, W), by the same sampling as the fused estimate of the sensing pipeline."""
+    u = np.asarray(obstacle_depth_m, dtype=np.float64)
+    centre = 0.5 * (np.asarray(p0, float).mean(axis=0) + np.asarray(p1, float).mean(axis=0))
+    points, step = unknown_points([camera], [u], [u], [u], centre, camera.far_m)
+    return distance_to_points(p0, p1, radius_m, points, step)
