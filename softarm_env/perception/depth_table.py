@@ -178,20 +178,26 @@ def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, gro
 
 
 def arm_sides_m(kin: ArmKinematics, camera: PinholeCamera, q_rad: np.ndarray, grow_m: float = 0.0,
-                moving: bool = True) -> tuple[np.ndarray, np.ndarray]:
+                moving: bool = True, pixels: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Near and far side (P,) each, in m, of the whole arm (column and yaw housing
     included) at q, its capsules grown by grow_m; only the parts that do not move if not
-    `moving`; +inf / -inf where it covers no pixel."""
+    `moving`; +inf / -inf where it covers no pixel, and outside `pixels` (flat indices; all
+    pixels if None)."""
     caps = kin.capsules(np.asarray(q_rad, float)[None])
-    front = np.full(camera.n_pixels, np.inf)
-    back = np.full(camera.n_pixels, -np.inf)
+    rays = camera.ray_directions() if pixels is None else camera.ray_directions()[pixels]
+    front = np.full(len(rays), np.inf)
+    back = np.full(len(rays), -np.inf)
     for part in range(caps.p0.shape[1]):
         if part in MOVING_CAPSULES and not moving:
             continue
-        f, b = ray_capsule_interval(np.asarray(camera.position_m, float), camera.ray_directions(),
+        f, b = ray_capsule_interval(np.asarray(camera.position_m, float), rays,
                                     caps.p0[:, part], caps.p1[:, part], float(caps.radius_m[part]) + grow_m)
         front, back = np.minimum(front, f[0]), np.maximum(back, b[0])
-    return front, back
+    if pixels is None:
+        return front, back
+    full_front, full_back = np.full(camera.n_pixels, np.inf), np.full(camera.n_pixels, -np.inf)
+    full_front[pixels], full_back[pixels] = front, back
+    return full_front, full_back
 
 
 def _fully_in_view(kin: ArmKinematics, camera: PinholeCamera, q: np.ndarray) -> np.ndarray:

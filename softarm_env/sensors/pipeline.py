@@ -134,7 +134,8 @@ class SensingPipeline:
         cam = self.cameras[i].model
         shape = (cam.height_px, cam.width_px)
         self.depth_frames[i] = frame.depth_m
-        arm_back = arm_sides_m(self.kin, cam, frame.arm_q_rad)[1].reshape(shape)
+        # the arm's far side is only read where the arm is the first surface
+        arm_back = arm_sides_m(self.kin, cam, frame.arm_q_rad, pixels=np.flatnonzero(frame.arm))[1].reshape(shape)
         self.clear_until_m[i] = clear_until_m(frame.depth_m, frame.person, frame.arm, arm_back, self.cfg.dropout_fill)
         self._person_m[i] = frame.obstacle_m
         self._frame_q_rad[i] = frame.arm_q_rad
