@@ -50,7 +50,8 @@ IMPACTS = ("fast_hand", "clamp", "crash")
 def make_env(experiment: str, cforce: str, stiffness: str) -> gym.Env:
     """The experiment's env with its baseline set to (cforce, stiffness preset)."""
     scenario, start, target, seconds, hold, cforce_in_torque = EXPERIMENTS[experiment]
-    cfg = {"people": {"scenario": scenario},
+    # the paper's impacts: the obstacle presses on, so people do not withdraw here
+    cfg = {"people": {"scenario": scenario, "withdrawal": {"enabled": False}},
            "task": {"start_rad": start, "target_rad": target, "time_limit_s": seconds,
                     "terminate_on_success": not hold},
            "controller": {"action_mode": "residual", "cforce_in_torque": cforce_in_torque}}

@@ -170,6 +170,20 @@ def run_episodes(policy, env: gym.Env, seeds: list[int]) -> list[dict]:
     return out
 
 
+IMPULSE_TIE_NS = 0.05   # mean impulses closer than this count as equal in model selection
+
+
+def selection_key(summary: dict, baseline_success: float, tolerance: float) -> tuple:
+    """Model selection order (larger is better): first a success rate within `tolerance`
+    of the baseline's; among those, the lower mean impulse (to IMPULSE_TIE_NS), then the
+    higher success rate, then the shorter mean time; otherwise the higher success rate."""
+    ok = summary["success_rate"] >= baseline_success - tolerance
+    if not ok:
+        return (False, summary["success_rate"])
+    return (True, -round(summary["mean_impulse_ns"] / IMPULSE_TIE_NS), summary["success_rate"],
+            -summary["mean_time_s"])
+
+
 class SafetyEvalCallback:
     """Every eval_freq steps: the deterministic policy on held-out episodes; keeps the best
     model by impulse subject to success (see TrainConfig.success_tolerance) and writes a
@@ -191,7 +205,7 @@ class SafetyEvalCallback:
                 self.next_eval = (self.model.num_timesteps // f + 1) * f
                 if self.selection.exists():  # resumed: the baseline and the best so far carry over
                     saved = json.loads(self.selection.read_text())
-                    self.baseline, self.best = saved["baseline"], tuple(saved["best"]) if saved["best"] else None
+                    self.baseline, self.best = saved["baseline"], saved.get("best_summary")
                     return
                 self.baseline = _summary(run_episodes(BaselinePolicy(env_cfg), self.env, self.seeds))
                 self.best = None
@@ -203,7 +217,7 @@ class SafetyEvalCallback:
                     w.writerow([0, *self._row(self.baseline), round(time.time() - T0, 1), "baseline"])
 
             def _save_selection(self) -> None:
-                self.selection.write_text(json.dumps({"baseline": self.baseline, "best": self.best}))
+                self.selection.write_text(json.dumps({"baseline": self.baseline, "best_summary": self.best}))
 
             def _row(self, s: dict) -> list:
                 return [round(s["success_rate"], 4), round(s["mean_time_s"], 4), round(s["mean_impulse_ns"], 5),
@@ -216,11 +230,11 @@ class SafetyEvalCallback:
                 vecnorm = self.model.get_vec_normalize_env()
                 policy = self.model if vecnorm is None else NormalizedPolicy(self.model, vecnorm)
                 s = _summary(run_episodes(policy, self.env, self.seeds))
-                ok = s["success_rate"] >= self.baseline["success_rate"] - cfg.success_tolerance
-                key = (ok, -s["mean_impulse_ns"] if ok else s["success_rate"])
-                better = self.best is None or key > self.best
+                def key(summary: dict) -> tuple:
+                    return selection_key(summary, self.baseline["success_rate"], cfg.success_tolerance)
+                better = self.best is None or key(s) > key(self.best)
                 if better:
-                    self.best = key
+                    self.best = s
                     self.model.save(run_dir / "best_model.zip")
                     if vecnorm is not None:
                         vecnorm.save(stats_path(run_dir / "best_model.zip"))

@@ -444,6 +444,8 @@ class RandomPeopleConfig(Settings):
     stand_distance_m: tuple[float, float] = (0.75, 1.0)     # a reaching person stands this far from the base
     pass_distance_m: tuple[float, float] = (0.35, 0.9)      # a passing person's closest approach to the base
     shoulder_height_m: tuple[float, float] = (1.25, 1.45)
+    start_clearance_m: float = Field(0.05, ge=0.0, le=1.0)  # people start at least this far from the arm (redrawn)
+    max_draws: int = Field(100, ge=1, le=100000)             # draws per reset before giving up
 
     @model_validator(mode="after")
     def _ranges(self) -> "RandomPeopleConfig":
@@ -455,6 +457,24 @@ class RandomPeopleConfig(Settings):
         if min(self.kind_weights) < 0 or sum(self.kind_weights) <= 0:
             raise ValueError(f"kind_weights = {self.kind_weights} must be >= 0 and not all 0")
         return self
+
+
+class WithdrawalConfig(Settings):
+    """How a moving person reacts to touching the arm (a withdrawal reflex), in s and N.
+
+    When the contact force on a moving person's parts reaches `trigger_force_n` while they
+    advance, they go on for `reaction_delay_s` (tactile reaction time), then move back along
+    their own path for `retreat_s`, wait `pause_s`, and carry on. People at rest (static
+    scripts: a resting or clamped hand) do not withdraw: that contact is the arm's to avoid.
+    With `enabled: false` people follow their scripts whatever they touch (kinematic bodies
+    that can press the arm against its joint limits with unbounded force).
+    """
+
+    enabled: bool = True
+    trigger_force_n: float = Field(20.0, gt=0.0, le=1e5)
+    reaction_delay_s: float = Field(0.15, ge=0.0, le=10.0)
+    retreat_s: float = Field(0.5, ge=0.0, le=60.0)
+    pause_s: float = Field(1.0, ge=0.0, le=60.0)
 
 
 class PeopleConfig(Settings):
@@ -470,6 +490,7 @@ class PeopleConfig(Settings):
     random: RandomPeopleConfig = RandomPeopleConfig()
     body_parts: tuple[BodyPartConfig, ...] = DEFAULT_BODY_PARTS
     layout: BodyLayoutConfig = BodyLayoutConfig()
+    withdrawal: WithdrawalConfig = WithdrawalConfig()
 
     @model_validator(mode="after")
     def _all_parts(self) -> "PeopleConfig":

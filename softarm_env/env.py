@@ -3,6 +3,7 @@
 The env composes its parts; one control step (control_dt_s) is
     check action -> mix with the baseline's command -> decode -> allocate pressures
     -> robot substeps (people posed, VSA torque re-applied, contacts to the impact monitor)
+    -> people feel the step's contacts (withdrawal reflex)
     -> perceive (cameras due, C-obstacle near q) -> baseline's next command
     -> observe -> reward terms.
 The env owns its time limit (task.time_limit_s); the registry adds no TimeLimit wrapper.
@@ -53,7 +54,8 @@ class SoftArmHRCEnv(gym.Env):
         kin = self.robot.kinematics
         self.task = PointToPointTask(cfg.task, cfg.reward, kin, self.robot.holdable)
         self.people = People(self.sim, load_scenario(cfg.people.scenario, cfg.people.scenarios_file, cfg.people.random),
-                             cfg.people.body_parts, cfg.people.layout, cfg.sim.lateral_friction)
+                             cfg.people.body_parts, cfg.people.layout, cfg.sim.lateral_friction,
+                             cfg.people.withdrawal)
         self.perception = (SensingPipeline(self.sim, cfg.perception, kin,
                                            keep_depth_frames=cfg.observation.include_depth_image)
                            if cfg.perception.enabled else None)
@@ -115,7 +117,7 @@ class SoftArmHRCEnv(gym.Env):
         self.robot.reset(start)
         self._distance = self.task.distance_rad(self.robot.q)
         self._steps, self._time_s = 0, 0.0
-        self.people.reset(self.np_random)
+        self.people.reset(self.np_random, self.robot.body.body_id)
         if self.perception is not None:
             self.perception.reset(self.np_random)
         self.impact.reset()
@@ -135,7 +137,10 @@ class SoftArmHRCEnv(gym.Env):
             people.plan(self._time_s + self.robot.physics_dt_s * np.arange(1, self.robot.substeps + 1))
         self._time_s, blowup = self.robot.run_control_step(self._time_s, people.apply if people else None,
                                                            self.impact.add_substep)
+        touched = self.impact.step_peak_by_body_n
         impact = self.impact.end_step()
+        if self.people.moving:
+            self.people.feel(self._time_s, touched)
         self._steps += 1
         if not blowup:
             self._perceive_and_plan()
@@ -162,6 +167,7 @@ class SoftArmHRCEnv(gym.Env):
             info["truncation_reason"] = reason
         if terminated or reason is not None:
             info["episode_impact"] = self.impact.episode.as_dict()
+            info["people_withdrawals"] = self.people.withdrawals
         if self.render_mode == "human":
             self.render()
         return self._observation(), float(sum(terms.values())), terminated, reason is not None, info

@@ -54,6 +54,7 @@ class ImpactMonitor:
         self.step_force_n = 0.0
         self.step_part_peak_n: dict[str, float] = {}
         self.step_part_impulse_ns: dict[str, float] = {}
+        self.step_peak_by_body_n: dict[int, float] = {}   # the people's reflexes read it
 
     def limit_n(self, part: BodyPartConfig) -> float:
         return part.transient_force_limit_n if self.cfg.force_limit == "transient" else part.quasi_static_force_limit_n
@@ -62,9 +63,11 @@ class ImpactMonitor:
         """Contacts of one physics substep ending at t_s."""
         total = 0.0
         by_part: dict[str, float] = {}
+        by_body: dict[int, float] = {}
         touched_impact_body = False
         for body, _link, _arm_link, force in contacts:
             total += force
+            by_body[body] = by_body.get(body, 0.0) + force
             part = self.body_part.get(body)
             if part is not None:
                 by_part[part.name] = by_part.get(part.name, 0.0) + force
@@ -83,6 +86,10 @@ class ImpactMonitor:
             ep.first_impact_time_s = t_s
         if ep.first_impact_time_s is not None and t_s <= ep.first_impact_time_s + self.cfg.impulse_window_s + 1e-12:
             ep.impulse_after_impact_ns += total * dt
+        peaks = self.step_peak_by_body_n
+        for body, force in by_body.items():
+            if force > peaks.get(body, 0.0):
+                peaks[body] = force
         for name, force in by_part.items():
             self.step_part_peak_n[name] = max(self.step_part_peak_n.get(name, 0.0), force)
             self.step_part_impulse_ns[name] = self.step_part_impulse_ns.get(name, 0.0) + force * dt

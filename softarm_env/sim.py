@@ -176,10 +176,14 @@ class PhysicsClient:
         """Contacts of `body`'s links (not its base) from the last step."""
         return [Contact(c[2], c[4], c[3], c[9]) for c in self._get_contacts(bodyA=body) if c[3] >= 0]
 
-    def closest_distance_m(self, body_a: int, link_a: int, body_b: int, max_distance_m: float) -> float:
+    def closest_distance_m(self, body_a: int, link_a: int | None, body_b: int, max_distance_m: float) -> float:
         """Smallest signed distance (m; negative = penetration) between a link of body A
-        and body B, or max_distance_m if they are farther apart."""
-        points = self.client.getClosestPoints(body_a, body_b, max_distance_m, linkIndexA=link_a)
+        (every link and the base if link_a is None) and body B, or max_distance_m if they
+        are farther apart."""
+        if link_a is None:
+            points = self.client.getClosestPoints(body_a, body_b, max_distance_m)
+        else:
+            points = self.client.getClosestPoints(body_a, body_b, max_distance_m, linkIndexA=link_a)
         return min((p[8] for p in points), default=max_distance_m)
 
     def set_base_pose(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:

@@ -13,7 +13,8 @@ HOLD = [0.0, 0.3, 0.0]
 
 
 def scenario_config(scenario, start, target, seconds, mode="residual", hold=False, cforce=None, stiffness=None):
-    cfg = {"people": {"scenario": scenario},
+    # the paper's controlled impacts: the hand presses on (no withdrawal reflex)
+    cfg = {"people": {"scenario": scenario, "withdrawal": {"enabled": False}},
            "task": {"start_rad": list(start), "target_rad": list(target), "time_limit_s": seconds,
                     "terminate_on_success": not hold},
            "controller": {"action_mode": mode}}
@@ -180,7 +181,7 @@ def test_clamp_cf_vst_lowers_impulse_and_v_vst_clamps_like_max(make_env):
 def test_cost_counts_steps_over_the_force_limit(make_env):
     cfg = scenario_config("hand_approach_fast", HOLD, HOLD, 1.5, hold=True, cforce="md", stiffness="max")
     lowered = [{"transient_force_limit_n": 10.0}] * 5  # each entry overrides default part i
-    low = make_env(config={**cfg, "people": {"scenario": "hand_approach_fast", "body_parts": lowered}})
+    low = make_env(config={**cfg, "people": {**cfg["people"], "body_parts": lowered}})
     info, force = run(low, BaselinePolicy(low))
     assert info["episode_impact"]["cost"] == pytest.approx(np.sum(force > 10.0), abs=1.0)
     assert info["episode_impact"]["cost"] >= 1

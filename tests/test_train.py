@@ -90,3 +90,16 @@ def test_an_episode_video_is_written(tmp_path):
     rgb = frames[0][..., :3].astype(int)
     skin = (abs(rgb[..., 0] - 242) < 30) & (abs(rgb[..., 1] - 191) < 30) & (abs(rgb[..., 2] - 153) < 30)
     assert skin.sum() > 20  # the person's hand and forearm are in the picture
+
+
+def test_model_selection_prefers_low_impulse_at_the_baselines_success_then_success_then_time():
+    from agents.training import selection_key
+
+    def key(success, impulse, time_s):
+        return selection_key({"success_rate": success, "mean_impulse_ns": impulse, "mean_time_s": time_s}, 0.8, 0.05)
+
+    assert key(0.75, 9.0, 5.0) > key(0.70, 0.0, 1.0)          # both short of the baseline: success decides
+    assert key(0.75, 9.0, 5.0) < key(0.75, 1.0, 5.0)            # both within the tolerance: lower impulse
+    assert key(0.75, 1.0, 5.0) > key(1.0, 2.0, 1.0)            # at the baseline's success: impulse first
+    assert key(0.9, 0.0, 3.0) > key(0.8, 0.01, 1.0)            # impulse tie: higher success
+    assert key(0.8, 0.0, 2.0) > key(0.8, 0.0, 2.5)             # then the shorter time

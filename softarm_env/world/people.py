@@ -1,14 +1,19 @@
 """People in the pybullet world: body parts as static primitive bodies, posed kinematically
 by their scripted motions at every physics substep, with a soft contact per body part so
-contacts with the arm give meaningful forces."""
+contacts with the arm give meaningful forces.
+
+Each person follows their script on their own motion clock. It runs with the env's time
+until the person withdraws from a contact (`WithdrawalConfig`): then it runs backwards
+(retreat), stands still (pause) and runs forwards again. Clock changes take effect at
+control-step boundaries."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..config import BodyLayoutConfig, BodyPartConfig
+from ..config import BodyLayoutConfig, BodyPartConfig, WithdrawalConfig
 from ..sim import PhysicsClient, Primitive
 from .generator import ScenarioGenerator
 from .motions import MotionScript, PersonConfig, ScenarioConfig, arm_chain
@@ -35,6 +40,28 @@ def part_primitive(part: BodyPartConfig) -> Primitive:
 
 
 @dataclass
+class MotionClock:
+    """A person's motion time tau(t) = tau0_s + rate * (t - t0_s), in s, and its scheduled
+    changes [(env time s, new rate)] (rate +1 advancing, -1 retreating, 0 pausing)."""
+
+    t0_s: float = 0.0
+    tau0_s: float = 0.0
+    rate: float = 1.0
+    schedule: list[tuple[float, float]] = field(default_factory=list)
+
+    def times(self, t_s: np.ndarray) -> np.ndarray:
+        """Motion times (T,) for env times (T,); exactly t_s until the first change."""
+        return self.tau0_s + self.rate * (t_s - self.t0_s)
+
+    def advance_to(self, t_s: float) -> None:
+        """Apply the scheduled changes due by env time t_s (at t_s)."""
+        while self.schedule and self.schedule[0][0] <= t_s + 1e-12:
+            _, rate = self.schedule.pop(0)
+            self.tau0_s = float(self.times(np.array(t_s)))
+            self.t0_s, self.rate = t_s, rate
+
+
+@dataclass
 class PartBody:
     body_id: int
     part: BodyPartConfig
@@ -50,8 +77,10 @@ class People:
     """
 
     def __init__(self, sim: PhysicsClient, source: ScenarioConfig | ScenarioGenerator,
-                 body_parts: tuple[BodyPartConfig, ...], layout: BodyLayoutConfig, lateral_friction: float) -> None:
+                 body_parts: tuple[BodyPartConfig, ...], layout: BodyLayoutConfig, lateral_friction: float,
+                 withdrawal: WithdrawalConfig = WithdrawalConfig()) -> None:
         self.sim = sim
+        self.withdrawal = withdrawal
         self.generator = source if isinstance(source, ScenarioGenerator) else None
         template = source.template if self.generator else source
         self.scenario = template
@@ -74,6 +103,8 @@ class People:
         self.parts: list[PartBody] = list(self._bodies.values())  # the parts in use, in scenario order
         self.part_of_body = {p.body_id: p for p in self._bodies.values()}
         self.scripts: list[MotionScript] = []
+        self.clocks: list[MotionClock] = []
+        self.withdrawals = 0    # withdrawals started since reset
         self.moving = False
         self._plan: list[list[tuple[list[float], list[float]]]] = []
 
@@ -95,23 +126,62 @@ class People:
             self.sim.set_base_pose(body, list(placed), [0.0, 0.0, 0.0, 1.0])
 
     # ------------------------------------------------------------------ motion
-    def reset(self, rng: np.random.Generator) -> None:
-        """New seeded motions (and a new scenario if drawn); people placed at their t = 0 pose."""
-        if self.generator is not None:
+    def reset(self, rng: np.random.Generator, arm_body: int | None = None) -> None:
+        """New seeded motions (and a new scenario if drawn); people placed at their t = 0 pose.
+
+        A drawn scenario whose people start within `start_clearance_m` of `arm_body` is
+        drawn again (a person never starts inside or against the arm)."""
+        if self.generator is None:
+            self._start(rng)
+            return
+        cfg = self.generator.cfg
+        for _ in range(cfg.max_draws):
             self.kind, scenario = self.generator.sample(rng)
             self._use(scenario)
+            self._start(rng)
+            if arm_body is None or self.clearance_m(arm_body, cfg.start_clearance_m) >= cfg.start_clearance_m:
+                return
+        raise RuntimeError(f"people.random: no scenario in {cfg.max_draws} draws (max_draws) starts "
+                           f"{cfg.start_clearance_m} m (start_clearance_m) clear of the arm; widen the distribution")
+
+    def clearance_m(self, arm_body: int, max_m: float) -> float:
+        """Smallest distance (m) from the arm to a person's part or a fixed body, up to max_m."""
+        bodies = self.body_ids + self.fixed_body_ids[:len(self.scenario.fixed_bodies)]
+        return min((self.sim.closest_distance_m(arm_body, None, b, max_m) for b in bodies), default=max_m)
+
+    def _start(self, rng: np.random.Generator) -> None:
         self.scripts = []
         for person in self.scenario.people:
             start = person.wrist_m if person.motion.moves == "hand" else person.shoulder_m
             self.scripts.append(MotionScript(person.motion, np.asarray(start, float), rng))
+        self.clocks = [MotionClock() for _ in self.scripts]
+        self.withdrawals = 0
         self.moving = any(s.moving for s in self.scripts)
         self.update(0.0)
 
+    def feel(self, t_s: float, peak_force_by_body_n: dict[int, float]) -> None:
+        """React to the contacts of the control step ending at env time t_s: the peak
+        contact force (N) per body id over the step. Starts withdrawals and applies the
+        clock changes due by t_s."""
+        wd = self.withdrawal
+        if wd.enabled and peak_force_by_body_n:
+            for i, (script, clock) in enumerate(zip(self.scripts, self.clocks)):
+                if not script.moving or clock.rate != 1.0 or clock.schedule:
+                    continue
+                force = max((peak_force_by_body_n.get(p.body_id, 0.0) for p in self.parts if p.person == i), default=0.0)
+                if force >= wd.trigger_force_n:
+                    t_back = t_s + wd.reaction_delay_s
+                    clock.schedule = [(t_back, -1.0), (t_back + wd.retreat_s, 0.0),
+                                      (t_back + wd.retreat_s + wd.pause_s, 1.0)]
+                    self.withdrawals += 1
+        for clock in self.clocks:
+            clock.advance_to(t_s)
+
     def plan(self, times_s: np.ndarray) -> None:
-        """Poses of every part at each of the times (T,) in s, for `apply`."""
+        """Poses of every part at each of the env times (T,) in s, for `apply`."""
         positions, quats = [], []
-        for person, script in zip(self.scenario.people, self.scripts):
-            pos, quat = self._person_poses(person, script.positions(times_s))
+        for person, script, clock in zip(self.scenario.people, self.scripts, self.clocks):
+            pos, quat = self._person_poses(person, script.positions(clock.times(times_s)))
             positions.extend(pos)
             quats.extend(quat)
         # per time step, per part: (position list, quaternion list)
