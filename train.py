@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from agents.training import load_train_config, plot_run, prepare_run_dir, train
+from softarm_env.config import ConfigError
 
 DEFAULT_CONFIG = Path(__file__).resolve().parent / "configs" / "train" / "default.yaml"
 
@@ -35,7 +36,10 @@ def main(argv: list[str] | None = None) -> Path:
     args = parser.parse_args(argv)
     overrides = {k: v for k, v in (("total_timesteps", args.total_timesteps), ("seed", args.seed),
                                    ("n_envs", args.n_envs)) if v is not None}
-    cfg = load_train_config(args.config, overrides)  # fails here, naming the key, before any work
+    try:
+        cfg = load_train_config(args.config, overrides)  # fails here, naming the key, before any work
+    except ConfigError as exc:
+        raise SystemExit(str(exc)) from None
     run_dir = Path(args.out or f"runs/{cfg.algo}_seed{cfg.seed}")
     if args.resume is not None and not Path(args.resume).is_file():
         raise SystemExit(f"--resume {args.resume!r}: no such checkpoint")

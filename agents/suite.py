@@ -31,7 +31,7 @@ import numpy as np
 from tqdm import tqdm
 
 import softarm_env  # noqa: F401
-from softarm_env.config import EnvConfig, config_to_dict, load_config, merge
+from softarm_env.config import ConfigError, EnvConfig, config_to_dict, load_config, merge
 
 from .baselines import BaselinePolicy, baseline_overrides
 from .training import load_model, run_episodes
@@ -186,6 +186,13 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     parser.add_argument("--out", type=Path, default=Path("results") / "suite")
     parser.add_argument("--overwrite", action="store_true")
     args = parser.parse_args(argv)
+    for flag, value in (("--episodes", args.episodes), ("--per-named", args.per_named)):
+        if value < 0:
+            raise SystemExit(f"{flag} {value}: must be 0 or more")
+    if args.episodes + args.per_named == 0:
+        raise SystemExit("--episodes 0 and --per-named 0: the suite would have no episodes")
+    if args.out.exists() and not args.out.is_dir():
+        raise SystemExit(f"--out {str(args.out)!r} is a file, not a folder")
     outputs = [args.out / f for f in ("suite.md", "suite.csv", "episodes.csv", "impulse_vs_time.png",
                                       "per_scenario.png")]
     existing = [str(p) for p in outputs if p.exists()]
@@ -194,12 +201,13 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     env_path = args.env_config or next((str(c) for p in args.policy if p.endswith(".zip")
                                         for c in (Path(p).with_suffix(".yaml"), Path(p).parent / "env.yaml")
                                         if c.is_file()), None)
-    env_cfg = load_config(env_path)
+    try:
+        env_cfg = load_config(env_path)
+    except ConfigError as exc:
+        raise SystemExit(str(exc)) from None
     cases = suite(args.episodes, args.per_named)
-    results = {}
-    for spec in args.policy:
-        policy, cfg = load_policy(spec, env_cfg)
-        results[spec] = evaluate(policy, cfg, cases, spec)
+    policies = {spec: load_policy(spec, env_cfg) for spec in args.policy}  # every policy checked before any episode
+    results = {spec: evaluate(policy, cfg, cases, spec) for spec, (policy, cfg) in policies.items()}
     args.out.mkdir(parents=True, exist_ok=True)
     md = write_table(results, args.out)
     plot(results, args.out)

@@ -13,7 +13,7 @@ import json
 import os
 import time
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, Optional
 
 import gymnasium as gym
 import numpy as np
@@ -32,6 +32,7 @@ class PPOParams(Settings):
     gamma: float = Field(0.99, gt=0.0, le=1.0)
     gae_lambda: float = Field(0.95, gt=0.0, le=1.0)
     clip_range: float = Field(0.2, gt=0.0)
+    target_kl: Optional[float] = Field(None, gt=0.0)   # stop an update's epochs early beyond this KL
     ent_coef: float = Field(0.0, ge=0.0)
     # a small initial action noise: the residual starts at the baseline and explores near it
     log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
@@ -272,6 +273,7 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path):
         p = cfg.ppo
         return PPO("MlpPolicy", vec, n_steps=p.n_steps, batch_size=p.batch_size, n_epochs=p.n_epochs,
                    learning_rate=p.learning_rate, gamma=p.gamma, gae_lambda=p.gae_lambda, clip_range=p.clip_range,
+                   target_kl=p.target_kl,
                    ent_coef=p.ent_coef, seed=cfg.seed, device="cpu", tensorboard_log=tb, verbose=0,
                    policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init})
     p = cfg.sac

@@ -164,6 +164,7 @@ perception:
   neighbourhood_radius_rad: 0.4
   dropout_fill: neighbours
   cache_dir: ''
+  max_table_gb: 4.0
 people:
   scenario: empty
   scenarios_file: ''
@@ -203,6 +204,8 @@ people:
     shoulder_height_m:
     - 1.25
     - 1.45
+    start_clearance_m: 0.05
+    max_draws: 100
   body_parts:
   - name: hand
     shape: capsule
@@ -274,6 +277,12 @@ people:
     torso_sideways_m: 0.2
     torso_behind_shoulder_m: 0.05
     head_above_torso_m: 0.45
+  withdrawal:
+    enabled: true
+    trigger_force_n: 20.0
+    reaction_delay_s: 0.15
+    retreat_s: 0.5
+    pause_s: 1.0
 controller:
   action_mode: residual
   residual_scale: 0.3

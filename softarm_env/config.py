@@ -355,6 +355,16 @@ class CameraConfig(Settings):
                              f"{self.max_range_m}, {self.far_m}")
         if self.width_px * self.height_px > 65535:
             raise ValueError(f"{self.width_px}x{self.height_px} has more than 65535 pixels")
+        view = [b - a for a, b in zip(self.position_m, self.look_at_m)]
+        view_norm, up_norm = math.hypot(*view), math.hypot(*self.up)
+        if view_norm < 1e-6:
+            raise ValueError(f"look_at_m = {self.look_at_m} equals position_m: the camera looks nowhere")
+        if up_norm < 1e-6:
+            raise ValueError(f"up = {self.up} is a zero vector")
+        cos = abs(sum(v * u for v, u in zip(view, self.up))) / (view_norm * up_norm)
+        if cos > 0.999:
+            raise ValueError(f"up = {self.up} is parallel to the view direction {tuple(round(v, 3) for v in view)}; "
+                             "the image has no orientation")
         return self
 
 
@@ -375,6 +385,8 @@ class PerceptionConfig(Settings):
     dropout_fill: DropoutFill = "neighbours"
     # "" = $SOFTARM_HRC_CACHE, else ~/.cache/softarm-hrc
     cache_dir: str = ""
+    # refuse grids and cameras whose depth tables would take more memory than this (GB)
+    max_table_gb: float = Field(4.0, gt=0.0, le=1e4)
 
     @model_validator(mode="after")
     def _cameras(self) -> "PerceptionConfig":
@@ -500,6 +512,18 @@ class PeopleConfig(Settings):
         return self
 
 
+TABLE_BYTES_PER_ENTRY = 16     # a depth table stores 16 bytes per (cell, covered pixel) pair
+TABLE_COVERAGE = 0.06          # fraction of the image the grown arm covers, above what the default cameras see
+
+
+def estimated_table_gb(lower_rad, upper_rad, resolution_rad, pixels_per_camera) -> float:
+    """About how large (GB) the depth tables of a grid and cameras get in memory."""
+    cells = 1
+    for lo, hi, res in zip(lower_rad, upper_rad, resolution_rad):
+        cells *= int(math.ceil((hi - lo) / res - 1e-9)) + 1
+    return cells * sum(pixels_per_camera) * TABLE_COVERAGE * TABLE_BYTES_PER_ENTRY / 1e9
+
+
 class EnvConfig(Settings):
     sim: SimConfig = SimConfig()
     arm: ArmConfig = ArmConfig()
@@ -512,6 +536,24 @@ class EnvConfig(Settings):
     controller: ControllerConfig = ControllerConfig()
     impact: ImpactConfig = ImpactConfig()
     observation: ObservationConfig = ObservationConfig()
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "EnvConfig":
+        lower = [j.lower_limit_rad for j in self.arm.joints]
+        upper = [j.upper_limit_rad for j in self.arm.joints]
+        for name in ("start_rad", "target_rad"):
+            for i, value in enumerate(getattr(self.task, name)):
+                if not lower[i] <= value <= upper[i]:
+                    raise ValueError(f"task.{name}[{i}] = {value} is beyond joint {i}'s limits "
+                                     f"[{lower[i]}, {upper[i]}] rad (arm.joints[{i}])")
+        p = self.perception
+        if p.enabled:
+            gb = estimated_table_gb(lower, upper, p.grid_resolution_rad, [c.width_px * c.height_px for c in p.cameras])
+            if gb > p.max_table_gb:
+                raise ValueError(f"perception.grid_resolution_rad = {p.grid_resolution_rad} needs depth tables of "
+                                 f"about {gb:.1f} GB (more than perception.max_table_gb = {p.max_table_gb} GB); "
+                                 "use a coarser grid or fewer pixels")
+        return self
 
     @property
     def max_episode_steps(self) -> int:
@@ -658,14 +700,17 @@ def read_yaml(path: str | os.PathLike, what: str = "config file") -> Any:
 
 def load_config(source: ConfigSource = None, overrides: Mapping[str, Any] | None = None) -> EnvConfig:
     """EnvConfig from defaults (None), a YAML file path, a nested dict, or an EnvConfig,
-    with `overrides` (a nested dict) merged on top. An empty YAML file means all defaults."""
+    with `overrides` (a nested dict) merged on top. An empty YAML file is refused."""
     if source is None or isinstance(source, EnvConfig):
         cfg = source or EnvConfig()
     elif isinstance(source, Mapping):
         cfg = _on_defaults(source, "")
     elif isinstance(source, (str, os.PathLike)):
         data = read_yaml(source)
-        cfg = _on_defaults({} if data is None else data, f"config file {os.fspath(source)!r}")
+        if data is None:
+            raise ConfigError(f"config file {os.fspath(source)!r} is empty; for the defaults pass no config "
+                              "(config=None) or write the keys you mean")
+        cfg = _on_defaults(data, f"config file {os.fspath(source)!r}")
     else:
         raise ConfigError(f"config must be None, a path, a dict or an EnvConfig, got {type(source).__name__}")
     if overrides is not None:

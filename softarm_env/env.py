@@ -15,6 +15,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.utils import EzPickle
 
 from .action import ActionCodec
 from .config import ConfigSource, EnvConfig, load_config
@@ -28,11 +29,13 @@ from .task import PointToPointTask
 from .world import People, load_scenario
 
 
-class SoftArmHRCEnv(gym.Env):
+class SoftArmHRCEnv(gym.Env, EzPickle):
     """Point-to-point motion of the 3-DOF SoftArm with antagonistic VSA joints among people.
 
     Action Box[-1, 1]^6 (see `softarm_env.action`); observation Box of the slots in
-    `softarm_env.observation` (or a Dict with camera 0's depth image).
+    `softarm_env.observation` (or a Dict with camera 0's depth image). A pickle or deep copy
+    holds the constructor arguments and rebuilds a fresh, independent env (reset it).
+    `reset(options={"start_rad": ..., "target_rad": ...})` sets the task for one episode.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 100}
@@ -40,6 +43,8 @@ class SoftArmHRCEnv(gym.Env):
     def __init__(self, config: ConfigSource = None, render_mode: str | None = None,
                  overrides: dict | None = None) -> None:
         super().__init__()
+        EzPickle.__init__(self, config=config, render_mode=render_mode, overrides=overrides)
+        self._closed, self._needs_reset = False, True
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']}")
         cfg = self.config = load_config(config, overrides)
@@ -111,9 +116,16 @@ class SoftArmHRCEnv(gym.Env):
         return self.perception.grid.centres(near.cells[near.in_obstacle])
 
     # ------------------------------------------------------------------ gym API
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RuntimeError("this SoftArmHRC env is closed; make a new one with gym.make")
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        self._check_open()
+        chosen = self.task.check_options(options)
         super().reset(seed=seed)
-        start, _target = self.task.sample(self.np_random)
+        start, _target = self.task.sample(self.np_random, chosen.get("start_rad"), chosen.get("target_rad"))
+        self._needs_reset = False
         self.robot.reset(start)
         self._distance = self.task.distance_rad(self.robot.q)
         self._steps, self._time_s = 0, 0.0
@@ -129,6 +141,9 @@ class SoftArmHRCEnv(gym.Env):
         return self._observation(), info
 
     def step(self, action):
+        self._check_open()
+        if self._needs_reset:
+            raise gym.error.ResetNeeded("call reset() before step()")
         base_action, base = self._base_action, self._base
         command = self.codec.mix(base_action, self.codec.check(action))
         alloc = self.robot.command(*self.codec.decode(command))
@@ -199,6 +214,7 @@ class SoftArmHRCEnv(gym.Env):
         return {"state": obs, "depth": depth[None].astype(np.float32)}
 
     def render(self):
+        self._check_open()
         if self.render_mode != "rgb_array":
             return None
         rc = self.config.render
@@ -210,5 +226,7 @@ class SoftArmHRCEnv(gym.Env):
         return self.sim.render_rgb(rc.width_px, rc.height_px, *self._render_view)
 
     def close(self) -> None:
+        """Free the physics world; safe to call more than once."""
         if getattr(self, "sim", None) is not None:
             self.sim.close()
+        self._closed = True

@@ -93,6 +93,11 @@ class PhysicsClient:
             raise RuntimeError("this physics client is closed")
         return self._client
 
+    @property
+    def client_id(self) -> int:
+        """pybullet's id of this physics client."""
+        return int(self.client._client)
+
     # ------------------------------------------------------------------ bodies
     def _add_floor(self) -> int:
         c = self.client

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -10,6 +10,7 @@ from .config import RewardConfig, TaskConfig
 from .robot.kinematics import ArmKinematics
 
 Feasible = Callable[[np.ndarray], np.ndarray]
+RESET_OPTIONS = ("start_rad", "target_rad")   # the env's reset(options=...) keys: joint angles (3,) in rad
 
 
 class PointToPointTask:
@@ -43,11 +44,35 @@ class PointToPointTask:
         raise RuntimeError("could not sample valid configurations: check joint limits and "
                            "task.min_clearance_above_floor_m")
 
-    def sample(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-        """(start, target), at least min_start_target_distance_rad apart; a fixed start or
-        target from the config is used as given."""
-        fixed_start = np.asarray(self.cfg.start_rad, float) if self.cfg.start_rad else None
-        fixed_target = np.asarray(self.cfg.target_rad, float) if self.cfg.target_rad else None
+    def check_options(self, options: Any) -> dict[str, np.ndarray]:
+        """Checked reset options (None or a mapping of RESET_OPTIONS to 3 joint angles in
+        rad within the joint limits); ValueError naming the bad key or value."""
+        if options is None:
+            return {}
+        if not isinstance(options, dict):
+            raise ValueError(f"reset options must be a mapping with keys {list(RESET_OPTIONS)}, got {options!r}")
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:
+            raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
+        lower, upper, out = self.kin.lower_limit_rad, self.kin.upper_limit_rad, {}
+        for key, value in options.items():
+            q = np.asarray(value, dtype=float)
+            if q.shape != (3,) or not np.all(np.isfinite(q)):
+                raise ValueError(f"reset option {key} = {value!r} must be 3 finite joint angles in rad")
+            if np.any(q < lower) or np.any(q > upper):
+                raise ValueError(f"reset option {key} = {q.tolist()} is beyond the joint limits "
+                                 f"{lower.tolist()} .. {upper.tolist()} rad")
+            out[key] = q
+        return out
+
+    def sample(self, rng: np.random.Generator, start_rad: np.ndarray | None = None,
+               target_rad: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(start, target), at least min_start_target_distance_rad apart; a start or target
+        given here (reset options), else fixed in the config, is used as given."""
+        fixed_start = start_rad if start_rad is not None else (
+            np.asarray(self.cfg.start_rad, float) if self.cfg.start_rad else None)
+        fixed_target = target_rad if target_rad is not None else (
+            np.asarray(self.cfg.target_rad, float) if self.cfg.target_rad else None)
         if fixed_start is not None and fixed_target is not None:
             self.target_rad = fixed_target
             return fixed_start.copy(), fixed_target.copy()

@@ -286,6 +286,23 @@ def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceG
     else:
         warnings.warn(f"no cached depth table at {path}; building it (once for this arm, camera "
                       "and grid)", CacheWarning, stacklevel=2)
+    problem = unwritable(folder)   # checked before the build, not after it
+    if problem:
+        warnings.warn(f"depth table cache folder {folder} is not writable ({problem}); the table is kept in "
+                      "memory only and built again by every new process (set perception.cache_dir or "
+                      "$SOFTARM_HRC_CACHE to a writable folder)", CacheWarning, stacklevel=2)
     table = build_table(kin, camera, grid, grow_m, progress=progress)
-    save_table(table, path, key)
+    if not problem:
+        save_table(table, path, key)
     return table, path
+
+
+def unwritable(folder: Path) -> str:
+    """Why files cannot be written in `folder` (created if missing), or "" if they can."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        return f"{type(exc).__name__}: {exc.strerror or exc}"
+    return ""

@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import PerceptionConfig
+from ..config import ConfigError, PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
 from ..perception.depth_table import arm_sides_m, inflation_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
-from ..perception.visibility import clear_until_m, possibly_occupied_from_m
+from ..perception.visibility import clear_until_m, possibly_occupied_from_m, ray_sphere_exit
 from ..robot.kinematics import ArmKinematics
 from ..sim import PhysicsClient
 from .camera import DepthCamera, DepthFrame
@@ -56,11 +56,17 @@ class SensingPipeline:
         self.kin = kin
         self.cameras = [DepthCamera(sim, c) for c in cfg.cameras]
         self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
+        shoulder = kin.points(np.zeros(3))["shoulder"]
+        self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
         self.tables, self.table_paths, self._static_sides_m, self._grow_m = [], [], [], []
-        for cam in self.cameras:
+        for i, cam in enumerate(self.cameras):
+            self._check_sees_the_arm(i, cam.model)
             grow = inflation_m(kin, cam.model, self.grid, cfg.margin_m)
             self._grow_m.append(grow)
             table, path = load_or_build_table(kin, cam.model, self.grid, grow, cfg.cache_dir or None, progress)
+            if table.n_entries == 0:
+                raise ConfigError(f"perception.cameras[{i}] (camera {i}) never sees the arm in any grid cell; "
+                                  "point it at the workspace")
             self.tables.append(table)
             self.table_paths.append(path)
             self._static_sides_m.append(arm_sides_m(kin, cam.model, np.zeros(3), grow, moving=False))
@@ -78,11 +84,19 @@ class SensingPipeline:
         self._unknown_start_m = [f.copy() for f in blank]    # S per camera (m): where unseen space starts
         self._arm_masks = [np.zeros(f.shape, dtype=bool) for f in blank]
         self._frame_q_rad = [np.zeros(3) for _ in blank]  # the arm's configuration in each camera's frame
-        shoulder = kin.points(np.zeros(3))["shoulder"]
-        self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
         self._unknown_points = np.empty((0, 3))
         self._unknown_spacing_m = 0.0
         self.frame_time_s = 0.0
+
+    def _check_sees_the_arm(self, i: int, camera) -> None:
+        """ConfigError before any table is built if no pixel ray of camera i meets the
+        sphere the arm can reach within the camera's range."""
+        centre, radius = self._reach
+        exit_t = ray_sphere_exit(np.asarray(camera.position_m, float), camera.ray_directions(), centre, radius)
+        if not np.any(exit_t > camera.near_m):
+            raise ConfigError(f"perception.cameras[{i}] (camera {i}) never sees the arm: no pixel looks at the "
+                              f"sphere of radius {radius:.2f} m around {np.round(centre, 2).tolist()} the arm can "
+                              f"reach (position_m {camera.position_m}, look_at_m {camera.look_at_m}); point it at the workspace")
 
     @property
     def obstacle_frames(self) -> list[np.ndarray]:
