@@ -44,7 +44,8 @@ def test_a_hand_that_hits_the_arm_pulls_back_and_the_impulse_stays_bounded(make_
     impulse_off, contact_off, hand_off, n_off = _run(make_env, False)
     assert contact_on is not None and contact_on == contact_off   # same approach until the contact
     assert n_on >= 1 and n_off == 0
-    # 0.15 s reaction (15 steps) later the hand moves back the way it came
+    # blocked: the hand stands still for the 0.15 s reaction time (15 steps), then moves back the way it came
+    np.testing.assert_allclose(hand_on[contact_on + 14], hand_on[contact_on + 1], atol=1e-9)
     towards = hand_on[contact_on] - hand_on[0]
     after = hand_on[contact_on + 30] - hand_on[contact_on + 15]
     assert np.dot(after, towards) < 0.0, (towards, after)

@@ -3,8 +3,8 @@ by their scripted motions at every physics substep, with a soft contact per body
 contacts with the arm give meaningful forces.
 
 Each person follows their script on their own motion clock. It runs with the env's time
-until the person withdraws from a contact (`WithdrawalConfig`): then it runs backwards
-(retreat), stands still (pause) and runs forwards again. Clock changes take effect at
+until the person touches the arm (`WithdrawalConfig`): then it stops (blocked, for the
+reaction time), runs backwards (retreat), stands still (pause) and runs forwards again. Clock changes take effect at
 control-step boundaries."""
 
 from __future__ import annotations
@@ -169,9 +169,9 @@ class People:
                 if not script.moving or clock.rate != 1.0 or clock.schedule:
                     continue
                 force = max((peak_force_by_body_n.get(p.body_id, 0.0) for p in self.parts if p.person == i), default=0.0)
-                if force >= wd.trigger_force_n:
+                if force >= wd.trigger_force_n:   # blocked at once; pulls back after the reaction time
                     t_back = t_s + wd.reaction_delay_s
-                    clock.schedule = [(t_back, -1.0), (t_back + wd.retreat_s, 0.0),
+                    clock.schedule = [(t_s, 0.0), (t_back, -1.0), (t_back + wd.retreat_s, 0.0),
                                       (t_back + wd.retreat_s + wd.pause_s, 1.0)]
                     self.withdrawals += 1
         for clock in self.clocks:
