@@ -61,6 +61,8 @@ def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
     parser.add_argument("--cforce", choices=CFORCE_VARIANTS, default=None)
     parser.add_argument("--stiffness", choices=STIFFNESS_PRESETS, default=None)
     args = parser.parse_args(argv)
+    if args.episodes < 1:
+        raise SystemExit(f"--episodes {args.episodes}: must be 1 or more")
     overrides = merge(baseline_overrides(args.cforce, args.stiffness),
                        {"people": {"scenario": args.scenario}} if args.scenario else {})
     env = gym.make("SoftArmHRC-v0", config=args.config, overrides=overrides)

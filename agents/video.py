@@ -62,6 +62,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, default=Path("results") / "episode.gif")
     parser.add_argument("--overwrite", action="store_true")
     args = parser.parse_args(argv)
+    if args.every < 1:
+        raise SystemExit(f"--every {args.every}: must be 1 or more (keep every n-th frame)")
+    if args.out.suffix.lower() not in (".gif", ".mp4"):
+        raise SystemExit(f"--out {str(args.out)!r}: must end in .gif or .mp4")
+    if args.out.is_dir():
+        raise SystemExit(f"--out {str(args.out)!r} is a folder; give a .gif or .mp4 file name")
     if args.out.exists() and not args.overwrite:
         raise SystemExit(f"refusing to overwrite {args.out}; pass --overwrite")
     env_config = args.env_config

@@ -293,6 +293,17 @@ def test_train_cli_refuses_nonpositive_timesteps():
     assert not Path("/tmp/never-written-run").exists()
 
 
+@pytest.mark.parametrize("module, argv, named", [
+    ("agents.rollout", ["--episodes", "0"], "--episodes 0"),
+    ("agents.video", ["--every", "0"], "--every 0"),
+    ("agents.video", ["--out", "episode.avi"], "gif or .mp4"),
+])
+def test_other_clis_validate_arguments(module, argv, named):
+    import importlib
+    with pytest.raises(SystemExit, match=named):
+        importlib.import_module(module).main(argv)
+
+
 def test_no_warning_when_all_is_well():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
