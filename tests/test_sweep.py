@@ -1,0 +1,61 @@
+"""A sweep on Ray Tune end to end with tiny budgets (config -> trials -> table), resumed
+without redoing finished trials, and never overwriting an earlier sweep."""
+
+import csv
+
+import pytest
+import yaml
+
+pytest.importorskip("ray", reason="the sweep extra: pip install -e '.[sweep]' (CI installs it)")
+
+from agents.sweep import SweepConfig, load_sweep_config, run_sweep  # noqa: E402
+
+TINY_TRAIN = {"total_timesteps": 128, "n_envs": 1, "vec_env": "dummy", "eval_freq_steps": 64, "eval_episodes": 1,
+              "checkpoint_freq_steps": 64, "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},
+              "env": {"perception": {"enabled": False}, "task": {"time_limit_s": 0.3}}}
+
+
+def test_a_two_trial_sweep_runs_writes_its_table_and_resumes(tmp_path):
+    train_path = tmp_path / "train.yaml"
+    train_path.write_text(yaml.safe_dump(TINY_TRAIN))
+    sweep_path = tmp_path / "sweep.yaml"
+    sweep_path.write_text(yaml.safe_dump({
+        "name": "tiny", "train_config": str(train_path), "grid": {"env.controller.residual_scale": [0.1, 0.3]},
+        "seeds": [0], "suite_episodes": 2, "suite_per_named": 0}))
+    cfg = load_sweep_config(sweep_path)
+    out = tmp_path / "sweep"
+    rows = run_sweep(cfg, out, num_cpus=2)
+    assert sorted(r["configuration"] for r in rows) == ["residual_scale=0.1", "residual_scale=0.3"]
+    trials = sorted(p.name for p in (out / "trials").iterdir())
+    assert trials == ["residual_scale=0.1_seed0", "residual_scale=0.3_seed0"]
+    for t in trials:
+        run = out / "trials" / t
+        assert (run / "best_model.zip").is_file() and (run / "train.yaml").is_file()
+        assert yaml.safe_load((run / "train.yaml").read_text())["env"]["controller"]["residual_scale"] in (0.1, 0.3)
+    table = list(csv.DictReader((out / "results.csv").open()))
+    assert len(table) == 2 and all(0.0 <= float(r["success_mean"]) <= 1.0 for r in table)
+    assert (out / "results.md").is_file() and (out / "results.png").stat().st_size > 0
+
+    with pytest.raises(FileExistsError, match="--resume"):
+        run_sweep(cfg, out, num_cpus=2)                      # never overwrites an earlier sweep
+    stamps = {t: (out / "trials" / t / "best_model.zip").stat().st_mtime_ns for t in trials}
+    (out / "trials" / trials[1] / "result.json").unlink()    # as if interrupted before its evaluation ended
+    again = run_sweep(cfg, out, resume=True, num_cpus=2)
+    assert (out / "trials" / trials[0] / "best_model.zip").stat().st_mtime_ns == stamps[trials[0]]  # not redone
+    assert (out / "trials" / trials[1] / "result.json").is_file()
+    assert sorted(r["configuration"] for r in again) == sorted(r["configuration"] for r in rows)
+
+
+def test_sweep_configs_are_checked_before_any_trial(tmp_path):
+    from softarm_env.config import ConfigError, validate
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"name": "bad", "grid": {"ppo.n_step": [8]}}))
+    with pytest.raises(ConfigError, match="n_step"):
+        load_sweep_config(bad)
+    with pytest.raises(ConfigError, match="name"):
+        validate(SweepConfig, {"name": "a b"})
+
+
+def test_the_shipped_sweep_configs_load():
+    for name in ("residual_scale", "ppo_search"):
+        load_sweep_config(f"configs/sweep/{name}.yaml")
