@@ -184,6 +184,8 @@ people:
     hold_s:
     - 0.3
     - 2.0
+    aim_at_arm_probability: 0.7
+    aim_offset_m: 0.1
     reach_box_low_m:
     - 0.05
     - -0.55

@@ -449,7 +449,11 @@ class RandomPeopleConfig(Settings):
     speed_m_per_s: tuple[float, float] = (0.1, 2.0)
     start_delay_s: tuple[float, float] = (0.0, 1.5)
     hold_s: tuple[float, float] = (0.3, 2.0)
-    # where hands go: a box around the arm's reach
+    # where hands go: with this probability a point on the arm's path (the arm's links at a
+    # configuration between the task's start and target, within aim_offset_m), else a point
+    # of a box around the arm's reach
+    aim_at_arm_probability: float = Field(0.7, ge=0.0, le=1.0)
+    aim_offset_m: float = Field(0.1, ge=0.0, le=1.0)
     reach_box_low_m: Vec3 = (0.05, -0.55, 0.15)
     reach_box_high_m: Vec3 = (0.65, 0.55, 0.8)
     approach_distance_m: tuple[float, float] = (0.5, 0.9)   # a hand starts this far from its point

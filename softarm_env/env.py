@@ -129,7 +129,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.robot.reset(start)
         self._distance = self.task.distance_rad(self.robot.q)
         self._steps, self._time_s = 0, 0.0
-        self.people.reset(self.np_random, self.robot.body.body_id)
+        self.people.reset(self.np_random, self.robot.body.body_id, self._path_points_m(start, _target))
         if self.perception is not None:
             self.perception.reset(self.np_random)
         self.impact.reset()
@@ -197,6 +197,12 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             self._percept = self.perception.percept(q)
         self._base = self.base_controller.command(q, qdot, self.task.target_rad, self.obstacle_cells_near())
         self._base_action = self.codec.encode(self._base.torque_nm, self._base.stiffness_fraction)
+
+    def _path_points_m(self, start: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """Elbow, tip and link midpoints (20, 3) in m at 5 configurations from start to target."""
+        q = start + np.linspace(0.0, 1.0, 5)[:, None] * (target - start)
+        p = self.robot.kinematics.points(q)
+        return np.concatenate([p["elbow"], p["tip"], 0.5 * (p["shoulder"] + p["elbow"]), 0.5 * (p["elbow"] + p["tip"])])
 
     def _percept_info(self) -> dict[str, Any]:
         return dict(NO_PERCEPT_INFO) if self._percept is None else self._percept.info()

@@ -57,3 +57,21 @@ def test_distribution_is_validated():
         load_config({"people": {"random": {"speed_m_per_s": [2.0, 1.0]}}})
     with pytest.raises(Exception, match="kind_weights"):
         load_config({"people": {"random": {"kind_weights": [0, 0, 0, 0, 0]}}})
+
+
+def test_hands_aim_at_the_arms_path_with_the_configured_probability():
+    cfg = RandomPeopleConfig(kind_weights=(1.0, 0.0, 0.0, 0.0, 0.0), aim_at_arm_probability=1.0, aim_offset_m=0.1)
+    gen = ScenarioGenerator(cfg)
+    arm = np.array([[0.3, 0.0, 0.5], [0.5, 0.2, 0.4]])
+    for seed in range(30):
+        kind, sc = gen.sample(np.random.default_rng(seed), arm)
+        person = sc.people[0]
+        # the hand's point: where the moving shoulder ends, shifted back by the wrist offset
+        reach = np.asarray(person.motion.end_m) - (np.asarray(person.shoulder_m) - np.asarray(person.wrist_m))
+        assert kind == "hand_approach"
+        assert np.min(np.linalg.norm(arm - reach, axis=1)) <= 0.1 + 1e-9, seed
+    never = ScenarioGenerator(RandomPeopleConfig(kind_weights=(1.0, 0.0, 0.0, 0.0, 0.0), aim_at_arm_probability=0.0))
+    far = [np.min(np.linalg.norm(arm - (np.asarray(p.motion.end_m) - np.asarray(p.shoulder_m) + np.asarray(p.wrist_m)),
+                                 axis=1))
+           for p in (never.sample(np.random.default_rng(s), arm)[1].people[0] for s in range(30))]
+    assert max(far) > 0.2

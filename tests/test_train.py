@@ -103,3 +103,15 @@ def test_model_selection_prefers_low_impulse_at_the_baselines_success_then_succe
     assert key(0.75, 1.0, 5.0) > key(1.0, 2.0, 1.0)            # at the baseline's success: impulse first
     assert key(0.9, 0.0, 3.0) > key(0.8, 0.01, 1.0)            # impulse tie: higher success
     assert key(0.8, 0.0, 2.0) > key(0.8, 0.0, 2.5)             # then the shorter time
+
+
+def test_the_zoo_hyperparameters_are_the_training_defaults():
+    import yaml
+    zoo = yaml.safe_load((ROOT / "hyperparams" / "ppo.yml").read_text())["SoftArmHRC-v0"]
+    cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
+    p = cfg.ppo
+    assert zoo["n_envs"] == cfg.n_envs and zoo["n_timesteps"] == cfg.total_timesteps
+    for key in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gamma", "gae_lambda", "clip_range",
+                "target_kl", "ent_coef"):
+        assert zoo[key] == getattr(p, key), key
+    assert zoo["policy_kwargs"] == f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"

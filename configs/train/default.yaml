@@ -11,22 +11,25 @@ env:                      # overrides on top
   reward:
     progress_weight_per_rad: 5.0
     success_bonus: 30.0
-    impulse_weight_per_ns: 2.0
+    impulse_weight_per_ns: 10.0
     time_penalty_per_s: 1.0
 eval_freq_steps: 25000
-eval_episodes: 20
+eval_episodes: 40
 eval_seed: 1000000
 success_tolerance: 0.05
 checkpoint_freq_steps: 50000
 normalize: false         # true: VecNormalize of observations and rewards (statistics saved with each model)
+# small, KL-limited updates: with PPO's usual settings (lr 3e-4, clip 0.2, 10 epochs) the
+# held-out success fell below the baseline's from the first check on, in three runs
 ppo:
-  n_steps: 1024
+  n_steps: 2048
   batch_size: 256
-  n_epochs: 10
-  learning_rate: 0.0003
+  n_epochs: 5
+  learning_rate: 0.0001
   gamma: 0.99
   gae_lambda: 0.95
-  clip_range: 0.2
+  clip_range: 0.1
+  target_kl: 0.01
   ent_coef: 0.0
   log_std_init: -1.5
   net_arch: [64, 64]

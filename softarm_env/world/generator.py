@@ -2,12 +2,13 @@
 
 `people.scenario: random` draws, at every reset, one of these kinds (weights in
 `people.random.kind_weights`):
-- `hand_approach`: a hand and forearm come towards a point near the arm from any side
+- `hand_approach`: a hand and forearm come towards a point (on the arm's path this episode,
+  with probability `aim_at_arm_probability`, else in the `reach_box`) from any side
   (azimuth uniform over 360 degrees) and stop there;
 - `pass_through`: a whole person walks past the arm on a straight line at a random
   distance;
 - `reach_and_retreat`: a whole person standing at the edge of the workspace reaches towards
-  a point near the arm, holds, and pulls back;
+  such a point, holds, and pulls back;
 - `clamp_on_table`: a hand lies on a table near the arm, where the arm can press it;
 - `nobody`.
 Speeds are uniform in `speed_m_per_s` (0.1-2 m/s by default), start delays and hold times in
@@ -45,9 +46,13 @@ class ScenarioGenerator:
         self.cfg = cfg
         w = np.asarray(cfg.kind_weights, float)
         self.weights = w / w.sum()
+        self._aim: np.ndarray | None = None
         self.template = template()
 
-    def sample(self, rng: np.random.Generator) -> tuple[str, ScenarioConfig]:
+    def sample(self, rng: np.random.Generator, arm_points_m: np.ndarray | None = None) -> tuple[str, ScenarioConfig]:
+        """A kind and its scenario; `arm_points_m` (K, 3): points on the arm's path this
+        episode, which hands aim at (with probability aim_at_arm_probability)."""
+        self._aim = None if arm_points_m is None or len(arm_points_m) == 0 else np.asarray(arm_points_m, float)
         kind = KINDS[int(rng.choice(len(KINDS), p=self.weights))]
         return kind, getattr(self, f"_{kind}")(rng)
 
@@ -56,6 +61,11 @@ class ScenarioGenerator:
         return float(rng.uniform(*pair))
 
     def _point(self, rng: np.random.Generator) -> np.ndarray:
+        """Where a hand goes: near a point of the arm's path, or anywhere in the reach box."""
+        if self._aim is not None and rng.uniform() < self.cfg.aim_at_arm_probability:
+            offset = rng.normal(size=3)
+            offset *= self.cfg.aim_offset_m * rng.uniform() ** (1 / 3) / max(np.linalg.norm(offset), 1e-12)
+            return self._aim[int(rng.integers(len(self._aim)))] + offset
         return rng.uniform(self.cfg.reach_box_low_m, self.cfg.reach_box_high_m)
 
     def _hand_approach(self, rng):

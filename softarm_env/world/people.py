@@ -126,17 +126,19 @@ class People:
             self.sim.set_base_pose(body, list(placed), [0.0, 0.0, 0.0, 1.0])
 
     # ------------------------------------------------------------------ motion
-    def reset(self, rng: np.random.Generator, arm_body: int | None = None) -> None:
+    def reset(self, rng: np.random.Generator, arm_body: int | None = None,
+              arm_points_m: np.ndarray | None = None) -> None:
         """New seeded motions (and a new scenario if drawn); people placed at their t = 0 pose.
 
         A drawn scenario whose people start within `start_clearance_m` of `arm_body` is
-        drawn again (a person never starts inside or against the arm)."""
+        drawn again (a person never starts inside or against the arm). `arm_points_m` (K, 3):
+        points on the arm's path, which drawn hands aim at."""
         if self.generator is None:
             self._start(rng)
             return
         cfg = self.generator.cfg
         for _ in range(cfg.max_draws):
-            self.kind, scenario = self.generator.sample(rng)
+            self.kind, scenario = self.generator.sample(rng, arm_points_m)
             self._use(scenario)
             self._start(rng)
             if arm_body is None or self.clearance_m(arm_body, cfg.start_clearance_m) >= cfg.start_clearance_m:
