@@ -301,7 +301,7 @@ controller:
     policy: cf_vst
     max_fraction: 1.0
     min_fraction: 0.68
-    k1_rad_per_s: 1.0
+    k1_rad_per_s: 0.5
     k2_nm: 0.5
     nu_rad_per_s_per_nm: 1.0
     risk: unsigned_cforce

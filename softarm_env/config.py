@@ -250,7 +250,10 @@ class StiffnessConfig(Settings):
     policy: StiffnessPolicy = "cf_vst"
     max_fraction: float = Field(1.0, ge=0.01, le=1.0)
     min_fraction: float = Field(0.68, ge=0.01, le=1.0)
-    k1_rad_per_s: float = Field(1.0, ge=0.0, le=1e3)   # V-VST: full stiffness below this joint speed
+    # V-VST: full stiffness below this joint speed, k1/|qdot| above. 0.5 rad/s: the step
+    # response moves at up to 1.0-1.3 rad/s, so V-VST is at its 68 % floor while fast and
+    # stiff while slow ("stiff and slow, fast and soft"); at 1 rad/s it was MAX all along.
+    k1_rad_per_s: float = Field(0.5, ge=0.0, le=1e3)
     k2_nm: float = Field(0.5, ge=0.0, le=1e3)          # CF-VST: full stiffness below this C-force
     nu_rad_per_s_per_nm: float = Field(1.0, ge=0.0, le=1e3)  # combined law: weight of vision
     # the risk CF-VST and the combined law read per joint: "cforce" = the paper's |F_Rj|;
