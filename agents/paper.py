@@ -280,7 +280,8 @@ def main(argv: list[str] | None = None) -> dict:
             f"the target {s['target_rad']}, neighbourhood {s['grey_fraction']:.0%} grey" for s in stuck)
         + f"\n\n{len(stuck)} of {len(STUCK_SEEDS)} episodes ended stuck.",
         "## Fig. 12: a hand entering during a point-to-point task\n\n" + "\n".join(
-            f"- {name}: target reached at {r['reached_s']} s, peak {r['peak_force_n']:.1f} N, impulse "
+            f"- {name}: target reached {'at %.2f s' % r['reached_s'] if r['reached_s'] else 'never'}, "
+            f"peak {r['peak_force_n']:.1f} N, impulse "
             f"{r['impulse_ns']:.2f} N s, closest estimate {r['min_distance_estimate_m']:.3f} m, lowest stiffness "
             f"{r['lowest_stiffness_fraction']:.2f}" for name, r in entering.items()),
     ])
