@@ -481,13 +481,15 @@ class RandomPeopleConfig(Settings):
 class WithdrawalConfig(Settings):
     """How a moving person reacts to touching the arm (a withdrawal reflex), in s and N.
 
-    When the contact force on a moving person's parts reaches `trigger_force_n` while they
-    advance, the arm blocks them: they stop at once (from the next control step), hold still
-    for `reaction_delay_s` (tactile reaction time), then move back along their own path for
-    `retreat_s`, wait `pause_s`, and carry on. People at rest (static
-    scripts: a resting or clamped hand) do not withdraw: that contact is the arm's to avoid.
-    With `enabled: false` people follow their scripts whatever they touch (kinematic bodies
-    that can press the arm against its joint limits with unbounded force).
+    When the contact force on a person's parts reaches `trigger_force_n` while they move
+    forward along their script (approaching, reaching, walking), the arm blocks them: they
+    stop at once (from the next control step), hold still for `reaction_delay_s` (tactile
+    reaction time), then move back along their own path for `retreat_s`, wait `pause_s`, and
+    carry on. People at rest (static scripts, a resting or clamped hand, a hand that has
+    arrived, a reach that holds) and people already going back do not withdraw: that contact
+    is the arm's to avoid. With `enabled: false` people follow their scripts whatever they
+    touch (kinematic bodies that can press the arm against its joint limits with unbounded
+    force).
     """
 
     enabled: bool = True

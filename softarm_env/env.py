@@ -18,7 +18,7 @@ import numpy as np
 from gymnasium.utils import EzPickle
 
 from .action import ActionCodec
-from .config import ConfigSource, EnvConfig, load_config
+from .config import ConfigSource, EnvConfig, config_to_dict, load_config
 from .control import Command, baseline_from_config
 from .impact import ImpactMonitor
 from .observation import BoundsContext, ObservationSpec, Readings, observation_space
@@ -43,11 +43,12 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
     def __init__(self, config: ConfigSource = None, render_mode: str | None = None,
                  overrides: dict | None = None) -> None:
         super().__init__()
-        EzPickle.__init__(self, config=config, render_mode=render_mode, overrides=overrides)
         self._closed, self._needs_reset = False, True
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']}")
         cfg = self.config = load_config(config, overrides)
+        # a pickle or copy rebuilds from the resolved config (no file paths to go stale)
+        EzPickle.__init__(self, config=config_to_dict(cfg), render_mode=render_mode)
         self.render_mode = render_mode
         self.metadata = {**type(self).metadata, "render_fps": round(1.0 / cfg.sim.control_dt_s)}
         self.dt = cfg.sim.control_dt_s
@@ -125,7 +126,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         chosen = self.task.check_options(options)
         super().reset(seed=seed)
         start, _target = self.task.sample(self.np_random, chosen.get("start_rad"), chosen.get("target_rad"))
-        self._needs_reset = False
+        self._needs_reset = True   # until this reset has finished
         self.robot.reset(start)
         self._distance = self.task.distance_rad(self.robot.q)
         self._steps, self._time_s = 0, 0.0
@@ -135,6 +136,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.impact.reset()
         self.base_controller.reset()
         self._perceive_and_plan()
+        self._needs_reset = False
         info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(), "scenario": self.people.kind,
                 "distance_to_target_rad": self._distance, "base_action": self._base_action.copy(),
                 **self._percept_info()}

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, Callable
 
 import numpy as np
@@ -49,14 +50,14 @@ class PointToPointTask:
         rad within the joint limits); ValueError naming the bad key or value."""
         if options is None:
             return {}
-        if not isinstance(options, dict):
+        if not isinstance(options, Mapping):
             raise ValueError(f"reset options must be a mapping with keys {list(RESET_OPTIONS)}, got {options!r}")
         unknown = sorted(set(options) - set(RESET_OPTIONS))
         if unknown:
             raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
         lower, upper, out = self.kin.lower_limit_rad, self.kin.upper_limit_rad, {}
         for key, value in options.items():
-            q = np.asarray(value, dtype=float)
+            q = np.array(value, dtype=float)   # a copy: the caller's array is not kept
             if q.shape != (3,) or not np.all(np.isfinite(q)):
                 raise ValueError(f"reset option {key} = {value!r} must be 3 finite joint angles in rad")
             if np.any(q < lower) or np.any(q > upper):

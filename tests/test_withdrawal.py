@@ -71,3 +71,31 @@ def test_drawn_people_never_start_against_the_arm(make_env):
     for seed in range(40):
         env.reset(seed=seed)
         assert base.people.clearance_m(base.robot.body.body_id, 0.2) >= 0.1, seed
+
+
+def test_only_a_person_moving_forward_withdraws():
+    from softarm_env.world.motions import MotionConfig, MotionScript
+    rng = np.random.default_rng(0)
+    approach = MotionScript(MotionConfig(kind="approach", end_m=(0.5, 0.0, 0.5), speed_m_per_s=1.0,
+                                         start_delay_s=0.2), np.array([0.0, 0.0, 0.5]), rng)
+    assert not approach.advancing(0.1)                 # waiting to start
+    assert approach.advancing(0.5)                     # on the way (0.5 m at 1 m/s: until 0.7 s)
+    assert not approach.advancing(0.8)                 # arrived: at rest
+    reach = MotionScript(MotionConfig(kind="reach_and_retreat", end_m=(0.5, 0.0, 0.5), speed_m_per_s=1.0,
+                                      hold_s=1.0), np.array([0.0, 0.0, 0.5]), rng)
+    assert reach.advancing(0.3) and not reach.advancing(1.0) and not reach.advancing(1.8)  # reach, hold, back
+    walk = MotionScript(MotionConfig(kind="pass_through", end_m=(1.0, 0.0, 0.5), speed_m_per_s=1.0),
+                        np.array([0.0, 0.0, 0.5]), rng)
+    assert walk.advancing(5.0)                         # walks on past the end of the path
+
+
+def test_an_arrived_hand_does_not_withdraw_and_an_arriving_one_does(make_env):
+    env = make_env(config={**HELD, "people": {"scenario": "hand_approach_fast"}, "perception": {"enabled": False}})
+    env.reset(seed=0)
+    people = env.unwrapped.people
+    hand = people.parts[0].body_id
+    end_s = people.scripts[0].cfg.start_delay_s + people.scripts[0].knots_s[-1]
+    people.feel(end_s + 1.0, {hand: 100.0})            # pressed after it has arrived: at rest
+    assert people.withdrawals == 0 and people.clocks[0].rate == 1.0
+    people.feel(0.5 * end_s + 0.1, {hand: 100.0})      # pressed on its way in
+    assert people.withdrawals == 1 and people.clocks[0].rate == 0.0   # blocked at once

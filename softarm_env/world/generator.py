@@ -65,7 +65,9 @@ class ScenarioGenerator:
         if self._aim is not None and rng.uniform() < self.cfg.aim_at_arm_probability:
             offset = rng.normal(size=3)
             offset *= self.cfg.aim_offset_m * rng.uniform() ** (1 / 3) / max(np.linalg.norm(offset), 1e-12)
-            return self._aim[int(rng.integers(len(self._aim)))] + offset
+            point = self._aim[int(rng.integers(len(self._aim)))] + offset
+            point[2] = max(point[2], self.cfg.reach_box_low_m[2])   # never below the box's floor
+            return point
         return rng.uniform(self.cfg.reach_box_low_m, self.cfg.reach_box_high_m)
 
     def _hand_approach(self, rng):

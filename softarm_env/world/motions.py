@@ -89,6 +89,18 @@ class MotionScript:
             out = out + beyond[:, None] * self.cfg.speed_m_per_s * direction
         return out
 
+    def advancing(self, t_s: float) -> bool:
+        """Whether the person is moving forward along the script at motion time t_s (s):
+        after the start delay and before the end (a whole path; for reach_and_retreat the
+        reach only, not the hold or the way back; pass_through and random waypoints walk on)."""
+        t = t_s - self.cfg.start_delay_s
+        if not self.moving or t < 0.0:
+            return False
+        if self.cfg.kind == "pass_through":
+            return True
+        end = self.knots_s[1] if self.cfg.kind == "reach_and_retreat" else self.knots_s[-1]
+        return t < end
+
     def position(self, t_s: float) -> np.ndarray:
         """Moving point (3,) at time t_s (m)."""
         return self.positions(np.array([t_s]))[0]

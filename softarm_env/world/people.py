@@ -168,7 +168,9 @@ class People:
         wd = self.withdrawal
         if wd.enabled and peak_force_by_body_n:
             for i, (script, clock) in enumerate(zip(self.scripts, self.clocks)):
-                if not script.moving or clock.rate != 1.0 or clock.schedule:
+                # only a person moving forward withdraws: one at rest (before the start, at
+                # the end of the path, holding) or already going back does not
+                if clock.rate != 1.0 or clock.schedule or not script.advancing(float(clock.times(np.array(t_s)))):
                     continue
                 force = max((peak_force_by_body_n.get(p.body_id, 0.0) for p in self.parts if p.person == i), default=0.0)
                 if force >= wd.trigger_force_n:   # blocked at once; pulls back after the reaction time
