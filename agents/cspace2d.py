@@ -29,7 +29,6 @@ import numpy as np
 
 from softarm_env.config import CForceConfig, replace
 from softarm_env.control import ArimotoController, CForce
-from softarm_env.control.cforce import static_cforce
 
 VARIANTS = ("none", "static", "md", "pd", "cog")
 
@@ -107,12 +106,12 @@ def simulate(variant: str, obstacle: Ellipse, setup: Setup = Setup()) -> Result:
     path, forces, accelerations, levels, reached_at = [q.copy()], [], [], [], np.inf
     for k in range(int(round(setup.duration_s / setup.dt_s))):
         t = k * setup.dt_s
+        static = None
         if k % every == 0:   # sensing: the controller learns the obstacle only now
             cells = obstacle.cells(t, setup.cell_rad)
-            if variant != "none":
-                held_velocity_term = law(q, v, cells) - static_cforce(q, law._within(q, cells), cfg, volume)
-        force = np.zeros(2) if variant == "none" else (
-            static_cforce(q, law._within(q, cells), cfg, volume) + held_velocity_term)
+            static = law.static_part(q, cells)
+            held_velocity_term = law(q, v, cells) - static
+        force = (law.static_part(q, cells) if static is None else static) + held_velocity_term
         a = pd.torque(q, v, target) + force
         v = v + a * setup.dt_s
         q = q + v * setup.dt_s

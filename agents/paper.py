@@ -5,8 +5,9 @@ the 3-D C-space) and Fig. 12 (a hand entering during a point-to-point task).
     python -m agents.paper                        # results/paper/, figures into docs/figures/
     python -m agents.paper --out results/p2 --figures results/p2/figures
 
-Writes `paper.md` (every table) in --out and the figures the README shows in --figures;
-existing files are never overwritten unless --overwrite is given.
+Writes `paper.md`, `paper.json` and each experiment's files in --out, and the figures the
+README shows in --figures; an existing --out folder or figure is never overwritten unless
+--overwrite is given.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from .baselines import BaselinePolicy
 PAPER_TABLE_I = {"max": (175.67, 20.54), "min": (124.08, 12.19), "v_vst": (143.17, 20.78),
                  "cf_vsta": (146.05, 10.61), "cf_vstb": (104.07, 0.99)}
 NAMES = {"max": "MAX", "min": "MIN (68 %)", "v_vst": "V-VST", "cf_vsta": "CF-VSTa", "cf_vstb": "CF-VSTb"}
+ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ("vst_forces.png", "cspace2d_paths.png", "fig11_stuck_states.png", "fig12_hand_entering.png")
 STUCK_SEEDS = tuple(range(24))
 GREY_NEIGHBOURHOOD = 0.9      # a stuck q whose neighbourhood cells are at least this occupied
@@ -81,6 +83,9 @@ def stuck_episode(env: gym.Env, seed: int) -> dict | None:
         return None
     path = np.array(path)
     last = path[-int(2.0 / base.dt):]
+    target = base.task.target_rad
+    if np.linalg.norm(last[0] - target) - np.linalg.norm(last[-1] - target) >= 0.05:
+        return None                   # still getting closer when time ran out: slow, not stuck
     q = path[-1]
     grid, occupied = base.perception.grid, base.perception.cobstacle.full_map()
     cells = grid.neighbourhood(q, NEIGHBOURHOOD_RAD)
@@ -246,11 +251,13 @@ def _plot_fig12(runs: dict[str, dict], png: Path) -> None:
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, default=Path("results") / "paper")
-    parser.add_argument("--figures", type=Path, default=Path("docs") / "figures")
+    parser.add_argument("--figures", type=Path, default=ROOT / "docs" / "figures",
+                        help="where the README's figures go (default: the repository's docs/figures)")
     parser.add_argument("--overwrite", action="store_true")
     args = parser.parse_args(argv)
-    targets = [args.out / "paper.md", *(args.figures / f for f in FIGURES)]
-    existing = [str(p) for p in targets if p.exists()]
+    existing = [str(p) for p in args.figures.glob("*") if p.name in FIGURES]
+    if args.out.exists() and any(args.out.iterdir()):
+        existing.insert(0, f"{args.out}/")
     if existing and not args.overwrite:
         raise SystemExit(f"refusing to overwrite {', '.join(existing)}; pass --overwrite")
     args.out.mkdir(parents=True, exist_ok=True)
@@ -264,7 +271,8 @@ def main(argv: list[str] | None = None) -> dict:
                       ("cspace2d_paths.png", args.out / "cspace2d" / "cspace2d_paths.png"),
                       ("fig11_stuck_states.png", args.out / "fig11_stuck_states.png"),
                       ("fig12_hand_entering.png", args.out / "fig12_hand_entering.png")):
-        shutil.copyfile(src, args.figures / name)
+        if src.resolve() != (args.figures / name).resolve():
+            shutil.copyfile(src, args.figures / name)
     found = cspace2d.claims(sweep_rows)
     md = "\n\n".join([
         "# The paper's experiments, reproduced in simulation",

@@ -10,7 +10,8 @@ The sweep folder (default runs/sweeps/<name>) holds `sweep.yaml` (the config it 
 Tune's own state in `ray/`, and the results: `results.md`, `results.csv` (per configuration:
 mean and 95 % confidence interval over seeds of the suite's metrics) and `results.png`
 (impulse against time to target). An existing sweep folder is never overwritten; `--resume`
-continues it and skips every trial that has its `result.json`.
+continues it: a grid skips every trial that has its `result.json` (an interrupted trial
+continues from its latest checkpoint); a search continues from Tune's saved state.
 
 Needs the optional extra: pip install -e ".[sweep]" (ray[tune], optuna).
 """
@@ -23,6 +24,7 @@ import itertools
 import json
 import math
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -30,7 +32,7 @@ from typing import Any, Literal, Optional
 
 import numpy as np
 import yaml
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from softarm_env.config import ConfigError, Settings, merge, read_yaml, validate
 
@@ -70,6 +72,12 @@ class SweepConfig(Settings):
     suite_episodes: int = Field(20, ge=0)        # held-out suite: random-distribution episodes
     suite_per_named: int = Field(1, ge=0)        # and episodes per named scenario
 
+    @model_validator(mode="after")
+    def _some_episodes(self) -> "SweepConfig":
+        if self.suite_episodes + self.suite_per_named == 0:
+            raise ValueError("suite_episodes and suite_per_named are both 0: the suite would have no episodes")
+        return self
+
 
 def dotted(key: str, value: Any) -> dict:
     """{"a.b.c": v} as nested {"a": {"b": {"c": v}}}."""
@@ -87,28 +95,72 @@ def trial_train_data(base: dict, overrides: dict[str, Any], point: dict[str, Any
     return merge(data, {"seed": seed, "progress_bar": False})
 
 
-def trial_name(point: dict[str, Any], seed: int | None) -> str:
-    parts = [f"{k.split('.')[-1]}={v}" for k, v in point.items()]
-    return "_".join(parts + ([f"seed{seed}"] if seed is not None else [])) or "default"
+def configuration_name(point: dict[str, Any]) -> str:
+    """A folder-safe name of a grid or search point ("default" for none)."""
+    name = "_".join(f"{k.split('.')[-1]}={v:.4g}" if isinstance(v, float) else f"{k.split('.')[-1]}={v}"
+                    for k, v in point.items()) or "default"
+    return re.sub(r"[^A-Za-z0-9._=+-]", "-", name)
+
+
+def trial_name(point: dict[str, Any], seed: int) -> str:
+    return f"{configuration_name(point)}_seed{seed}"
+
+
+DISTRIBUTIONS = {"uniform": 2, "loguniform": 2, "choice": None}   # kind -> number of arguments (None: any)
 
 
 def load_sweep_config(path: str | os.PathLike) -> SweepConfig:
-    """The sweep config; every trial's training config is checked (ConfigError naming the key)."""
-    data = read_yaml(path, "sweep config")
-    cfg = validate(SweepConfig, data or {}, f"sweep config {os.fspath(path)!r}")
+    """The sweep config; every trial's training config is checked (ConfigError naming the key):
+    each grid point, or each search distribution at its bounds and choices."""
+    where = f"sweep config {os.fspath(path)!r}"
+    cfg = validate(SweepConfig, read_yaml(path, "sweep config") or {}, where)
     if cfg.grid and cfg.search:
-        raise ConfigError(f"sweep config {os.fspath(path)!r}: give a grid or a search, not both")
-    base = read_yaml(resolve(cfg.train_config), "training config") or {}
-    for point in grid_points(cfg) or [{}]:
+        raise ConfigError(f"{where}: give a grid or a search, not both")
+    base = base_train_data(cfg)
+    points = grid_points(cfg) or [{}]
+    if cfg.search:
+        points = [{key: value} for key, spec in cfg.search.space.items() for value in _extremes(key, spec, where)]
+    for point in points:
         validate(TrainConfig, trial_train_data(base, cfg.overrides, point, cfg.seeds[0]),
-                 f"sweep {cfg.name!r}, trial {trial_name(point, None)}").env_config_model()
+                 f"{where}, trial {configuration_name(point)}").env_config_model()
     return cfg
 
 
+def _extremes(key: str, spec: dict[str, tuple[Any, ...]], where: str) -> tuple[Any, ...]:
+    """The values a search distribution can reach at its ends (to check them up front)."""
+    if len(spec) != 1 or next(iter(spec)) not in DISTRIBUTIONS:
+        raise ConfigError(f"{where}: search.space.{key} = {spec} must be one of "
+                          f"{{uniform: [lo, hi]}}, {{loguniform: [lo, hi]}}, {{choice: [values]}}")
+    (kind, args), = spec.items()
+    if kind == "choice":
+        if not args:
+            raise ConfigError(f"{where}: search.space.{key}.choice is empty")
+        return args
+    if len(args) != 2 or not all(isinstance(a, (int, float)) for a in args) or not args[0] < args[1] or (
+            kind == "loguniform" and args[0] <= 0):
+        raise ConfigError(f"{where}: search.space.{key}.{kind} = {list(args)} must be [low, high] with "
+                          f"low < high{' and low > 0' if kind == 'loguniform' else ''}")
+    return args
+
+
 def resolve(path: str) -> str:
-    """A path of the config relative to the repository (trials run in other folders)."""
-    p = Path(path)
-    return str(p if p.is_absolute() or p.exists() else ROOT / p)
+    """A path of the config, absolute: as given if it exists from here, else from the
+    repository (trials run in Ray's trial folders)."""
+    p = Path(path).expanduser()
+    return str(p.resolve() if p.is_absolute() or p.exists() else ROOT / p)
+
+
+def base_train_data(cfg: SweepConfig) -> dict:
+    """The training config data every trial starts from, its paths made absolute."""
+    base = read_yaml(resolve(cfg.train_config), "training config") or {}
+    if base.get("env_config"):
+        base["env_config"] = resolve(base["env_config"])
+    for key in ("scenarios_file", "cache_dir"):
+        section = "people" if key == "scenarios_file" else "perception"
+        value = base.get("env", {}).get(section, {}).get(key)
+        if value:
+            base = merge(base, {"env": {section: {key: resolve(value)}}})
+    return base
 
 
 def grid_points(cfg: SweepConfig) -> list[dict[str, Any]]:
@@ -125,9 +177,11 @@ def run_one(train_data: dict, run_dir: Path, suite_episodes: int, suite_per_name
         return json.loads(done.read_text())
     t0 = time.time()
     cfg = validate(TrainConfig, train_data, f"trial {run_dir.name}")
-    resume = _latest_checkpoint(run_dir)
-    prepare_run_dir(run_dir, overwrite=False, resume=resume is not None)
-    train(cfg, run_dir, resume=resume)
+    if not (run_dir / "final_model.zip").is_file():      # trained already: only the evaluation was cut off
+        resume = _latest_checkpoint(run_dir)
+        # interrupted before its first checkpoint: start the trial's run folder anew
+        prepare_run_dir(run_dir, overwrite=resume is None, resume=resume is not None)
+        train(cfg, run_dir, resume=resume)
     env_cfg = cfg.env_config_model()
     rows = evaluate(load_model(run_dir / "best_model.zip"), env_cfg, suite(suite_episodes, suite_per_named),
                     run_dir.name)
@@ -181,12 +235,12 @@ def run_sweep(cfg: SweepConfig, out: Path, resume: bool = False, address: str | 
     if resume and saved.is_file() and yaml.safe_load(saved.read_text()) != cfg.model_dump(mode="json"):
         raise ConfigError(f"--resume: {saved} differs from the sweep config given; resume with the same config")
     saved.write_text(yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
-    base = read_yaml(resolve(cfg.train_config), "training config") or {}
-    if base.get("env_config"):
-        base["env_config"] = resolve(base["env_config"])
+    base = base_train_data(cfg)
     trials_dir = out / "trials"
-    ray.init(address=address, num_cpus=None if address else (num_cpus or os.cpu_count()),
-             include_dashboard=False, ignore_reinit_error=True, log_to_driver=False)
+    started_here = not ray.is_initialized()
+    if started_here:
+        ray.init(address=address, num_cpus=None if address else (num_cpus or os.cpu_count()),
+                 include_dashboard=False, log_to_driver=False)
     try:
         if cfg.search is None:
             trials = [{"run_dir": str(trials_dir / trial_name(point, seed)),
@@ -204,14 +258,20 @@ def run_sweep(cfg: SweepConfig, out: Path, resume: bool = False, address: str | 
             tune_cfg = {"search_alg": OptunaSearch(seed=0), "num_samples": cfg.search.num_samples,
                         "metric": cfg.search.metric, "mode": cfg.search.mode}
             trainable = search_trial
-        tuner = tune.Tuner(
-            tune.with_resources(trainable, {"cpu": cfg.cpus_per_trial}), param_space=space,
-            tune_config=tune.TuneConfig(max_concurrent_trials=cfg.max_concurrent_trials or None, **tune_cfg),
-            run_config=tune.RunConfig(name="ray", storage_path=str(out), verbose=1,
-                                      failure_config=tune.FailureConfig(max_failures=1)))
+        resources = tune.with_resources(trainable, {"cpu": cfg.cpus_per_trial})
+        if resume and cfg.search is not None and tune.Tuner.can_restore(str(out / "ray")):
+            # a search continues from Tune's own state (the searcher's history included)
+            tuner = tune.Tuner.restore(str(out / "ray"), trainable=resources, resume_errored=True)
+        else:
+            tuner = tune.Tuner(
+                resources, param_space=space,
+                tune_config=tune.TuneConfig(max_concurrent_trials=cfg.max_concurrent_trials or None, **tune_cfg),
+                run_config=tune.RunConfig(name="ray", storage_path=str(out), verbose=1,
+                                          failure_config=tune.FailureConfig(max_failures=1)))
         grid = tuner.fit()
     finally:
-        ray.shutdown()
+        if started_here:
+            ray.shutdown()
     errors = [r.error for r in grid if r.error]
     if errors:
         raise RuntimeError(f"{len(errors)} trial(s) failed; the first: {errors[0]}")
@@ -233,8 +293,7 @@ def summarise_sweep(cfg: SweepConfig, trials_dir: Path) -> list[dict]:
     (Student t) over seeds of each suite metric, from the trials' result.json."""
     groups: dict[str, list[dict]] = {}
     for done in sorted(trials_dir.glob("*/result.json")):
-        name = done.parent.name
-        config = name.rsplit("_seed", 1)[0] if "_seed" in name else name
+        config = done.parent.name.rsplit("_seed", 1)[0]
         groups.setdefault(config, []).append(json.loads(done.read_text()))
     rows = []
     for config, results in groups.items():
@@ -293,6 +352,8 @@ def main(argv: list[str] | None = None) -> list[dict]:
     parser.add_argument("--address", default=None, help="join a running Ray cluster ('auto' or host:port)")
     parser.add_argument("--num-cpus", type=int, default=None, help="local Ray: CPUs to use (default all)")
     args = parser.parse_args(argv)
+    if args.num_cpus is not None and (args.num_cpus < 1 or args.address):
+        raise SystemExit(f"--num-cpus {args.num_cpus}: must be 1 or more, and only for a local Ray (no --address)")
     try:
         cfg = load_sweep_config(args.config)
     except ConfigError as exc:

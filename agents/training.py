@@ -12,6 +12,7 @@ import csv
 import json
 import os
 import time
+import warnings
 from pathlib import Path
 from typing import Any, Literal, Optional
 
@@ -207,6 +208,9 @@ class SafetyEvalCallback:
                 if self.selection.exists():  # resumed: the baseline and the best so far carry over
                     saved = json.loads(self.selection.read_text())
                     self.baseline, self.best = saved["baseline"], saved.get("best_summary")
+                    if self.best is None and saved.get("best"):
+                        warnings.warn(f"{self.selection} is from an older version (no best_summary): the next "
+                                      "held-out check becomes the best model", UserWarning)
                     return
                 self.baseline = _summary(run_episodes(BaselinePolicy(env_cfg), self.env, self.seeds))
                 self.best = None

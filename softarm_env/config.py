@@ -523,11 +523,11 @@ class PeopleConfig(Settings):
 
 
 TABLE_BYTES_PER_ENTRY = 16     # a depth table stores 16 bytes per (cell, covered pixel) pair
-TABLE_COVERAGE = 0.06          # fraction of the image the grown arm covers, above what the default cameras see
+TABLE_COVERAGE = 0.06          # fraction of the image the grown arm covers: an upper estimate (2-3x the measured sizes)
 
 
 def estimated_table_gb(lower_rad, upper_rad, resolution_rad, pixels_per_camera) -> float:
-    """About how large (GB) the depth tables of a grid and cameras get in memory."""
+    """An upper estimate (GB) of the memory the depth tables of a grid and cameras take."""
     cells = 1
     for lo, hi, res in zip(lower_rad, upper_rad, resolution_rad):
         cells *= int(math.ceil((hi - lo) / res - 1e-9)) + 1

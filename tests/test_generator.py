@@ -70,8 +70,11 @@ def test_hands_aim_at_the_arms_path_with_the_configured_probability():
         reach = np.asarray(person.motion.end_m) - (np.asarray(person.shoulder_m) - np.asarray(person.wrist_m))
         assert kind == "hand_approach"
         assert np.min(np.linalg.norm(arm - reach, axis=1)) <= 0.1 + 1e-9, seed
-    never = ScenarioGenerator(RandomPeopleConfig(kind_weights=(1.0, 0.0, 0.0, 0.0, 0.0), aim_at_arm_probability=0.0))
-    far = [np.min(np.linalg.norm(arm - (np.asarray(p.motion.end_m) - np.asarray(p.shoulder_m) + np.asarray(p.wrist_m)),
-                                 axis=1))
-           for p in (never.sample(np.random.default_rng(s), arm)[1].people[0] for s in range(30))]
-    assert max(far) > 0.2
+    def aimed_share(probability):
+        g = ScenarioGenerator(RandomPeopleConfig(kind_weights=(1.0, 0.0, 0.0, 0.0, 0.0),
+                                                 aim_at_arm_probability=probability, aim_offset_m=0.1))
+        people = [g.sample(np.random.default_rng(s), arm)[1].people[0] for s in range(300)]
+        reach = [np.asarray(p.motion.end_m) - np.asarray(p.shoulder_m) + np.asarray(p.wrist_m) for p in people]
+        return np.mean([np.min(np.linalg.norm(arm - r, axis=1)) <= 0.1 + 1e-9 for r in reach])
+    assert aimed_share(0.0) < 0.05          # box points only (rarely within 0.1 m of the arm by chance)
+    assert abs(aimed_share(0.7) - 0.7) < 0.1

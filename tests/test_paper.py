@@ -31,7 +31,9 @@ def test_table_one_markdown_has_ratios_to_max(crash):
     rows.append({**rows[-1], "method": "cf_vsta"})
     md = table_one(rows)
     assert "| MAX | 175.7 |" in md and md.count("\n") == 6
-    assert "| 1.00 | 1.00 |" in md
+    min_row = next(line for line in md.splitlines() if line.startswith("| MIN"))
+    ratio = crash["min"]["peak_force_n"] / crash["max"]["peak_force_n"]
+    assert min_row.split(" | ")[4] == f"{ratio:.2f}" and min_row.split(" | ")[3] == "0.71"   # ours, the paper's
 
 
 def test_v_vst_is_stiff_when_slow_and_soft_when_fast():

@@ -97,10 +97,14 @@ def test_degenerate_camera_poses_are_refused(camera, named):
         load_config(None, {"perception": {"cameras": [camera]}})
 
 
-def test_a_camera_that_never_sees_the_arm_is_refused(tmp_path):
-    away = {"position_m": [1.5, -1.2, 1.3], "look_at_m": [5.0, -5.0, 1.3]}
-    with pytest.raises(ConfigError, match="camera 0.*never sees the arm"):
-        SoftArmHRCEnv(config={"perception": {"cameras": [away], "cache_dir": str(tmp_path)}})
+@pytest.mark.parametrize("camera", [
+    {"position_m": [1.5, -1.2, 1.3], "look_at_m": [5.0, -5.0, 1.3]},                     # looking away
+    {"position_m": [6.0, 0.0, 0.5], "look_at_m": [0.0, 0.0, 0.5], "max_range_m": 4.0},  # the arm beyond its range
+])
+def test_a_camera_that_never_sees_the_arm_is_refused_before_any_table_is_built(tmp_path, camera):
+    with pytest.raises(ConfigError, match="camera 0.*never sees the arm: no pixel looks, within its range"):
+        SoftArmHRCEnv(config={"perception": {"cameras": [camera], "cache_dir": str(tmp_path)}})
+    assert not list(tmp_path.iterdir())      # nothing was built
 
 
 # ---------------------------------------------------------------------------- scenario files
@@ -256,6 +260,10 @@ def test_an_unusable_cache_folder_falls_back_to_memory_with_a_warning(tmp_path):
         e = SoftArmHRCEnv(config=cfg)
     e.reset(seed=0)
     e.step(np.zeros(6, np.float32))
+    with pytest.warns(UserWarning, match="cache.*memory"):
+        twin = SoftArmHRCEnv(config=cfg)
+    assert twin.perception.tables[0] is e.perception.tables[0]     # built once per process
+    twin.close()
     e.close()
 
 

@@ -102,6 +102,14 @@ class CForce:
     def _static(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
         return static_cforce(q, cells, self.cfg, self.cell_volume_rad3)
 
+    def static_part(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
+        """F_RS at q from the obstacle cells (K, N): the C-force without its velocity term
+        (zero for the "none" variant); keeps no memory."""
+        q = np.asarray(q, float)
+        if self.cfg.variant == "none":
+            return np.zeros_like(q)
+        return self._static(q, self._within(q, np.asarray(cells, float).reshape(-1, q.shape[0])))
+
     def __call__(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray) -> np.ndarray:
         """C-force (3,) in N*m at q given the obstacle cells (K, 3) near q."""
         cfg = self.cfg

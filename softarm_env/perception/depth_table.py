@@ -289,11 +289,21 @@ def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceG
     problem = unwritable(folder)   # checked before the build, not after it
     if problem:
         warnings.warn(f"depth table cache folder {folder} is not writable ({problem}); the table is kept in "
-                      "memory only and built again by every new process (set perception.cache_dir or "
+                      "memory only (built once per process; set perception.cache_dir or "
                       "$SOFTARM_HRC_CACHE to a writable folder)", CacheWarning, stacklevel=2)
+    memo = ("memory", key_digest(key))
+    if problem and memo in _IN_USE:            # built already in this process
+        return _IN_USE[memo], path
     table = build_table(kin, camera, grid, grow_m, progress=progress)
     if not problem:
-        save_table(table, path, key)
+        try:
+            save_table(table, path, key)
+        except OSError as exc:                 # the folder became unwritable (disk full, permissions)
+            problem = f"{type(exc).__name__}: {exc}"
+            warnings.warn(f"could not write the depth table to {path} ({problem}); it is kept in memory only",
+                          CacheWarning, stacklevel=2)
+    if problem:
+        _IN_USE[memo] = table
     return table, path
 
 

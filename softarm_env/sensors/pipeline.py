@@ -60,7 +60,7 @@ class SensingPipeline:
         self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
         self.tables, self.table_paths, self._static_sides_m, self._grow_m = [], [], [], []
         for i, cam in enumerate(self.cameras):
-            self._check_sees_the_arm(i, cam.model)
+            self._check_sees_the_arm(i, cam.model, cfg.cameras[i].max_range_m)
             grow = inflation_m(kin, cam.model, self.grid, cfg.margin_m)
             self._grow_m.append(grow)
             table, path = load_or_build_table(kin, cam.model, self.grid, grow, cfg.cache_dir or None, progress)
@@ -88,13 +88,22 @@ class SensingPipeline:
         self._unknown_spacing_m = 0.0
         self.frame_time_s = 0.0
 
-    def _check_sees_the_arm(self, i: int, camera) -> None:
+    def _check_sees_the_arm(self, i: int, camera, max_range_m: float) -> None:
         """ConfigError before any table is built if no pixel ray of camera i meets the
-        sphere the arm can reach within the camera's range."""
-        centre, radius = self._reach
-        exit_t = ray_sphere_exit(np.asarray(camera.position_m, float), camera.ray_directions(), centre, radius)
-        if not np.any(exit_t > camera.near_m):
-            raise ConfigError(f"perception.cameras[{i}] (camera {i}) never sees the arm: no pixel looks at the "
+        sphere the arm can reach between the camera's near plane and its range (z-depth
+        along the ray's forward component 1)."""
+        centre, _ = self._reach
+        radius = self.kin.upper_arm_m + self.kin.forearm_m + float(self.kin.radius_m.max())   # the arm's reach
+        origin, dirs = np.asarray(camera.position_m, float), camera.ray_directions()
+        exit_t = ray_sphere_exit(origin, dirs, centre, radius)
+        # entry: the other root, or the camera itself when it is inside the sphere
+        m = origin - centre
+        b, a = dirs @ m, np.sum(dirs * dirs, axis=1)
+        disc = b * b - a * (m @ m - radius**2)
+        entry_t = np.where(disc >= 0.0, (-b - np.sqrt(np.maximum(disc, 0.0))) / a, np.inf)
+        sees = (exit_t > camera.near_m) & (entry_t < max_range_m)
+        if not np.any(sees):
+            raise ConfigError(f"perception.cameras[{i}] (camera {i}) never sees the arm: no pixel looks, within its range, at the "
                               f"sphere of radius {radius:.2f} m around {np.round(centre, 2).tolist()} the arm can "
                               f"reach (position_m {camera.position_m}, look_at_m {camera.look_at_m}); point it at the workspace")
 
