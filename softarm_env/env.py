@@ -61,7 +61,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.task = PointToPointTask(cfg.task, cfg.reward, kin, self.robot.holdable)
         self.people = People(self.sim, load_scenario(cfg.people.scenario, cfg.people.scenarios_file, cfg.people.random),
                              cfg.people.body_parts, cfg.people.layout, cfg.sim.lateral_friction,
-                             cfg.people.withdrawal)
+                             cfg.people.withdrawal, kin.reach_sphere())
         self.perception = (SensingPipeline(self.sim, cfg.perception, kin,
                                            keep_depth_frames=cfg.observation.include_depth_image)
                            if cfg.perception.enabled else None)

@@ -70,6 +70,14 @@ class ArmKinematics:
         tip = elbow + self.forearm_m * d3
         return {"shoulder": shoulder, "elbow": elbow, "tip": tip}
 
+    def reach_sphere(self) -> tuple[np.ndarray, float]:
+        """(centre (3,) m, radius m) of a sphere around the shoulder holding the whole arm,
+        column and base included, in every configuration."""
+        shoulder = self.points(np.zeros(3))["shoulder"]
+        reach = self.upper_arm_m + self.forearm_m + float(self.radius_m.max())
+        column = float(np.hypot(self.base_height_m, float(self.radius_m.max())))   # the column below the shoulder
+        return shoulder, max(reach, column)
+
     def capsules(self, q: np.ndarray) -> Capsules:
         """The arm's primitives for configurations q (N, 3): column, yaw housing, links."""
         q = np.atleast_2d(np.asarray(q, dtype=float))

@@ -35,6 +35,18 @@ def quat_z_to(direction: np.ndarray) -> np.ndarray:
     return np.where(w[..., None] < 1e-9, flipped, q / np.maximum(norm, 1e-12))
 
 
+NEAR_MARGIN_M = 0.1   # beyond the arm's reach by more than this, a part cannot touch it within a step
+
+
+def part_extent_m(part: BodyPartConfig) -> float:
+    """Radius (m) of a sphere around the part's centre that holds the whole part."""
+    if part.shape == "capsule":
+        return part.radius_m + 0.5 * part.length_m
+    if part.shape == "sphere":
+        return part.radius_m
+    return float(np.linalg.norm(part.half_extents_m))
+
+
 def part_primitive(part: BodyPartConfig) -> Primitive:
     return Primitive(part.shape, part.radius_m, part.length_m, tuple(part.half_extents_m))
 
@@ -78,9 +90,13 @@ class People:
 
     def __init__(self, sim: PhysicsClient, source: ScenarioConfig | ScenarioGenerator,
                  body_parts: tuple[BodyPartConfig, ...], layout: BodyLayoutConfig, lateral_friction: float,
-                 withdrawal: WithdrawalConfig = WithdrawalConfig()) -> None:
+                 withdrawal: WithdrawalConfig = WithdrawalConfig(),
+                 arm_sphere: tuple[np.ndarray, float] | None = None) -> None:
+        """arm_sphere: (centre (3,) m, radius m) holding everything of the arm that moves or
+        can be touched; None poses every part at every substep."""
         self.sim = sim
         self.withdrawal = withdrawal
+        self.arm_sphere = arm_sphere
         self.generator = source if isinstance(source, ScenarioGenerator) else None
         template = source.template if self.generator else source
         self.scenario = template
@@ -182,21 +198,35 @@ class People:
             clock.advance_to(t_s)
 
     def plan(self, times_s: np.ndarray) -> None:
-        """Poses of every part at each of the env times (T,) in s, for `apply`."""
+        """Poses of every part at each of the env times (T,) in s, for `apply`. A part that
+        stays out of the arm's reach (`arm_sphere`, plus NEAR_MARGIN_M) at all T times cannot
+        touch the arm in between: it is posed only at the last time (what the cameras see)."""
+        if not self.parts:
+            self._plan = [[] for _ in times_s]
+            return
         positions, quats = [], []
         for person, script, clock in zip(self.scenario.people, self.scripts, self.clocks):
             pos, quat = self._person_poses(person, script.positions(clock.times(times_s)))
             positions.extend(pos)
             quats.extend(quat)
-        # per time step, per part: (position list, quaternion list)
-        self._plan = [[(positions[i][k].tolist(), quats[i][k].tolist()) for i in range(len(self.parts))]
-                      for k in range(len(times_s))]
+        pos, quat = np.stack(positions, axis=1), np.stack(quats, axis=1)      # (T, P, 3), (T, P, 4)
+        last = len(times_s) - 1
+        if self.arm_sphere is None:
+            near = np.ones(len(self.parts), dtype=bool)
+        else:
+            centre, radius = self.arm_sphere
+            extent = np.array([part_extent_m(p.part) for p in self.parts])
+            near = (np.linalg.norm(pos - centre, axis=2) - extent < radius + NEAR_MARGIN_M).any(axis=0)
+        # per time step, per part: (position list, quaternion list), or None: not posed then
+        self._plan = [[(pos[k, i].tolist(), quat[k, i].tolist()) if near[i] or k == last else None
+                       for i in range(len(self.parts))] for k in range(len(times_s))]
 
     def apply(self, k: int) -> None:
-        """Move every part to its planned pose k."""
+        """Move the parts to their planned pose k (those planned at k)."""
         set_pose = self.sim.set_base_pose
-        for part, (pos, quat) in zip(self.parts, self._plan[k]):
-            set_pose(part.body_id, pos, quat)
+        for part, pose in zip(self.parts, self._plan[k]):
+            if pose is not None:
+                set_pose(part.body_id, *pose)
 
     def _person_poses(self, person: PersonConfig, point: np.ndarray):
         """Positions and quaternions (T, 3) and (T, 4) of the person's parts, in
