@@ -188,7 +188,7 @@ def test_cost_counts_steps_over_the_force_limit(make_env):
     assert max(info["episode_impact"]["peak_limit_ratio_by_part"].values()) > 1.0
 
 
-def test_crash_cf_vst_lowers_peak_force_v_vst_does_not(make_env):
+def test_crash_cf_vst_lowers_peak_force_and_v_vst_presses_like_max(make_env):
     """The paper's VST crash test: the C-force only sets the stiffness (not the torque), so
     the arm sweeps into a hand held across its path."""
     sweep = ([-0.8, 0.5, 0.3], [0.8, 0.5, 0.3])
@@ -203,7 +203,10 @@ def test_crash_cf_vst_lowers_peak_force_v_vst_does_not(make_env):
     for s in ("cf_vsta", "cf_vstb"):
         assert res[s]["peak_force_n"] < res["max"]["peak_force_n"]
         assert res[s]["impulse_after_impact_ns"] <= res["max"]["impulse_after_impact_ns"]
-    assert res["v_vst"]["peak_force_n"] >= 0.98 * res["max"]["peak_force_n"]
+    # V-VST: softer on the first hit (the arm was moving fast), but once stopped it is stiff
+    # again and presses as hard as MAX (the paper: peak 0.81x, impulse 1.01x MAX's)
+    assert res["v_vst"]["peak_force_n"] < res["max"]["peak_force_n"]
+    assert res["v_vst"]["impulse_after_impact_ns"] >= 0.9 * res["max"]["impulse_after_impact_ns"]
     # the risk that does not cancel inside the C-obstacle keeps CF-VSTb soft while pressed in
     assert res["cf_vstb"]["impulse_after_impact_ns"] < 0.5 * res["max"]["impulse_after_impact_ns"]
 
