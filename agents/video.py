@@ -5,7 +5,8 @@
 
 Policies as in `agents.suite`. Frames come from render_mode="rgb_array" (config `render:`);
 every `--every`-th control step is kept (default 4: 25 frames/s at 100 Hz control). An
-existing file is not overwritten unless --overwrite is given. MP4 needs imageio-ffmpeg.
+existing file is not overwritten unless --overwrite is given. MP4 needs imageio-ffmpeg; an
+--out ending in .png writes a strip of 4 frames spread over the episode (for a README).
 """
 
 from __future__ import annotations
@@ -15,11 +16,14 @@ import sys
 from pathlib import Path
 
 import gymnasium as gym
+import numpy as np
 
 import softarm_env  # noqa: F401
 from softarm_env.config import config_to_dict, load_config, merge
 
 from .suite import load_policy
+
+STRIP_FRAMES = 4   # frames in a .png strip
 
 
 def record(policy_spec: str, out: Path, scenario: str = "random", seed: int = 0, every: int = 4,
@@ -45,6 +49,10 @@ def record(policy_spec: str, out: Path, scenario: str = "random", seed: int = 0,
     env.close()
     fps = max(1, round(1.0 / (cfg.sim.control_dt_s * every)))
     out.parent.mkdir(parents=True, exist_ok=True)
+    if out.suffix.lower() == ".png":      # a strip of STRIP_FRAMES frames across the episode
+        pick = np.linspace(0, len(frames) - 1, STRIP_FRAMES).round().astype(int)
+        imageio.imwrite(out, np.concatenate([frames[i] for i in pick], axis=1))
+        return STRIP_FRAMES
     if out.suffix.lower() == ".gif":
         imageio.mimsave(out, frames, duration=1.0 / fps, loop=0)
     else:
@@ -64,10 +72,10 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.every < 1:
         raise SystemExit(f"--every {args.every}: must be 1 or more (keep every n-th frame)")
-    if args.out.suffix.lower() not in (".gif", ".mp4"):
-        raise SystemExit(f"--out {str(args.out)!r}: must end in .gif or .mp4")
+    if args.out.suffix.lower() not in (".gif", ".mp4", ".png"):
+        raise SystemExit(f"--out {str(args.out)!r}: must end in .gif, .mp4 or .png (a strip of frames)")
     if args.out.is_dir():
-        raise SystemExit(f"--out {str(args.out)!r} is a folder; give a .gif or .mp4 file name")
+        raise SystemExit(f"--out {str(args.out)!r} is a folder; give a .gif, .mp4 or .png file name")
     if args.out.exists() and not args.overwrite:
         raise SystemExit(f"refusing to overwrite {args.out}; pass --overwrite")
     env_config = args.env_config

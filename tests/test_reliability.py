@@ -304,7 +304,7 @@ def test_train_cli_refuses_nonpositive_timesteps():
 @pytest.mark.parametrize("module, argv, named", [
     ("agents.rollout", ["--episodes", "0"], "--episodes 0"),
     ("agents.video", ["--every", "0"], "--every 0"),
-    ("agents.video", ["--out", "episode.avi"], "gif or .mp4"),
+    ("agents.video", ["--out", "episode.avi"], "gif, .mp4 or .png"),
 ])
 def test_other_clis_validate_arguments(module, argv, named):
     import importlib

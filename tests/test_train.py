@@ -115,3 +115,14 @@ def test_the_zoo_hyperparameters_are_the_training_defaults():
                 "target_kl", "ent_coef"):
         assert zoo[key] == getattr(p, key), key
     assert zoo["policy_kwargs"] == f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"
+
+
+def test_an_episode_strip_is_written_as_a_png(tmp_path):
+    import imageio.v2 as imageio
+
+    from agents.video import STRIP_FRAMES, record
+    cfg = tmp_path / "env.yaml"
+    cfg.write_text("perception: {enabled: false}\nrender: {width_px: 80, height_px: 60}\n")
+    record("baseline", tmp_path / "strip.png", scenario="static_hand", seed=0, every=5, env_config=str(cfg),
+           seconds=0.3)
+    assert imageio.imread(tmp_path / "strip.png").shape[:2] == (60, 80 * STRIP_FRAMES)
