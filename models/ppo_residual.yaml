@@ -1,4 +1,4 @@
-# the exact env config of this run: gym.make('SoftArmHRC-v0', config='env.yaml')
+# the exact env config of the shipped model's training run (runs/ppo_v4/env.yaml): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
@@ -89,7 +89,7 @@ task:
 reward:
   progress_weight_per_rad: 5.0
   success_bonus: 30.0
-  impulse_weight_per_ns: 2.0
+  impulse_weight_per_ns: 10.0
   time_penalty_per_s: 1.0
 render:
   width_px: 320
@@ -161,6 +161,7 @@ perception:
   neighbourhood_radius_rad: 0.4
   dropout_fill: neighbours
   cache_dir: ''
+  max_table_gb: 4.0
 people:
   scenario: random
   scenarios_file: ''
@@ -180,6 +181,8 @@ people:
     hold_s:
     - 0.3
     - 2.0
+    aim_at_arm_probability: 0.7
+    aim_offset_m: 0.1
     reach_box_low_m:
     - 0.05
     - -0.55
@@ -200,6 +203,8 @@ people:
     shoulder_height_m:
     - 1.25
     - 1.45
+    start_clearance_m: 0.05
+    max_draws: 100
   body_parts:
   - name: hand
     shape: capsule
@@ -271,6 +276,12 @@ people:
     torso_sideways_m: 0.2
     torso_behind_shoulder_m: 0.05
     head_above_torso_m: 0.45
+  withdrawal:
+    enabled: true
+    trigger_force_n: 20.0
+    reaction_delay_s: 0.15
+    retreat_s: 0.5
+    pause_s: 1.0
 controller:
   action_mode: residual
   residual_scale: 0.3
@@ -287,7 +298,7 @@ controller:
     policy: cf_vst
     max_fraction: 1.0
     min_fraction: 0.68
-    k1_rad_per_s: 1.0
+    k1_rad_per_s: 0.5
     k2_nm: 0.5
     nu_rad_per_s_per_nm: 1.0
     risk: unsigned_cforce
