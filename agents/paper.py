@@ -199,7 +199,7 @@ def hand_entering(case: tuple[float, float, float, str], scenarios_file: Path) -
     env.close()
     return {"t_s": np.array(t), "tip_m": np.array(tip), "distance_m": np.array(distance),
             "stiffness_fraction": np.array(stiffness), "force_n": np.array(force), "frames": frames,
-            "reached_s": reached_s, "impact": info["episode_impact"]}
+            "reached_s": reached_s, "impact": info["episode_impact"], "withdrawals": info["people_withdrawals"]}
 
 
 def fig12(png: Path, work: Path) -> dict[str, dict]:

@@ -50,6 +50,12 @@ def test_fig12_a_quasi_static_hand_is_avoided_and_a_fast_one_hits(tmp_path):
     assert slow["impact"]["peak_force_n"] == 0.0 and slow["reached_s"] is not None
     assert fast["impact"]["peak_force_n"] > 50.0 and fast["reached_s"] is not None
     assert fast["stiffness_fraction"].min() < 0.7     # CF-VST softened the arm for the hit
+    assert fast["withdrawals"] >= 1 and slow["withdrawals"] == 0   # the hit hand pulled back
+
+
+def test_cf_vst_keeps_max_free_motion_performance():
+    cf, stiff = (evaluate.run("step_response", "md", m)["error_rad"] for m in ("cf_vsta", "max"))
+    np.testing.assert_array_equal(cf, stiff)        # nothing near: CF-VST is MAX
 
 
 def test_fig11_finds_a_local_minimum_of_the_c_force_field():
