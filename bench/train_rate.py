@@ -20,7 +20,9 @@ def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None) -
 
     vec = make_vec_env(env_id, n_envs=n_envs, seed=0, env_kwargs=env_kwargs,
                        vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
-    model = PPO("MlpPolicy", vec, n_steps=1024 // n_envs, batch_size=256, n_epochs=10, device="cpu", seed=0)
+    from gymnasium import spaces
+    policy = "MultiInputPolicy" if isinstance(vec.observation_space, spaces.Dict) else "MlpPolicy"  # PandaReach: Dict
+    model = PPO(policy, vec, n_steps=1024 // n_envs, batch_size=256, n_epochs=10, device="cpu", seed=0)
     model.learn(1024)  # warm-up: workers started, tables loaded
     t0 = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
