@@ -7,7 +7,7 @@
 
 The run folder (see agents/training.py) gets the training and env configs first, then
 TensorBoard logs, checkpoints, held-out evaluations (eval.csv), best_model.zip (lowest
-impulse at the baseline's success rate) and final_model.zip. An existing run folder is
+impulse at the baseline's success rate minus 0.05) and final_model.zip. An existing run folder is
 never overwritten unless --overwrite is given. Evaluate a model on the held-out suite with
 `python -m agents.suite --policy runs/my_run/best_model.zip --env-config runs/my_run/env.yaml`.
 """

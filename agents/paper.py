@@ -255,6 +255,9 @@ def main(argv: list[str] | None = None) -> dict:
                         help="where the README's figures go (default: the repository's docs/figures)")
     parser.add_argument("--overwrite", action="store_true")
     args = parser.parse_args(argv)
+    for flag, folder in (("--out", args.out), ("--figures", args.figures)):
+        if folder.exists() and not folder.is_dir():
+            raise SystemExit(f"{flag} {str(folder)!r} is a file, not a folder")
     existing = [str(p) for p in args.figures.glob("*") if p.name in FIGURES]
     if args.out.exists() and any(args.out.iterdir()):
         existing.insert(0, f"{args.out}/")

@@ -228,6 +228,8 @@ def run_sweep(cfg: SweepConfig, out: Path, resume: bool = False, address: str | 
     from ray import tune
 
     out = out.resolve()
+    if out.exists() and not out.is_dir():
+        raise FileExistsError(f"sweep folder {out} is a file, not a folder")
     if out.exists() and any(out.iterdir()) and not resume:
         raise FileExistsError(f"sweep folder {out} exists; pass --resume to continue it or choose another --out")
     out.mkdir(parents=True, exist_ok=True)

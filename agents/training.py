@@ -26,14 +26,15 @@ ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers imp
 
 
 class PPOParams(Settings):
-    n_steps: int = Field(1024, ge=8)
+    # the defaults are configs/train/default.yaml's: small, KL-limited updates (README: Training)
+    n_steps: int = Field(2048, ge=8)
     batch_size: int = Field(256, ge=8)
-    n_epochs: int = Field(10, ge=1)
-    learning_rate: float = Field(3e-4, gt=0.0)
+    n_epochs: int = Field(5, ge=1)
+    learning_rate: float = Field(1e-4, gt=0.0)
     gamma: float = Field(0.99, gt=0.0, le=1.0)
     gae_lambda: float = Field(0.95, gt=0.0, le=1.0)
-    clip_range: float = Field(0.2, gt=0.0)
-    target_kl: Optional[float] = Field(None, gt=0.0)   # stop an update's epochs early beyond this KL
+    clip_range: float = Field(0.1, gt=0.0)
+    target_kl: Optional[float] = Field(0.01, gt=0.0)   # stop an update's epochs early beyond this KL (None: never)
     ent_coef: float = Field(0.0, ge=0.0)
     # a small initial action noise: the residual starts at the baseline and explores near it
     log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
@@ -54,7 +55,7 @@ class TrainConfig(Settings):
     """One training run (`configs/train/default.yaml`)."""
 
     algo: Literal["ppo", "sac"] = "ppo"
-    total_timesteps: int = Field(300_000, ge=1)
+    total_timesteps: int = Field(150_000, ge=1)
     seed: int = Field(0, ge=0)
     n_envs: int = Field(2, ge=1, le=64)
     vec_env: Literal["subproc", "dummy"] = "subproc"
@@ -63,7 +64,7 @@ class TrainConfig(Settings):
     env: dict[str, Any] = {}
     # held-out evaluation: the training distribution with other seeds
     eval_freq_steps: int = Field(25_000, ge=1)
-    eval_episodes: int = Field(20, ge=1)
+    eval_episodes: int = Field(40, ge=1)
     eval_seed: int = Field(1_000_000, ge=0)
     # best-model selection: the lowest mean impulse among evaluations whose success rate is
     # at least the baseline's minus this; if none, the highest success rate
@@ -71,7 +72,7 @@ class TrainConfig(Settings):
     checkpoint_freq_steps: int = Field(50_000, ge=1)
     # running mean/std normalisation of observations and rewards (SB3 VecNormalize); the
     # statistics are saved next to every model as <model>_vecnormalize.pkl
-    normalize: bool = True
+    normalize: bool = False
     ppo: PPOParams = PPOParams()
     sac: SACParams = SACParams()
     progress_bar: bool = True
@@ -288,6 +289,8 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path):
 
 def prepare_run_dir(run_dir: Path, overwrite: bool, resume: bool) -> None:
     """Create the run folder; refuse an existing one unless overwrite (or resuming it)."""
+    if run_dir.exists() and not run_dir.is_dir():
+        raise FileExistsError(f"run folder {run_dir} is a file, not a folder")
     if run_dir.exists() and any(run_dir.iterdir()) and not (overwrite or resume):
         raise FileExistsError(f"run folder {run_dir} exists; pass --overwrite to replace it or --resume "
                               "a checkpoint in it")

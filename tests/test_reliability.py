@@ -301,6 +301,25 @@ def test_train_cli_refuses_nonpositive_timesteps():
     assert not Path("/tmp/never-written-run").exists()
 
 
+def test_train_paper_and_sweep_clis_refuse_an_output_that_is_a_file(tmp_path):
+    import importlib.util
+
+    from agents import paper, sweep
+    out = tmp_path / "file.txt"
+    out.write_text("mine")
+    spec = importlib.util.spec_from_file_location("train_cli", Path(__file__).resolve().parents[1] / "train.py")
+    cli = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cli)
+    with pytest.raises(SystemExit, match="is a file"):
+        cli.main(["--out", str(out)])
+    with pytest.raises(SystemExit, match="is a file"):
+        paper.main(["--out", str(out)])
+    root = Path(__file__).resolve().parents[1]
+    with pytest.raises(SystemExit, match="is a file"):
+        sweep.main(["--config", str(root / "configs" / "sweep" / "residual_scale.yaml"), "--out", str(out)])
+    assert out.read_text() == "mine"
+
+
 @pytest.mark.parametrize("module, argv, named", [
     ("agents.rollout", ["--episodes", "0"], "--episodes 0"),
     ("agents.video", ["--every", "0"], "--every 0"),

@@ -16,7 +16,7 @@ TINY_ENV = {"perception": {"enabled": False}, "task": {"time_limit_s": 0.3}}
 
 def tiny(**changes) -> TrainConfig:
     base = {"total_timesteps": 128, "n_envs": 1, "vec_env": "dummy", "env": TINY_ENV, "eval_freq_steps": 64,
-            "eval_episodes": 2, "checkpoint_freq_steps": 64, "progress_bar": False,
+            "eval_episodes": 2, "checkpoint_freq_steps": 64, "progress_bar": False, "normalize": True,
             "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1}}
     return load_train_config(None, {**base, **changes})
 
