@@ -31,6 +31,7 @@ import softarm_env  # noqa: F401
 from softarm_env.config import merge
 
 from .baselines import BaselinePolicy, baseline_overrides
+from .training import run_episodes
 
 STIFFNESS_METHODS = ("max", "min", "v_vst", "cf_vsta", "cf_vstb")
 CFORCE_VARIANTS = ("none", "static", "md", "pd", "cog")
@@ -152,14 +153,27 @@ def avoidance(out: Path, overwrite: bool) -> list[dict]:
                      "time_s": float(s["t_s"][-1]), "min_distance_estimate_m": float(s["distance_m"].min()),
                      "person_contact": bool(s["impact"]["peak_force_by_part_n"]),
                      "peak_n": s["impact"]["peak_force_n"]})
-    print(f"{'cforce':>8} {'success':>8} {'time_s':>7} {'min_dist_m':>11} {'contact':>8} {'peak_N':>7}")
+    _write_table(rows, AVOIDANCE_COLUMNS, table)
+    return rows
+
+
+# (row key, header, width, number format): what the avoidance and scenario tables print
+AVOIDANCE_COLUMNS = (("cforce", "cforce", 8, ""), ("success", "success", 8, ""), ("time_s", "time_s", 7, ".2f"),
+                     ("min_distance_estimate_m", "min_dist_m", 11, ".3f"), ("person_contact", "contact", 8, ""),
+                     ("peak_n", "peak_N", 7, ".1f"))
+SCENARIO_COLUMNS = (("scenario", "scenario", 20, ""), ("success_rate", "success", 8, ".2f"),
+                    ("mean_time_to_target_s", "time_s", 7, ".2f"), ("mean_impulse_ns", "impulse_Ns", 10, ".3f"))
+
+
+def _write_table(rows: list[dict], columns: tuple, table: Path) -> None:
+    """Print the rows as an aligned table and write them to `table` as JSON."""
+    print(" ".join(f"{header:>{width}}" for _, header, width, _ in columns))
     for r in rows:
-        print(f"{r['cforce']:>8} {str(r['success']):>8} {r['time_s']:>7.2f} {r['min_distance_estimate_m']:>11.3f} "
-              f"{str(r['person_contact']):>8} {r['peak_n']:>7.1f}")
-    out.mkdir(parents=True, exist_ok=True)
+        print(" ".join(f"{r[key]:>{width}{fmt}}" if fmt else f"{str(r[key]):>{width}}"
+                       for key, _, width, fmt in columns))
+    table.parent.mkdir(parents=True, exist_ok=True)
     table.write_text(json.dumps(rows, indent=2))
     print(f"wrote {table}")
-    return rows
 
 
 SCENARIOS = ("static_hand", "hand_approach_slow", "person_pass_through", "reach_and_retreat", "random_waypoints")
@@ -172,29 +186,13 @@ def scenarios(out: Path, overwrite: bool, episodes: int = 10, config: str | None
     for scenario in tqdm(SCENARIOS, desc="scenarios"):
         env = gym.make("SoftArmHRC-v0", config=config,
                        overrides={"people": {"scenario": scenario}, "task": {"time_limit_s": 8.0}})
-        policy = BaselinePolicy(env)
-        results = []
-        for seed in range(episodes):
-            obs, info = env.reset(seed=seed)
-            steps, impulse = 0, 0.0
-            while True:
-                obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
-                steps, impulse = steps + 1, impulse + info["impulse_ns"]
-                if terminated or truncated:
-                    break
-            results.append((bool(info["is_success"]), steps * env.unwrapped.dt, impulse))
+        results = run_episodes(BaselinePolicy(env), env, list(range(episodes)))
         env.close()
-        ok = [r for r in results if r[0]]
+        ok = [r for r in results if r["success"]]
         rows.append({"scenario": scenario, "episodes": episodes, "success_rate": len(ok) / episodes,
-                     "mean_time_to_target_s": float(np.mean([r[1] for r in ok])) if ok else float("nan"),
-                     "mean_impulse_ns": float(np.mean([r[2] for r in results]))})
-    print(f"{'scenario':>20} {'success':>8} {'time_s':>7} {'impulse_Ns':>10}")
-    for r in rows:
-        print(f"{r['scenario']:>20} {r['success_rate']:>8.2f} {r['mean_time_to_target_s']:>7.2f} "
-              f"{r['mean_impulse_ns']:>10.3f}")
-    out.mkdir(parents=True, exist_ok=True)
-    table.write_text(json.dumps(rows, indent=2))
-    print(f"wrote {table}")
+                     "mean_time_to_target_s": float(np.mean([r["time_s"] for r in ok])) if ok else float("nan"),
+                     "mean_impulse_ns": float(np.mean([r["impulse_ns"] for r in results]))})
+    _write_table(rows, SCENARIO_COLUMNS, table)
     return rows
 
 

@@ -178,10 +178,19 @@ def dilate_min(u: np.ndarray) -> np.ndarray:
     return out
 
 
-def ray_sphere_exit(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray, radius_m: float) -> np.ndarray:
-    """Ray parameter (R,) where rays origin + t dirs leave the sphere (-inf if they miss)."""
+def ray_sphere_interval(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray,
+                        radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Ray parameters (R,), (R,) where rays origin + t dirs enter and leave the sphere
+    (+inf and -inf where they miss; entry < 0 when the origin is inside)."""
     m = origin - centre
     a = np.sum(dirs * dirs, axis=1)
     b = dirs @ m
     disc = b * b - a * (m @ m - radius_m**2)
-    return np.where(disc >= 0.0, (-b + np.sqrt(np.maximum(disc, 0.0))) / a, -np.inf)
+    root = np.sqrt(np.maximum(disc, 0.0))
+    hit = disc >= 0.0
+    return np.where(hit, (-b - root) / a, np.inf), np.where(hit, (-b + root) / a, -np.inf)
+
+
+def ray_sphere_exit(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray, radius_m: float) -> np.ndarray:
+    """Ray parameter (R,) where rays origin + t dirs leave the sphere (-inf if they miss)."""
+    return ray_sphere_interval(origin, dirs, centre, radius_m)[1]

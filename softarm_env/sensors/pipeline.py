@@ -17,7 +17,7 @@ from ..config import ConfigError, PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
 from ..perception.depth_table import arm_sides_m, inflation_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
-from ..perception.visibility import clear_until_m, possibly_occupied_from_m, ray_sphere_exit
+from ..perception.visibility import clear_until_m, possibly_occupied_from_m, ray_sphere_interval
 from ..robot.kinematics import ArmKinematics
 from ..sim import PhysicsClient
 from .camera import DepthCamera, DepthFrame
@@ -92,16 +92,10 @@ class SensingPipeline:
         """ConfigError before any table is built if no pixel ray of camera i meets the
         sphere the arm can reach between the camera's near plane and its range (z-depth
         along the ray's forward component 1)."""
-        centre, _ = self._reach
-        radius = self.kin.upper_arm_m + self.kin.forearm_m + float(self.kin.radius_m.max())   # the arm's reach
-        origin, dirs = np.asarray(camera.position_m, float), camera.ray_directions()
-        exit_t = ray_sphere_exit(origin, dirs, centre, radius)
-        # entry: the other root, or the camera itself when it is inside the sphere
-        m = origin - centre
-        b, a = dirs @ m, np.sum(dirs * dirs, axis=1)
-        disc = b * b - a * (m @ m - radius**2)
-        entry_t = np.where(disc >= 0.0, (-b - np.sqrt(np.maximum(disc, 0.0))) / a, np.inf)
-        sees = (exit_t > camera.near_m) & (entry_t < max_range_m)
+        centre, radius = self.kin.reach_sphere()
+        entry_t, exit_t = ray_sphere_interval(np.asarray(camera.position_m, float), camera.ray_directions(),
+                                              centre, radius)
+        sees = (exit_t > camera.near_m) & (entry_t < max_range_m)   # entry < 0: the camera is inside
         if not np.any(sees):
             raise ConfigError(f"perception.cameras[{i}] (camera {i}) never sees the arm: no pixel looks, within its range, at the "
                               f"sphere of radius {radius:.2f} m around {np.round(centre, 2).tolist()} the arm can "
