@@ -26,6 +26,7 @@ from typing import Sequence
 import numpy as np
 
 from .depth_table import ManipulatorDepthTable
+from .kernels import fill_d_min, fill_membership
 
 
 def _ranges(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -61,6 +62,7 @@ class CObstacleMap:
         self.grid = grid
         self.margin_m = float(margin_m)
         self._frames = [np.full(t.camera.n_pixels, np.inf, dtype=np.float32) for t in tables]
+        self._thresholds = [f.copy() for f in self._frames]   # U less the margin (float32), per camera
         self._full_view = np.stack([t.full_view for t in tables])  # (n_cams, N)
         # per-frame memos per camera: membership per cell (-1 = not computed yet) and d_min
         # per cell (NaN = not computed yet); neighbourhood queries fill them cell by cell
@@ -80,6 +82,7 @@ class CObstacleMap:
             if flat.shape[0] != t.camera.n_pixels:
                 raise ValueError(f"frame {i} has {flat.shape[0]} pixels; camera has {t.camera.n_pixels}")
             self._frames[i] = np.where(np.isnan(flat), np.inf, flat)
+            self._thresholds[i] = self._frames[i] - self.margin_m
             self._empty[i] = not np.isfinite(self._frames[i]).any()
             self._memo_in[i].fill(-1)
             self._memo_d[i].fill(np.nan)
@@ -124,35 +127,17 @@ class CObstacleMap:
         """Camera i's C-obstacle membership of `cells` (cell-major), memoised."""
         if self._empty[i]:
             return np.zeros(len(cells), dtype=bool)
-        memo = self._memo_in[i]
-        todo = cells[memo[cells] < 0]
-        if todo.size:
-            t, frame = self.tables[i], self._frames[i]
-            idx, seg = _ranges(t.cell_offsets[todo], t.cell_offsets[todo + 1])
-            hit = t.back_mm[idx] * np.float32(1e-3) >= frame[t.pixel[idx]] - self.margin_m
-            memo[todo] = np.bincount(seg[hit], minlength=len(todo)) > 0
+        t, memo = self.tables[i], self._memo_in[i]
+        fill_membership(t.cell_offsets, t.pixel, t.back_mm, self._thresholds[i], cells, memo)
         return memo[cells] > 0
 
     def _camera_d_min(self, i: int, cells: np.ndarray) -> np.ndarray:
         """Camera i's d_min of `cells` (m), memoised until the next frame."""
         if self._empty[i]:
             return np.full(len(cells), np.inf)
-        memo = self._memo_d[i]
-        todo = cells[np.isnan(memo[cells])]
-        if todo.size:
-            memo[todo] = self._compute_d_min(i, todo)
+        t, memo = self.tables[i], self._memo_d[i]
+        fill_d_min(t.cell_offsets, t.pixel, t.front_mm, self._frames[i], cells, memo)
         return memo[cells]
-
-    def _compute_d_min(self, i: int, cells: np.ndarray) -> np.ndarray:
-        t, frame = self.tables[i], self._frames[i]
-        idx, _ = _ranges(t.cell_offsets[cells], t.cell_offsets[cells + 1])
-        d_min = np.full(len(cells), np.inf)
-        lengths = t.cell_offsets[cells + 1] - t.cell_offsets[cells]
-        nonempty = np.flatnonzero(lengths > 0)
-        if nonempty.size:  # segments are contiguous in idx, in cell order
-            starts = (np.cumsum(lengths) - lengths)[nonempty]
-            d_min[nonempty] = np.minimum.reduceat(frame[t.pixel[idx]] - t.front_mm[idx] * np.float32(1e-3), starts)
-        return d_min
 
     # ------------------------------------------------------------------ combined
     @staticmethod

@@ -16,6 +16,7 @@ from typing import Callable
 import numpy as np
 
 from .camera_model import PinholeCamera
+from .kernels import capsule_gaps_m, min_capsule_gap_m
 from .visibility import dilate_min, ray_sphere_exit, seen_free
 
 
@@ -94,17 +95,17 @@ def distance_to_points(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, poi
     (S, 3) with radii (S,) to the sampled space: nearest point less half the spacing."""
     if len(points) == 0:
         return float("inf")
-    return float(max(0.0, point_capsule_gap_m(p0, p1, radius_m, points).min() - 0.5 * spacing_m))
+    return float(max(0.0, min_capsule_gap_m(*_as_f64(p0, p1, radius_m, points)) - 0.5 * spacing_m))
 
 
 def point_capsule_gap_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Gap (N,) in m from each point to the nearest of the capsules p0 -> p1 (S, 3), radii (S,)
     (negative inside)."""
-    axis = p1 - p0                                             # (S, 3)
-    rel = points[None, :, :] - p0[:, None, :]                  # (S, N, 3)
-    t = np.clip(np.einsum("snk,sk->sn", rel, axis) / np.maximum(np.sum(axis * axis, axis=1), 1e-12)[:, None], 0, 1)
-    gap = np.linalg.norm(rel - t[..., None] * axis[:, None, :], axis=-1) - np.asarray(radius_m)[:, None]
-    return gap.min(axis=0)
+    return capsule_gaps_m(*_as_f64(p0, p1, radius_m, points))
+
+
+def _as_f64(*arrays) -> tuple[np.ndarray, ...]:
+    return tuple(np.ascontiguousarray(a, dtype=np.float64) for a in arrays)
 
 
 def cartesian_distance_m(camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0: np.ndarray,
