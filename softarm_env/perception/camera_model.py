@@ -16,6 +16,8 @@ from functools import cached_property
 
 import numpy as np
 
+from .kernels import image_coords, pixel_index
+
 
 @dataclass(frozen=True)
 class PinholeCamera:
@@ -37,7 +39,12 @@ class PinholeCamera:
         return self.width_px / self.height_px
 
     def axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(forward, right, image-up) unit vectors in the world frame."""
+        """(forward, right, image-up) unit vectors in the world frame (computed once; do
+        not modify)."""
+        return self._axes
+
+    @cached_property
+    def _axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         eye = np.asarray(self.position_m, float)
         forward = np.asarray(self.look_at_m, float) - eye
         forward /= np.linalg.norm(forward)
@@ -45,6 +52,11 @@ class PinholeCamera:
         right /= np.linalg.norm(right)
         up = np.cross(right, forward)
         return forward, right, up
+
+    @cached_property
+    def tan_half_fov(self) -> float:
+        """tan of half the vertical field of view."""
+        return np.tan(np.radians(self.vertical_fov_deg) / 2.0)
 
     def ray_directions(self) -> np.ndarray:
         """World directions (H*W, 3) of the pixel samples, forward component 1, row-major
@@ -54,7 +66,7 @@ class PinholeCamera:
     @cached_property
     def _rays(self) -> np.ndarray:
         forward, right, up = self.axes()
-        tan_v = np.tan(np.radians(self.vertical_fov_deg) / 2.0)
+        tan_v = self.tan_half_fov
         cols = (2.0 * np.arange(self.width_px) / self.width_px - 1.0) * tan_v * self.aspect
         rows = (1.0 - 2.0 * (np.arange(self.height_px) + 1.0) / self.height_px) * tan_v
         x, y = np.meshgrid(cols, rows)
@@ -65,12 +77,16 @@ class PinholeCamera:
         forward, right, up = self.axes()
         rel = np.asarray(points_m, float) - np.asarray(self.position_m, float)
         depth = rel @ forward
-        tan_v = np.tan(np.radians(self.vertical_fov_deg) / 2.0)
-        x = (rel @ right) / depth / (tan_v * self.aspect)
-        y = (rel @ up) / depth / tan_v
-        col = (x + 1.0) * 0.5 * self.width_px
-        row = (1.0 - y) * 0.5 * self.height_px - 1.0
-        return row, col, depth
+        tan_v = self.tan_half_fov
+        row, col = image_coords(depth.reshape(-1), (rel @ right).reshape(-1), (rel @ up).reshape(-1),
+                                tan_v * self.aspect, tan_v, self.width_px, self.height_px)
+        return row.reshape(depth.shape), col.reshape(depth.shape), depth
+
+    def pixel_of(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Depth (N,) of points (N, 3) and the flat index (N,) of the pixel each falls in,
+        -1 outside the image or in front of the near plane."""
+        row, col, depth = self.project(points_m)
+        return depth, pixel_index(row, col, depth, self.near_m, self.width_px, self.height_px)
 
     def pixel_footprint_m(self, depth_m: float) -> float:
         """Side of one pixel's footprint at a given depth (m)."""

@@ -17,7 +17,7 @@ import numpy as np
 
 from .camera_model import PinholeCamera
 from .kernels import capsule_gaps_m, min_capsule_gap_m
-from .visibility import dilate_min, ray_sphere_exit, seen_free
+from .visibility import camera_sphere_exit, dilate_min, seen_free
 
 
 def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
@@ -66,7 +66,7 @@ def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarra
             rays = rays[np.linspace(0, rays.size - 1, MAX_RAYS).astype(int)]
         dirs = cam.ray_directions()[rays]
         origin = np.asarray(cam.position_m, float)
-        t_end = np.minimum(ray_sphere_exit(origin, dirs, np.asarray(centre_m, float), radius_m), cam.far_m)
+        t_end = np.minimum(camera_sphere_exit(cam, centre_m, radius_m, rays), cam.far_m)
         t0 = np.maximum(u[rays], cam.near_m)
         ok = t_end > t0
         if not ok.any():

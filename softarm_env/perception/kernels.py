@@ -98,3 +98,112 @@ def min_capsule_gap_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, poin
         if g < best:
             best = g
     return best
+
+
+@njit(cache=True, nogil=True)
+def capsule_intervals(dd: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.ndarray, mu: np.ndarray,
+                      mm: np.ndarray, mm1: np.ndarray, length_m: np.ndarray,
+                      radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Entry and exit ray parameters (C, P) of rays through capsules (raycast.ray_capsule_interval),
+    from the products numpy computes: dd (P,) = |d|^2; du, md, m1d (C, P) = u.d, m.d and
+    m1.d (u the unit axis, m = origin - p0, m1 = origin - p1); mu, mm, mm1 (C,) = m.u, |m|^2,
+    |m1|^2; length_m (C,) the axis length floored at 1e-12. +inf / -inf where a ray misses."""
+    n_caps, n_rays = du.shape
+    rr = radius_m * radius_m
+    front = np.full((n_caps, n_rays), np.inf)
+    back = np.full((n_caps, n_rays), -np.inf)
+    for k in range(n_caps):
+        c_cyl = mm[k] - mu[k] * mu[k] - rr
+        c0, c1 = mm[k] - rr, mm1[k] - rr
+        for p in range(n_rays):
+            f, b_ = np.inf, -np.inf
+            a = dd[p] - du[k, p] * du[k, p]
+            b = md[k, p] - mu[k] * du[k, p]
+            disc = b * b - a * c_cyl
+            if disc >= 0.0 and a > 1e-12:
+                s = np.sqrt(disc)
+                for t in ((-b - s) / a, (-b + s) / a):
+                    along = (mu[k] + t * du[k, p]) / length_m[k]
+                    if along >= 0.0 and along <= 1.0:
+                        f, b_ = min(f, t), max(b_, t)
+            for bs, cs in ((md[k, p], c0), (m1d[k, p], c1)):
+                disc = bs * bs - dd[p] * cs
+                if disc >= 0.0:
+                    s = np.sqrt(disc)
+                    f, b_ = min(f, (-bs - s) / dd[p]), max(b_, (-bs + s) / dd[p])
+            front[k, p], back[k, p] = f, b_
+    return front, back
+
+
+@njit(cache=True, nogil=True)
+def image_coords(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float,
+                 width_px: int, height_px: int) -> tuple[np.ndarray, np.ndarray]:
+    """Fractional (row, col) (N,) of points with z-depth, right and up components (N,)
+    (camera_model.PinholeCamera.project); x_scale = tan(fov/2) * aspect, y_scale = tan(fov/2)."""
+    n = depth.shape[0]
+    row, col = np.empty(n), np.empty(n)
+    for i in range(n):
+        x = right[i] / depth[i] / x_scale
+        y = up[i] / depth[i] / y_scale
+        col[i] = (x + 1.0) * 0.5 * width_px
+        row[i] = (1.0 - y) * 0.5 * height_px - 1.0
+    return row, col
+
+
+@njit(cache=True, nogil=True)
+def pixel_index(row: np.ndarray, col: np.ndarray, depth: np.ndarray, near_m: float, width_px: int,
+                height_px: int) -> np.ndarray:
+    """Flat index (N,) of the pixel nearest to each (row, col) (half to even), -1 outside
+    the image or in front of the near plane."""
+    out = np.full(row.shape[0], -1, dtype=np.int64)
+    for i in range(row.shape[0]):
+        if depth[i] > near_m:
+            r, c = np.rint(row[i]), np.rint(col[i])
+            if r >= 0 and r < height_px and c >= 0 and c < width_px:
+                out[i] = np.int64(r) * width_px + np.int64(c)
+    return out
+
+
+@njit(cache=True, nogil=True)
+def mark_seen_free(depth: np.ndarray, pix: np.ndarray, clear_m: np.ndarray, tolerance_m: float,
+                   free: np.ndarray) -> None:
+    """free[i] |= point i lies in front of its pixel's clear-until depth (flat (P,)) less
+    tolerance_m (pix -1: not seen)."""
+    for i in range(depth.shape[0]):
+        p = pix[i]
+        if p >= 0 and depth[i] < clear_m[p] - tolerance_m:
+            free[i] = True
+
+
+@njit(cache=True, nogil=True)
+def mark_seen_person(depth: np.ndarray, pix: np.ndarray, person_m: np.ndarray, band_m: float,
+                     person: np.ndarray) -> None:
+    """person[i] |= point i lies within band_m of the seen person's depth at its pixel."""
+    for i in range(depth.shape[0]):
+        p = pix[i]
+        if p >= 0 and np.abs(depth[i] - person_m[p]) <= band_m:
+            person[i] = True
+
+
+@njit(cache=True, nogil=True)
+def first_unseen(t: np.ndarray, free: np.ndarray, person: np.ndarray, zone_near: np.ndarray,
+                 zone_far: np.ndarray, margin_m: float, clearance_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """(U, S) (R,) of shadow rays sampled at t (R, K) (visibility._shadow_starts): the last
+    sample before the first one neither seen free nor exempt (inside [zone_near, zone_far]
+    and not a seen person); moved beyond the zone unless a person was seen there."""
+    n_rays, n_samples = t.shape
+    u, start = np.empty(n_rays), np.empty(n_rays)
+    for r in range(n_rays):
+        first = -1
+        for k in range(n_samples):
+            in_zone = t[r, k] >= zone_near[r] and t[r, k] <= zone_far[r]
+            if not free[r, k] and not (in_zone and not person[r, k]):
+                first = k
+                break
+        d = t[r, max(first - 1, 0)] if first >= 0 else np.inf
+        if (first >= 0 and person[r, first]) or not np.isfinite(zone_far[r]):
+            u[r], start[r] = d, d
+        else:
+            start[r] = max(d, zone_far[r] + clearance_m)
+            u[r] = max(d, zone_far[r] + margin_m + clearance_m)
+    return u, start

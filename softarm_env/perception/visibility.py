@@ -31,12 +31,14 @@ person was seen there (the C-obstacle test is arm far side >= U - margin).
 
 from __future__ import annotations
 
+import functools
 from typing import get_args
 
 import numpy as np
 
 from ..names import DropoutFill
 from .camera_model import PinholeCamera
+from .kernels import first_unseen, mark_seen_free, mark_seen_person
 
 DROPOUT_FILLS: tuple[str, ...] = get_args(DropoutFill)
 SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside its shadow
@@ -103,52 +105,29 @@ def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: n
     """(U, S) (R,) of camera c's unseen rays: from the last sample seen free before the
     first one no other camera saw free and not exempt; U moved beyond the exempt zone by
     the margin unless a person was seen there."""
-    zone_near, zone_far = zone
     cam = cameras[c]
     origin = np.asarray(cam.position_m, float)
     dirs = cam.ray_directions()[rays]
-    t_end = np.maximum(ray_sphere_exit(origin, dirs, np.asarray(centre_m, float), radius_m), t0)
+    t_end = np.maximum(camera_sphere_exit(cam, centre_m, radius_m, rays), t0)
     t = t0[:, None] + (t_end - t0)[:, None] * np.linspace(0.0, 1.0, SHADOW_SAMPLES)[None, :]   # (R, S)
     pts = (origin + t[..., None] * dirs[:, None, :]).reshape(-1, 3)
-    free = np.zeros(t.shape, dtype=bool)
-    person = np.zeros(t.shape, dtype=bool)
+    free = np.zeros(t.size, dtype=bool)
+    person = np.zeros(t.size, dtype=bool)
     for j, other in enumerate(cameras):
         if j != c:
-            depth, pix = _project(other, pts)
-            inside = pix >= 0
-            free.reshape(-1)[inside] |= depth[inside] < free_for[j].reshape(-1)[pix[inside]] - tolerance_m
-            surface = people_for[j].reshape(-1)[pix[inside]]  # a person seen at the point, not behind it
-            person.reshape(-1)[inside] |= np.abs(depth[inside] - surface) <= PERSON_BAND * tolerance_m
-    in_zone = (t >= zone_near[:, None]) & (t <= zone_far[:, None])
-    candidate = ~free & ~(in_zone & ~person)
-    first = np.argmax(candidate, axis=1)
-    found = candidate.any(axis=1)
-    idx = np.arange(len(rays))
-    # occupied space may begin right after the last sample seen free
-    d = np.where(found, t[idx, np.maximum(first - 1, 0)], np.inf)
-    confirmed = found & person[idx, first]
-    has_zone = np.isfinite(zone_far)
-    start = np.where(confirmed | ~has_zone, d, np.maximum(d, zone_far + SHADOW_CLEARANCE_M))
-    u = np.where(confirmed | ~has_zone, d, np.maximum(d, zone_far + margin_m + SHADOW_CLEARANCE_M))
-    return u, start
-
-
-def _project(camera: PinholeCamera, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Depth (N,) of points and their flat pixel index (N,), -1 outside the image or in
-    front of the near plane."""
-    row, col, depth = camera.project(points)
-    r, c = np.rint(row).astype(int), np.rint(col).astype(int)
-    inside = (r >= 0) & (r < camera.height_px) & (c >= 0) & (c < camera.width_px) & (depth > camera.near_m)
-    return depth, np.where(inside, r * camera.width_px + c, -1)
+            depth, pix = other.pixel_of(pts)
+            mark_seen_free(depth, pix, free_for[j].reshape(-1), tolerance_m, free)
+            # a person seen at the point, not behind it
+            mark_seen_person(depth, pix, people_for[j].reshape(-1), PERSON_BAND * tolerance_m, person)
+    return first_unseen(t, free.reshape(t.shape), person.reshape(t.shape), *zone, margin_m, SHADOW_CLEARANCE_M)
 
 
 def seen_free(camera: PinholeCamera, clear: np.ndarray, points: np.ndarray, tolerance_m: float = 0.0) -> np.ndarray:
     """Whether each point (N, 3) lies inside `camera`'s image in front of its clear-until
     depth (H, W) less tolerance_m (outside the image: not seen)."""
-    depth, pix = _project(camera, points)
+    depth, pix = camera.pixel_of(points)
     free = np.zeros(len(points), dtype=bool)
-    inside = pix >= 0
-    free[inside] = depth[inside] < clear.reshape(-1)[pix[inside]] - tolerance_m
+    mark_seen_free(depth, pix, np.ascontiguousarray(clear, dtype=np.float64).reshape(-1), tolerance_m, free)
     return free
 
 
@@ -194,3 +173,23 @@ def ray_sphere_interval(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray
 def ray_sphere_exit(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray, radius_m: float) -> np.ndarray:
     """Ray parameter (R,) where rays origin + t dirs leave the sphere (-inf if they miss)."""
     return ray_sphere_interval(origin, dirs, centre, radius_m)[1]
+
+
+@functools.lru_cache(maxsize=32)
+def _camera_sphere_exit(camera: PinholeCamera, centre_m: tuple, radius_m: float) -> np.ndarray:
+    exit_t = ray_sphere_exit(np.asarray(camera.position_m, float), camera.ray_directions(), np.array(centre_m), radius_m)
+    exit_t.setflags(write=False)
+    return exit_t
+
+
+def camera_sphere_exit(camera: PinholeCamera, centre_m: np.ndarray, radius_m: float,
+                       rays: np.ndarray) -> np.ndarray:
+    """Ray parameter (R,) where the pixel rays `rays` (flat indices (R,)) of `camera` leave
+    the sphere (-inf if they miss), from a table of every pixel's made once per camera and
+    sphere. The table's values are those of casting the rays alone: numpy's matrix product
+    gives a row the same bits whichever other rows it is computed with, except a product
+    of one row, which it computes by another path (a lone ray is cast by itself)."""
+    if len(rays) == 1:
+        return ray_sphere_exit(np.asarray(camera.position_m, float), camera.ray_directions()[rays],
+                               np.asarray(centre_m, float), radius_m)
+    return _camera_sphere_exit(camera, tuple(float(x) for x in np.asarray(centre_m, float)), float(radius_m))[rays]
