@@ -49,15 +49,17 @@ MAX_RAYS = 2048          # per camera, evenly thinned beyond this
 def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarray], clear_m: list[np.ndarray],
                    person_m: list[np.ndarray], centre_m: np.ndarray, radius_m: float,
                    exempt: list[Callable[[np.ndarray], np.ndarray]] | None = None,
-                   tolerance_m: float = 0.0) -> tuple[np.ndarray, float]:
+                   tolerance_m: float = 0.0, clear_slack_m: list[np.ndarray] | None = None
+                   ) -> tuple[np.ndarray, float]:
     """Points (N, 3) sampling the space no camera saw free within a sphere (the arm's reach
     plus UNKNOWN_SEARCH_M), and the largest sampling step (m) along a ray. occupied_from_m:
     the depth where each camera's possibly occupied space starts (S of
     visibility.possibly_occupied_from_m); clear_m: each camera's clear-until depth; person_m:
     each camera's seen people's depth; exempt[c](points) -> bool: points of camera c's rays
     not counted (the present arm's grown shape in c's frame) unless they are a seen person's
-    surface. Seen free: as in the C-obstacle (one pixel of slack, tolerance_m)."""
-    slack = [dilate_min(np.asarray(c, dtype=np.float64)) for c in clear_m]
+    surface. Seen free: as in the C-obstacle (one pixel of slack, tolerance_m); clear_slack_m:
+    dilate_min of each clear map, if the caller has it."""
+    slack = [dilate_min(c) for c in clear_m] if clear_slack_m is None else clear_slack_m
     kept, step = [], 0.0
     for i, (cam, u, seen) in enumerate(zip(cameras, occupied_from_m, person_m)):
         u = np.asarray(u, dtype=np.float64).reshape(-1)

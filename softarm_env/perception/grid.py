@@ -20,6 +20,7 @@ class CSpaceGrid:
         self.axes = [np.linspace(lo, hi, n) for lo, hi, n in zip(self.lower_rad, self.upper_rad, self.shape)]
         self.step_rad = span / (np.array(self.shape) - 1)
         self.n_cells = int(np.prod(self.shape))
+        self._lower, self._step = self.lower_rad.tolist(), self.step_rad.tolist()
         self._stencils: dict[float, np.ndarray] = {}              # radius -> index offsets
         self._cell_neighbourhoods: dict[tuple[int, float], np.ndarray] = {}  # (cell, radius) -> cells
 
@@ -34,7 +35,11 @@ class CSpaceGrid:
         return np.clip(idx, 0, np.array(self.shape) - 1)
 
     def nearest_cell(self, q: np.ndarray) -> int:
-        return int(np.ravel_multi_index(tuple(self.nearest_index(q)), self.shape))
+        """Flat index of the cell nearest to q (3,) (as nearest_index, in plain floats)."""
+        (n0, n1, n2), flat = self.shape, 0
+        for qj, lo, step, n in zip(np.asarray(q, float).tolist(), self._lower, self._step, (n0, n1, n2)):
+            flat = flat * n + min(max(round((qj - lo) / step), 0), n - 1)   # round: half to even, as np.rint
+        return flat
 
     def _stencil(self, radius_rad: float) -> np.ndarray:
         """Index offsets (M, 3) of every cell that can lie within radius_rad of a point in

@@ -207,3 +207,31 @@ def first_unseen(t: np.ndarray, free: np.ndarray, person: np.ndarray, zone_near:
             start[r] = max(d, zone_far[r] + clearance_m)
             u[r] = max(d, zone_far[r] + margin_m + clearance_m)
     return u, start
+
+
+@njit(cache=True, nogil=True)
+def min_filter_3x3(u: np.ndarray) -> np.ndarray:
+    """3x3 minimum filter of u (H, W) over the pixels that exist (NaN spreads, as np.minimum),
+    as a row pass then a column pass (a minimum does not depend on the order)."""
+    h, w = u.shape
+    rows = np.empty((h, w))
+    for r in range(h):
+        for c in range(w):
+            m = u[r, c]
+            for cc in (c - 1, c + 1):
+                if 0 <= cc < w and m == m:
+                    v = u[r, cc]
+                    if v < m or v != v:
+                        m = v
+            rows[r, c] = m
+    out = np.empty((h, w))
+    for r in range(h):
+        for c in range(w):
+            m = rows[r, c]
+            for rr in (r - 1, r + 1):
+                if 0 <= rr < h and m == m:
+                    v = rows[rr, c]
+                    if v < m or v != v:
+                        m = v
+            out[r, c] = m
+    return out

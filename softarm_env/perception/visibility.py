@@ -38,7 +38,7 @@ import numpy as np
 
 from ..names import DropoutFill
 from .camera_model import PinholeCamera
-from .kernels import first_unseen, mark_seen_free, mark_seen_person
+from .kernels import first_unseen, mark_seen_free, mark_seen_person, min_filter_3x3
 
 DROPOUT_FILLS: tuple[str, ...] = get_args(DropoutFill)
 SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside its shadow
@@ -70,7 +70,8 @@ def clear_until_m(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_
 def possibly_occupied_from_m(cameras: list[PinholeCamera], clear: list[np.ndarray], person_m: list[np.ndarray],
                              arm: list[np.ndarray], exempt_m: list[tuple[np.ndarray, np.ndarray]],
                              centre_m: np.ndarray, radius_m: float, margin_m: float,
-                             tolerance_m: float) -> tuple[list[np.ndarray], list[np.ndarray]]:
+                             tolerance_m: float, clear_slack_m: list[np.ndarray] | None = None
+                             ) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Per camera (U, S), maps (H, W) in m: U the depth from which each ray counts as
     possibly occupied in the C-obstacle test (arm far side >= U - margin), S where the
     possibly occupied space really starts (for the Cartesian distance).
@@ -80,9 +81,10 @@ def possibly_occupied_from_m(cameras: list[PinholeCamera], clear: list[np.ndarra
     side, far side) of the present grown arm (+-inf where it misses the pixel);
     (centre_m, radius_m): a sphere around the arm's reach beyond which nothing matters;
     tolerance_m: how far in front of another camera's surface a point must lie to count as
-    seen free by it.
+    seen free by it; clear_slack_m: dilate_min of each clear map, if the caller has it.
     """
-    free_for = [dilate_min(c) for c in clear]      # one pixel of slack: nothing falls between samples
+    # one pixel of slack: nothing falls between samples
+    free_for = [dilate_min(c) for c in clear] if clear_slack_m is None else clear_slack_m
     people_for = [dilate_min(p) for p in person_m]
     us, ss = [], []
     for c, cam in enumerate(cameras):
@@ -147,14 +149,7 @@ def _neighbour_min(values: np.ndarray, invalid: np.ndarray) -> np.ndarray:
 
 def dilate_min(u: np.ndarray) -> np.ndarray:
     """3x3 minimum filter (edges: the pixels that exist)."""
-    h, w = u.shape
-    padded = np.full((h + 2, w + 2), np.inf)
-    padded[1:-1, 1:-1] = u
-    out = u.copy()
-    for dr in (0, 1, 2):
-        for dc in (0, 1, 2):
-            out = np.minimum(out, padded[dr:dr + h, dc:dc + w])
-    return out
+    return min_filter_3x3(np.asarray(u, dtype=np.float64))
 
 
 def ray_sphere_interval(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray,

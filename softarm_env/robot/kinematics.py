@@ -22,7 +22,7 @@ from ..names import N_JOINTS
 # pybullet's base link (-1); capsule i >= 1 is pybullet link i - 1 (link index = joint index).
 CAPSULE_NAMES = ("column", "yaw_housing", "upper_arm", "forearm")
 # The links that move with q (the column and the yaw housing stay where they are).
-MOVING_CAPSULES = (2, 3)
+MOVING_CAPSULES = (2, 3)   # contiguous (moving_capsules slices them)
 MOVING_LINK_INDICES = tuple(i - 1 for i in MOVING_CAPSULES)
 
 
@@ -62,8 +62,10 @@ class ArmKinematics:
         yaw, pitch2 = q[..., 0], q[..., 1]
         pitch3 = pitch2 + q[..., 2]
         cy, sy = np.cos(yaw), np.sin(yaw)
-        d2 = np.stack([cy * np.cos(pitch2), sy * np.cos(pitch2), np.sin(pitch2)], axis=-1)
-        d3 = np.stack([cy * np.cos(pitch3), sy * np.cos(pitch3), np.sin(pitch3)], axis=-1)
+        d2, d3 = np.empty(q.shape[:-1] + (3,)), np.empty(q.shape[:-1] + (3,))   # link directions
+        for d, pitch in ((d2, pitch2), (d3, pitch3)):
+            c = np.cos(pitch)
+            d[..., 0], d[..., 1], d[..., 2] = cy * c, sy * c, np.sin(pitch)
         shoulder = np.zeros(q.shape[:-1] + (3,))
         shoulder[..., 2] = self.base_height_m
         elbow = shoulder + self.upper_arm_m * d2
@@ -82,18 +84,18 @@ class ArmKinematics:
         """The arm's primitives for configurations q (N, 3): column, yaw housing, links."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         pts = self.points(q)
-        n = q.shape[0]
-        floor = np.zeros((n, 3))
-        p0 = np.stack([floor, pts["shoulder"], pts["shoulder"], pts["elbow"]], axis=1)
-        p1 = np.stack([pts["shoulder"], pts["shoulder"], pts["elbow"], pts["tip"]], axis=1)
+        p0, p1 = np.zeros((q.shape[0], 4, 3)), np.empty((q.shape[0], 4, 3))   # column from the floor
+        p0[:, 1] = p0[:, 2] = p1[:, 0] = p1[:, 1] = pts["shoulder"]
+        p0[:, 3] = p1[:, 2] = pts["elbow"]
+        p1[:, 3] = pts["tip"]
         return Capsules(p0=p0, p1=p1, radius_m=self.radius_m, names=self.link_names)
 
     def moving_capsules(self, q: np.ndarray) -> Capsules:
         """The moving links' primitives only (upper arm, forearm) for configurations q (N, 3)."""
         caps = self.capsules(q)
-        idx = list(MOVING_CAPSULES)
+        idx = slice(MOVING_CAPSULES[0], MOVING_CAPSULES[-1] + 1)   # contiguous: views, no copies
         return Capsules(p0=caps.p0[:, idx], p1=caps.p1[:, idx], radius_m=caps.radius_m[idx],
-                        names=tuple(CAPSULE_NAMES[i] for i in idx))
+                        names=CAPSULE_NAMES[idx])
 
     def lowest_point_m(self, q: np.ndarray) -> np.ndarray:
         """Lowest height (N,) of the moving links' surfaces (m), for floor clearance."""

@@ -17,7 +17,7 @@ from ..config import ConfigError, PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
 from ..perception.depth_table import arm_sides_m, inflation_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
-from ..perception.visibility import clear_until_m, possibly_occupied_from_m, ray_sphere_interval
+from ..perception.visibility import clear_until_m, dilate_min, possibly_occupied_from_m, ray_sphere_interval
 from ..robot.kinematics import ArmKinematics
 from ..sim import PhysicsClient
 from .camera import DepthCamera, DepthFrame
@@ -126,13 +126,15 @@ class SensingPipeline:
                 self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
         # what one camera cannot see behind the arm, another may have seen free
         models = [c.model for c in self.cameras]
+        slack = [dilate_min(c) for c in self.clear_until_m]
         self.occupied_from_m, self._unknown_start_m = possibly_occupied_from_m(
             models, self.clear_until_m, self._person_m, self._arm_masks, self._exempt_m, *self._reach,
-            margin_m=self.cfg.margin_m, tolerance_m=self.cfg.margin_m)
+            margin_m=self.cfg.margin_m, tolerance_m=self.cfg.margin_m, clear_slack_m=slack)
         self.cobstacle.set_frames(self.occupied_from_m)
         self._unknown_points, self._unknown_spacing_m = unknown_points(
             models, self._unknown_start_m, self.clear_until_m, self._person_m, *self._reach,
-            exempt=[self._inside_grown_arm(q) for q in self._frame_q_rad], tolerance_m=self.cfg.margin_m)
+            exempt=[self._inside_grown_arm(q) for q in self._frame_q_rad], tolerance_m=self.cfg.margin_m,
+            clear_slack_m=slack)
         self.frame_time_s = t_s
         return True
 

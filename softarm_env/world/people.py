@@ -118,6 +118,7 @@ class People:
                 lateral_friction))
         self.parts: list[PartBody] = list(self._bodies.values())  # the parts in use, in scenario order
         self.part_of_body = {p.body_id: p for p in self._bodies.values()}
+        self._extent_m = np.array([part_extent_m(p.part) for p in self.parts])   # (P,) m, set with the parts
         self.scripts: list[MotionScript] = []
         self.clocks: list[MotionClock] = []
         self.withdrawals = 0    # withdrawals started since reset
@@ -173,6 +174,7 @@ class People:
             start = person.wrist_m if person.motion.moves == "hand" else person.shoulder_m
             self.scripts.append(MotionScript(person.motion, np.asarray(start, float), rng))
         self.clocks = [MotionClock() for _ in self.scripts]
+        self._extent_m = np.array([part_extent_m(p.part) for p in self.parts])   # (P,) m
         self.withdrawals = 0
         self.moving = any(s.moving for s in self.scripts)
         self.update(0.0)
@@ -212,14 +214,14 @@ class People:
         pos, quat = np.stack(positions, axis=1), np.stack(quats, axis=1)      # (T, P, 3), (T, P, 4)
         last = len(times_s) - 1
         if self.arm_sphere is None:
-            near = np.ones(len(self.parts), dtype=bool)
+            near = [True] * len(self.parts)
         else:
             centre, radius = self.arm_sphere
-            extent = np.array([part_extent_m(p.part) for p in self.parts])
-            near = (np.linalg.norm(pos - centre, axis=2) - extent < radius + NEAR_MARGIN_M).any(axis=0)
+            near = (np.linalg.norm(pos - centre, axis=2) - self._extent_m < radius + NEAR_MARGIN_M).any(axis=0).tolist()
         # per time step, per part: (position list, quaternion list), or None: not posed then
-        self._plan = [[(pos[k, i].tolist(), quat[k, i].tolist()) if near[i] or k == last else None
-                       for i in range(len(self.parts))] for k in range(len(times_s))]
+        pos_list, quat_list = pos.tolist(), quat.tolist()
+        self._plan = [[(p, q) if near_i or k == last else None for p, q, near_i in zip(pk, qk, near)]
+                      for k, (pk, qk) in enumerate(zip(pos_list, quat_list))]
 
     def apply(self, k: int) -> None:
         """Move the parts to their planned pose k (those planned at k)."""
@@ -253,10 +255,11 @@ class People:
                    - lay.torso_behind_shoulder_m * facing3)
         yaw_quat = np.stack([np.zeros(n), np.zeros(n), np.sin(yaw / 2), np.cos(yaw / 2)], axis=-1)
         upright = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+        upper_q, fore_q, hand_q = quat_z_to(np.stack([elbow - shoulder, wrist - elbow, fore_dir]))
         geometry = {
-            "upper_arm": (0.5 * (shoulder + elbow), quat_z_to(elbow - shoulder)),
-            "forearm": (0.5 * (elbow + wrist), quat_z_to(wrist - elbow)),
-            "hand": (wrist + 0.5 * hand_len * fore_dir, quat_z_to(fore_dir)),
+            "upper_arm": (0.5 * (shoulder + elbow), upper_q),
+            "forearm": (0.5 * (elbow + wrist), fore_q),
+            "hand": (wrist + 0.5 * hand_len * fore_dir, hand_q),
             "torso": (torso_c, yaw_quat),
             "head": (torso_c + np.array([0.0, 0.0, lay.head_above_torso_m]), upright),
         }
