@@ -235,3 +235,54 @@ def min_filter_3x3(u: np.ndarray) -> np.ndarray:
                         m = v
             out[r, c] = m
     return out
+
+
+@njit(cache=True, nogil=True)
+def clear_until(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray,
+                fill_from_neighbours: bool) -> np.ndarray:
+    """Per pixel (H, W) the depth (m) up to which the ray is seen free of people
+    (visibility.clear_until_m). A dropped-out pixel (NaN) off the arm takes the smallest
+    value of its valid neighbours (0 if none, or always 0 if not fill_from_neighbours)."""
+    h, w = depth_m.shape
+    out = np.full((h, w), np.inf)
+    lost = np.zeros((h, w), dtype=np.bool_)
+    for r in range(h):
+        for c in range(w):
+            d = depth_m[r, c]
+            dropped = d != d
+            seen_person = person[r, c] and not dropped
+            if seen_person:
+                out[r, c] = d
+            elif arm[r, c]:
+                b = arm_back_m[r, c]
+                out[r, c] = b if np.isfinite(b) else (0.0 if dropped else d)
+            elif dropped:
+                lost[r, c] = True
+    for r in range(h):
+        for c in range(w):
+            if not lost[r, c]:
+                continue
+            best = np.nan
+            if fill_from_neighbours:
+                for rr in range(max(r - 1, 0), min(r + 2, h)):
+                    for cc in range(max(c - 1, 0), min(c + 2, w)):
+                        v = out[rr, cc]
+                        if (rr != r or cc != c) and not lost[rr, cc] and v == v and (best != best or v < best):
+                            best = v
+            out[r, c] = 0.0 if best != best else best
+    return out
+
+
+@njit(cache=True, nogil=True)
+def cell_sides_m(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray, back_mm: np.ndarray,
+                 cell: int, near_floor_m: np.ndarray, far_floor_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(near side, far side) (P,) in m of one table cell's arm, each combined with a floor
+    map: min(near_floor_m, front * 1e-3) and max(far_floor_m, back * 1e-3) where the cell
+    covers a pixel, the floor maps elsewhere."""
+    near, far = near_floor_m.copy(), far_floor_m.copy()
+    for k in range(cell_offsets[cell], cell_offsets[cell + 1]):
+        p = pixel[k]
+        f, b = np.float64(front_mm[k]) * 1e-3, np.float64(back_mm[k]) * 1e-3
+        near[p] = min(f, near[p])
+        far[p] = max(b, far[p])
+    return near, far

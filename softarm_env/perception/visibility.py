@@ -38,7 +38,7 @@ import numpy as np
 
 from ..names import DropoutFill
 from .camera_model import PinholeCamera
-from .kernels import first_unseen, mark_seen_free, mark_seen_person, min_filter_3x3
+from .kernels import clear_until, first_unseen, mark_seen_free, mark_seen_person, min_filter_3x3
 
 DROPOUT_FILLS: tuple[str, ...] = get_args(DropoutFill)
 SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside its shadow
@@ -54,17 +54,9 @@ def clear_until_m(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_
     configuration (-inf where it misses the pixel)."""
     if dropout_fill not in DROPOUT_FILLS:
         raise ValueError(f"dropout_fill {dropout_fill!r} is not one of {DROPOUT_FILLS}")
-    dropped = np.isnan(depth_m)
-    out = np.full(depth_m.shape, np.inf, dtype=np.float64)
-    seen_person = person & ~dropped
-    out[seen_person] = depth_m[seen_person]
-    behind_arm = np.where(np.isfinite(arm_back_m), arm_back_m, np.where(dropped, 0.0, depth_m))
-    shadow = arm & ~seen_person  # a person in front of the arm is seen, not hidden
-    out[shadow] = behind_arm[shadow]  # the robot mask comes from the arm's model, dropped or not
-    lost = dropped & ~arm
-    if lost.any():
-        out[lost] = _neighbour_min(out, lost)[lost] if dropout_fill == "neighbours" else 0.0
-    return out
+    return clear_until(np.asarray(depth_m, dtype=np.float64), np.asarray(person, dtype=np.bool_),
+                       np.asarray(arm, dtype=np.bool_), np.asarray(arm_back_m, dtype=np.float64),
+                       dropout_fill == "neighbours")
 
 
 def possibly_occupied_from_m(cameras: list[PinholeCamera], clear: list[np.ndarray], person_m: list[np.ndarray],
@@ -131,20 +123,6 @@ def seen_free(camera: PinholeCamera, clear: np.ndarray, points: np.ndarray, tole
     free = np.zeros(len(points), dtype=bool)
     mark_seen_free(depth, pix, np.ascontiguousarray(clear, dtype=np.float64).reshape(-1), tolerance_m, free)
     return free
-
-
-def _neighbour_min(values: np.ndarray, invalid: np.ndarray) -> np.ndarray:
-    """Smallest value among each pixel's 8 neighbours that are valid; 0 where none is."""
-    h, w = values.shape
-    padded = np.full((h + 2, w + 2), np.nan)
-    padded[1:-1, 1:-1] = np.where(invalid, np.nan, values)
-    best = np.full((h, w), np.nan)
-    for dr in (0, 1, 2):
-        for dc in (0, 1, 2):
-            if dr == 1 and dc == 1:
-                continue
-            best = np.fmin(best, padded[dr:dr + h, dc:dc + w])
-    return np.where(np.isnan(best), 0.0, best)
 
 
 def dilate_min(u: np.ndarray) -> np.ndarray:

@@ -16,6 +16,7 @@ import numpy as np
 from ..config import ConfigError, PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
 from ..perception.depth_table import arm_sides_m, inflation_m
+from ..perception.kernels import cell_sides_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
 from ..perception.visibility import clear_until_m, dilate_min, possibly_occupied_from_m, ray_sphere_interval
 from ..robot.kinematics import ArmKinematics
@@ -159,10 +160,10 @@ class SensingPipeline:
         self._person_m[i] = frame.obstacle_m
         self._frame_q_rad[i] = frame.arm_q_rad
         self._arm_masks[i] = frame.arm | np.isnan(frame.depth_m)  # unseen: behind the arm, or dropped out
-        cell = self.grid.nearest_cell(frame.arm_q_rad)
-        near_static, far_static = self._static_sides_m[i]
-        self._exempt_m[i] = (np.minimum(self.tables[i].near_side_m(cell), near_static).reshape(shape),
-                             np.maximum(self.tables[i].far_side_m(cell), far_static).reshape(shape))
+        t = self.tables[i]
+        near, far = cell_sides_m(t.cell_offsets, t.pixel, t.front_mm, t.back_mm, self.grid.nearest_cell(frame.arm_q_rad),
+                                 *self._static_sides_m[i])
+        self._exempt_m[i] = (near.reshape(shape), far.reshape(shape))
 
     def percept(self, q: np.ndarray) -> Percept:
         """Perception at q; the neighbourhood is that of q's grid cell."""
