@@ -26,7 +26,7 @@ from typing import Sequence
 import numpy as np
 
 from .depth_table import ManipulatorDepthTable
-from .kernels import fill_d_min, fill_membership
+from .kernels import combined_d_min, combined_membership, fill_d_min, fill_membership
 
 
 def _ranges(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -68,9 +68,9 @@ class CObstacleMap:
         # per cell (NaN = not computed yet); neighbourhood queries fill them cell by cell
         # through the cell-major table, full_map() through the pixel-major index
         n = grid.n_cells
-        self._memo_in = [np.full(n, -1, dtype=np.int8) for _ in tables]
-        self._memo_d = [np.full(n, np.nan) for _ in tables]
-        self._empty = [True for _ in tables]
+        self._memo_in = np.full((len(tables), n), -1, dtype=np.int8)
+        self._memo_d = np.full((len(tables), n), np.nan)
+        self._empty = np.ones(len(tables), dtype=bool)
 
     def set_frames(self, obstacle_depths: Sequence[np.ndarray]) -> None:
         """New maps U, one per camera: the depth (m) from which each pixel's ray is possibly
@@ -123,56 +123,42 @@ class CObstacleMap:
         cells where the arm is not wholly in its view."""
         return self._camera_map(i) | ~self._full_view[i]
 
-    def _camera_membership(self, i: int, cells: np.ndarray) -> np.ndarray:
-        """Camera i's C-obstacle membership of `cells` (cell-major), memoised."""
-        if self._empty[i]:
-            return np.zeros(len(cells), dtype=bool)
-        t, memo = self.tables[i], self._memo_in[i]
-        fill_membership(t.cell_offsets, t.pixel, t.back_mm, self._thresholds[i], cells, memo)
-        return memo[cells] > 0
+    def _fill_membership(self, cells: np.ndarray) -> None:
+        """Fill each camera's membership memo at `cells` (cell-major table)."""
+        for i, t in enumerate(self.tables):
+            if not self._empty[i]:
+                fill_membership(t.cell_offsets, t.pixel, t.back_mm, self._thresholds[i], cells, self._memo_in[i])
 
-    def _camera_d_min(self, i: int, cells: np.ndarray) -> np.ndarray:
-        """Camera i's d_min of `cells` (m), memoised until the next frame."""
-        if self._empty[i]:
-            return np.full(len(cells), np.inf)
-        t, memo = self.tables[i], self._memo_d[i]
-        fill_d_min(t.cell_offsets, t.pixel, t.front_mm, self._frames[i], cells, memo)
-        return memo[cells]
+    def _fill_d_min(self, cells: np.ndarray) -> None:
+        """Fill each camera's d_min memo at `cells`."""
+        for i, t in enumerate(self.tables):
+            if not self._empty[i]:
+                fill_d_min(t.cell_offsets, t.pixel, t.front_mm, self._frames[i], cells, self._memo_d[i])
 
     # ------------------------------------------------------------------ combined
-    @staticmethod
-    def _combine_membership(per_camera: np.ndarray, full_view: np.ndarray) -> np.ndarray:
-        """(n_cams, K) -> (K,): out only where some camera sees the whole arm there and
-        none of its pixels says possibly occupied."""
-        return np.all(per_camera | ~full_view, axis=0)
-
-    @staticmethod
-    def _combine_d_min(d_min: np.ndarray, full_view: np.ndarray) -> np.ndarray:
-        """(n_cams, K) -> (K,): the largest d_min of the cameras seeing the whole arm, else
-        the smallest."""
-        if len(d_min) == 1:
-            return d_min[0]
-        seen = full_view.any(axis=0)
-        return np.where(seen, np.max(np.where(full_view, d_min, -np.inf), axis=0), d_min.min(axis=0))
-
+    # out of the C-obstacle only where some camera sees the whole arm and none of its pixels
+    # says possibly occupied; d_min the largest of the cameras seeing the whole arm, else the
+    # smallest (perception.kernels.combined_membership / combined_d_min)
     def full_map(self) -> np.ndarray:
         """C-obstacle over the whole grid: bool (n_cells,)."""
-        per = np.stack([self._camera_map(i) for i in range(len(self.tables))])
-        return self._combine_membership(per, self._full_view)
+        for i in range(len(self.tables)):
+            self._camera_map(i)
+        return combined_membership(self._memo_in, self._full_view, self._empty, np.arange(self.grid.n_cells))
 
     def d_min_full(self) -> np.ndarray:
         """d_min over the whole grid (n_cells,), m."""
-        per = np.stack([self._camera_d_min_full(i) for i in range(len(self.tables))])
-        return self._combine_d_min(per, self._full_view)
+        for i in range(len(self.tables)):
+            self._memo_d[i] = self._camera_d_min_full(i)
+        return combined_d_min(self._memo_d, self._full_view, self._empty, np.arange(self.grid.n_cells))
 
     def query_cells(self, cells: np.ndarray, with_d_min: bool = True) -> NeighbourhoodResult:
         """Membership and (if with_d_min; else NaN) d_min of the given cells."""
         cells = np.asarray(cells, dtype=np.int64)
-        cams = range(len(self.tables))
-        full_view = self._full_view[:, cells]
-        in_obs = self._combine_membership(np.stack([self._camera_membership(i, cells) for i in cams]), full_view)
+        self._fill_membership(cells)
+        in_obs = combined_membership(self._memo_in, self._full_view, self._empty, cells)
         if with_d_min:
-            d_min = self._combine_d_min(np.stack([self._camera_d_min(i, cells) for i in cams]), full_view)
+            self._fill_d_min(cells)
+            d_min = combined_d_min(self._memo_d, self._full_view, self._empty, cells)
         else:
             d_min = np.full(len(cells), np.nan)
         return NeighbourhoodResult(cells, in_obs, d_min)
@@ -193,5 +179,5 @@ class CObstacleMap:
     def d_min_at(self, q: np.ndarray) -> float:
         """d_min (m) of the cell nearest to q (combined over cameras as in query_cells)."""
         cells = np.array([self.grid.nearest_cell(q)])
-        d = np.stack([self._camera_d_min(i, cells) for i in range(len(self.tables))])
-        return float(self._combine_d_min(d, self._full_view[:, cells])[0])
+        self._fill_d_min(cells)
+        return float(combined_d_min(self._memo_d, self._full_view, self._empty, cells)[0])

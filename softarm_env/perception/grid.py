@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kernels import cells_within
+
 
 class CSpaceGrid:
     """Cell centres on a regular grid; cell index = ravel of per-joint indices (C order).
@@ -21,6 +23,7 @@ class CSpaceGrid:
         self.step_rad = span / (np.array(self.shape) - 1)
         self.n_cells = int(np.prod(self.shape))
         self._lower, self._step = self.lower_rad.tolist(), self.step_rad.tolist()
+        self._shape_array = np.array(self.shape, dtype=np.int64)
         self._stencils: dict[float, np.ndarray] = {}              # radius -> index offsets
         self._cell_neighbourhoods: dict[tuple[int, float], np.ndarray] = {}  # (cell, radius) -> cells
 
@@ -57,13 +60,8 @@ class CSpaceGrid:
         """Flat indices of the cells whose centre lies within radius_rad of q (joint-space
         Euclidean norm), sorted."""
         q = np.asarray(q, float)
-        idx = self.nearest_index(q) + self._stencil(radius_rad)
-        ok = np.all((idx >= 0) & (idx < np.array(self.shape)), axis=1)
-        idx = idx[ok]
-        centres = self.lower_rad + idx * self.step_rad
-        idx = idx[np.sum((centres - q) ** 2, axis=1) <= radius_rad**2]
-        flat = (idx[:, 0] * self.shape[1] + idx[:, 1]) * self.shape[2] + idx[:, 2]
-        return np.sort(flat).astype(np.int64)
+        return cells_within(self.nearest_index(q), self._stencil(radius_rad), self._shape_array, self.lower_rad,
+                            self.step_rad, q, float(radius_rad))
 
     def cell_neighbourhood(self, cell: int, radius_rad: float) -> np.ndarray:
         """Flat indices of the cells within radius_rad of the centre of `cell` (memoised:

@@ -286,3 +286,62 @@ def cell_sides_m(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarr
         near[p] = min(f, near[p])
         far[p] = max(b, far[p])
     return near, far
+
+
+@njit(cache=True, nogil=True)
+def cells_within(centre_index: np.ndarray, stencil: np.ndarray, shape: np.ndarray, lower_rad: np.ndarray,
+                 step_rad: np.ndarray, q_rad: np.ndarray, radius_rad: float) -> np.ndarray:
+    """Flat indices (sorted) of the grid cells centre_index + stencil (M, 3) that lie on the
+    grid and whose centre lower + index * step is within radius_rad of q (CSpaceGrid.neighbourhood)."""
+    out = np.empty(stencil.shape[0], dtype=np.int64)
+    n = 0
+    rr = radius_rad ** 2
+    for m in range(stencil.shape[0]):
+        i0, i1, i2 = centre_index[0] + stencil[m, 0], centre_index[1] + stencil[m, 1], centre_index[2] + stencil[m, 2]
+        if i0 < 0 or i0 >= shape[0] or i1 < 0 or i1 >= shape[1] or i2 < 0 or i2 >= shape[2]:
+            continue
+        d0 = (lower_rad[0] + i0 * step_rad[0]) - q_rad[0]
+        d1 = (lower_rad[1] + i1 * step_rad[1]) - q_rad[1]
+        d2 = (lower_rad[2] + i2 * step_rad[2]) - q_rad[2]
+        if (d0 * d0 + d1 * d1) + d2 * d2 <= rr:
+            out[n] = (i0 * shape[1] + i1) * shape[2] + i2
+            n += 1
+    return np.sort(out[:n])
+
+
+@njit(cache=True, nogil=True)
+def combined_membership(memo: np.ndarray, full_view: np.ndarray, empty: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Fused C-obstacle membership (K,) of `cells` from the cameras' memos (n_cams, N) int8
+    (1 = possibly occupied; an empty camera's frame counts 0): in, unless some camera sees
+    the whole arm there (full_view (n_cams, N)) and says free."""
+    out = np.empty(cells.shape[0], dtype=np.bool_)
+    for k in range(cells.shape[0]):
+        c = cells[k]
+        inside = True
+        for i in range(memo.shape[0]):
+            if full_view[i, c] and (empty[i] or memo[i, c] <= 0):
+                inside = False
+                break
+        out[k] = inside
+    return out
+
+
+@njit(cache=True, nogil=True)
+def combined_d_min(memo: np.ndarray, full_view: np.ndarray, empty: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Fused d_min (K,) in m of `cells` from the cameras' memos (n_cams, N) (an empty
+    camera's is +inf): the largest of the cameras seeing the whole arm, else the smallest."""
+    n_cams = memo.shape[0]
+    out = np.empty(cells.shape[0])
+    for k in range(cells.shape[0]):
+        c = cells[k]
+        if n_cams == 1:
+            out[k] = np.inf if empty[0] else memo[0, c]
+            continue
+        seen, best_seen, smallest = False, -np.inf, np.inf
+        for i in range(n_cams):
+            d = np.inf if empty[i] else memo[i, c]
+            smallest = min(smallest, d)
+            if full_view[i, c]:
+                seen, best_seen = True, max(best_seen, d)
+        out[k] = best_seen if seen else smallest
+    return out
