@@ -2,7 +2,11 @@
 and with 2 envs in a SubprocVecEnv, next to panda-gym's PandaReach-v3 under the same PPO
 settings when panda-gym is installed. Noisy machine: compare the ratios within one run.
 
-    python bench/train_rate.py [--steps 8192]
+    python bench/train_rate.py [--steps 8192] [--torch-threads N]
+
+--torch-threads sets torch's intra-op threads in the learner process (default: torch's own
+choice, one per core); with SubprocVecEnv workers on few cores, 1 keeps the learner's
+spinning threads off the workers' cores.
 """
 
 from __future__ import annotations
@@ -13,11 +17,15 @@ import time
 import warnings
 
 
-def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None) -> float:
+def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None,
+         torch_threads: int | None = None) -> float:
+    import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+    if torch_threads:
+        torch.set_num_threads(torch_threads)
     vec = make_vec_env(env_id, n_envs=n_envs, seed=0, env_kwargs=env_kwargs,
                        vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
     from gymnasium import spaces
@@ -34,15 +42,19 @@ def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None) -
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=8192)
+    parser.add_argument("--torch-threads", type=int, default=None)
     args = parser.parse_args()
+    if args.steps < 1 or (args.torch_threads is not None and args.torch_threads < 1):
+        parser.error(f"--steps {args.steps} and --torch-threads {args.torch_threads} must be >= 1")
     warnings.simplefilter("ignore")
     person = {"config": {"people": {"scenario": "random"}}}
     rows = [(f"SoftArmHRC-v0, random people, {n} env{'s' if n > 1 else ''}", rate("softarm_env:SoftArmHRC-v0", n,
-                                                                               args.steps, person))
+                                                                               args.steps, person, args.torch_threads))
             for n in (1, 2)]
     try:
         import panda_gym  # noqa: F401
-        rows += [(f"PandaReach-v3, {n} env{'s' if n > 1 else ''}", rate("panda_gym:PandaReach-v3", n, args.steps))
+        rows += [(f"PandaReach-v3, {n} env{'s' if n > 1 else ''}", rate("panda_gym:PandaReach-v3", n, args.steps,
+                                                                               torch_threads=args.torch_threads))
                  for n in (1, 2)]
     except ImportError:
         rows.append(("PandaReach-v3", float("nan")))
