@@ -105,18 +105,3 @@ class MotionScript:
         """Moving point (3,) at time t_s (m)."""
         return self.positions(np.array([t_s]))[0]
 
-
-def arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float,
-              forearm_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """(elbow, wrist) positions (..., 3) of a person's arm reaching from shoulder towards
-    wrist (..., 3), the elbow hanging down; a wrist beyond reach is pulled back within reach."""
-    v = wrist - shoulder
-    dist = np.linalg.norm(v, axis=-1, keepdims=True)
-    u = v / np.maximum(dist, 1e-9)
-    dist = np.clip(dist, abs(upper_arm_m - forearm_m) + 1e-6, upper_arm_m + forearm_m - 1e-6)
-    a = (upper_arm_m**2 - forearm_m**2 + dist**2) / (2 * dist)
-    h = np.sqrt(np.maximum(upper_arm_m**2 - a * a, 0.0))
-    down = np.array([0.0, 0.0, -1.0]) - u[..., 2:3] * u
-    n = np.linalg.norm(down, axis=-1, keepdims=True)
-    down = np.where(n > 1e-9, down / np.maximum(n, 1e-12), np.array([1.0, 0.0, 0.0]))
-    return shoulder + a * u + h * down, shoulder + dist * u

@@ -16,7 +16,8 @@ import numpy as np
 from ..config import BodyLayoutConfig, BodyPartConfig, WithdrawalConfig
 from ..sim import PhysicsClient, Primitive
 from .generator import ScenarioGenerator
-from .motions import MotionScript, PersonConfig, ScenarioConfig, arm_chain
+from .motions import MotionScript, PersonConfig, ScenarioConfig
+from .pose_kernels import PART_ORDER, person_part_poses, quat_z_to_rows
 
 SKIN_RGBA = (0.95, 0.75, 0.6, 1.0)
 TABLE_RGBA = (0.5, 0.35, 0.2, 1.0)
@@ -25,14 +26,8 @@ PARKED_M = (0.0, 0.0, -10.0)  # where parts wait before their first pose (below 
 
 def quat_z_to(direction: np.ndarray) -> np.ndarray:
     """Quaternions (..., 4) as (x, y, z, w) turning the local z axis onto `direction` (..., 3)."""
-    d = direction / np.maximum(np.linalg.norm(direction, axis=-1, keepdims=True), 1e-12)
-    x, y, z = d[..., 0], d[..., 1], d[..., 2]
-    # half-way form: axis z_hat x d = (-y, x, 0), q = (axis, 1 + z) normalised
-    w = 1.0 + z
-    q = np.stack([-y, x, np.zeros_like(z), w], axis=-1)
-    norm = np.linalg.norm(q, axis=-1, keepdims=True)
-    flipped = np.broadcast_to(np.array([1.0, 0.0, 0.0, 0.0]), q.shape)
-    return np.where(w[..., None] < 1e-9, flipped, q / np.maximum(norm, 1e-12))
+    d = np.asarray(direction, dtype=np.float64)
+    return quat_z_to_rows(np.ascontiguousarray(d.reshape(-1, 3))).reshape(d.shape[:-1] + (4,))
 
 
 NEAR_MARGIN_M = 0.1   # beyond the arm's reach by more than this, a part cannot touch it within a step
@@ -241,29 +236,16 @@ class People:
         else:
             offset = point - shoulder
             shoulder, wrist = shoulder + offset, wrist + offset
-        cfg = self.part_cfg
-        elbow, wrist = arm_chain(shoulder, wrist, cfg["upper_arm"].length_m, cfg["forearm"].length_m)
-        fore_dir = wrist - elbow
-        fore_dir = fore_dir / np.maximum(np.linalg.norm(fore_dir, axis=-1, keepdims=True), 1e-12)
-        hand_len = cfg["hand"].length_m + cfg["hand"].radius_m
         facing = -shoulder[:, :2] / np.maximum(np.linalg.norm(shoulder[:, :2], axis=-1, keepdims=True), 1e-9)
-        yaw = np.arctan2(facing[:, 1], facing[:, 0])
-        side = np.stack([-facing[:, 1], facing[:, 0], np.zeros(n)], axis=-1)
-        facing3 = np.concatenate([facing, np.zeros((n, 1))], axis=-1)
-        lay = self.layout
-        torso_c = (shoulder + np.array([0.0, 0.0, -lay.torso_below_shoulder_m]) - lay.torso_sideways_m * side
-                   - lay.torso_behind_shoulder_m * facing3)
-        yaw_quat = np.stack([np.zeros(n), np.zeros(n), np.sin(yaw / 2), np.cos(yaw / 2)], axis=-1)
-        upright = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
-        upper_q, fore_q, hand_q = quat_z_to(np.stack([elbow - shoulder, wrist - elbow, fore_dir]))
-        geometry = {
-            "upper_arm": (0.5 * (shoulder + elbow), upper_q),
-            "forearm": (0.5 * (elbow + wrist), fore_q),
-            "hand": (wrist + 0.5 * hand_len * fore_dir, hand_q),
-            "torso": (torso_c, yaw_quat),
-            "head": (torso_c + np.array([0.0, 0.0, lay.head_above_torso_m]), upright),
-        }
-        return [geometry[name][0] for name in person.parts], [geometry[name][1] for name in person.parts]
+        half_yaw = np.arctan2(facing[:, 1], facing[:, 0]) / 2
+        cfg, lay = self.part_cfg, self.layout
+        pos, quat = person_part_poses(
+            np.ascontiguousarray(shoulder), np.ascontiguousarray(wrist, dtype=np.float64), np.ascontiguousarray(facing),
+            np.sin(half_yaw), np.cos(half_yaw), cfg["upper_arm"].length_m, cfg["forearm"].length_m,
+            cfg["hand"].length_m + cfg["hand"].radius_m, lay.torso_below_shoulder_m, lay.torso_sideways_m,
+            lay.torso_behind_shoulder_m, lay.head_above_torso_m)
+        index = [PART_ORDER.index(name) for name in person.parts]
+        return [pos[:, i] for i in index], [quat[:, i] for i in index]
 
     def update(self, t_s: float) -> None:
         """Pose every part for time t_s."""
