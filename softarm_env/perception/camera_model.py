@@ -16,7 +16,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .kernels import image_coords, pixel_index
+from .kernels import image_coords, pixels_of
 
 
 @dataclass(frozen=True)
@@ -72,21 +72,28 @@ class PinholeCamera:
         x, y = np.meshgrid(cols, rows)
         return (forward[None, :] + x.reshape(-1, 1) * right[None, :] + y.reshape(-1, 1) * up[None, :])
 
-    def project(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(row, col, depth) of world points (..., 3); row/col are fractional pixel coords."""
+    def view_components(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Components (...,) along the forward (z-depth), right and image-up axes of world
+        points (..., 3) relative to the camera (m)."""
         forward, right, up = self.axes()
         rel = np.asarray(points_m, float) - np.asarray(self.position_m, float)
-        depth = rel @ forward
+        return rel @ forward, rel @ right, rel @ up
+
+    def project(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(row, col, depth) of world points (..., 3); row/col are fractional pixel coords."""
+        depth, right, up = self.view_components(points_m)
         tan_v = self.tan_half_fov
-        row, col = image_coords(depth.reshape(-1), (rel @ right).reshape(-1), (rel @ up).reshape(-1),
+        row, col = image_coords(depth.reshape(-1), right.reshape(-1), up.reshape(-1),
                                 tan_v * self.aspect, tan_v, self.width_px, self.height_px)
         return row.reshape(depth.shape), col.reshape(depth.shape), depth
 
     def pixel_of(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Depth (N,) of points (N, 3) and the flat index (N,) of the pixel each falls in,
         -1 outside the image or in front of the near plane."""
-        row, col, depth = self.project(points_m)
-        return depth, pixel_index(row, col, depth, self.near_m, self.width_px, self.height_px)
+        depth, right, up = self.view_components(points_m)
+        tan_v = self.tan_half_fov
+        return depth, pixels_of(depth, right, up, tan_v * self.aspect, tan_v, self.width_px, self.height_px,
+                                self.near_m)
 
     def pixel_footprint_m(self, depth_m: float) -> float:
         """Side of one pixel's footprint at a given depth (m)."""

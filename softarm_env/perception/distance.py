@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 
 from .camera_model import PinholeCamera
-from .kernels import capsule_gaps_m, min_capsule_gap_m
+from .kernels import capsule_gaps_m, min_capsule_gap_m, ray_samples
 from .visibility import camera_sphere_exit, dilate_min, seen_free
 
 
@@ -44,6 +44,7 @@ def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndar
 UNKNOWN_SEARCH_M = 0.5   # distances beyond this from the arm's reach are not looked for
 SAMPLES_PER_RAY = 24
 MAX_RAYS = 2048          # per camera, evenly thinned beyond this
+_FRACTIONS = np.linspace(0.0, 1.0, SAMPLES_PER_RAY)
 
 
 def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarray], clear_m: list[np.ndarray],
@@ -74,10 +75,8 @@ def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarra
         if not ok.any():
             continue
         t0, t_end, dirs = t0[ok], t_end[ok], dirs[ok]
-        frac = np.linspace(0.0, 1.0, SAMPLES_PER_RAY)
-        t = t0[:, None] + (t_end - t0)[:, None] * frac[None, :]
+        t, pts = ray_samples(origin, dirs, t0, t_end, _FRACTIONS)   # (R, S), (R * S, 3)
         step = max(step, float(((t_end - t0) / (SAMPLES_PER_RAY - 1)).max()))
-        pts = (origin + t[..., None] * dirs[:, None, :]).reshape(-1, 3)
         keep = np.ones(len(pts), dtype=bool)
         for j, other in enumerate(cameras):
             if j != i:

@@ -136,6 +136,14 @@ def capsule_intervals(dd: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.nd
 
 
 @njit(cache=True, nogil=True)
+def _row_col(depth: float, right: float, up: float, x_scale: float, y_scale: float, width_px: int,
+             height_px: int) -> tuple[float, float]:
+    x = right / depth / x_scale
+    y = up / depth / y_scale
+    return (1.0 - y) * 0.5 * height_px - 1.0, (x + 1.0) * 0.5 * width_px
+
+
+@njit(cache=True, nogil=True)
 def image_coords(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float,
                  width_px: int, height_px: int) -> tuple[np.ndarray, np.ndarray]:
     """Fractional (row, col) (N,) of points with z-depth, right and up components (N,)
@@ -143,25 +151,41 @@ def image_coords(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: 
     n = depth.shape[0]
     row, col = np.empty(n), np.empty(n)
     for i in range(n):
-        x = right[i] / depth[i] / x_scale
-        y = up[i] / depth[i] / y_scale
-        col[i] = (x + 1.0) * 0.5 * width_px
-        row[i] = (1.0 - y) * 0.5 * height_px - 1.0
+        row[i], col[i] = _row_col(depth[i], right[i], up[i], x_scale, y_scale, width_px, height_px)
     return row, col
 
 
 @njit(cache=True, nogil=True)
-def pixel_index(row: np.ndarray, col: np.ndarray, depth: np.ndarray, near_m: float, width_px: int,
-                height_px: int) -> np.ndarray:
-    """Flat index (N,) of the pixel nearest to each (row, col) (half to even), -1 outside
-    the image or in front of the near plane."""
-    out = np.full(row.shape[0], -1, dtype=np.int64)
-    for i in range(row.shape[0]):
+def pixels_of(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float,
+              width_px: int, height_px: int, near_m: float) -> np.ndarray:
+    """Flat index (N,) of the pixel nearest (half to even) to each point's image (as
+    image_coords), -1 outside the image or in front of the near plane."""
+    out = np.full(depth.shape[0], -1, dtype=np.int64)
+    for i in range(depth.shape[0]):
         if depth[i] > near_m:
-            r, c = np.rint(row[i]), np.rint(col[i])
+            row, col = _row_col(depth[i], right[i], up[i], x_scale, y_scale, width_px, height_px)
+            r, c = np.rint(row), np.rint(col)
             if r >= 0 and r < height_px and c >= 0 and c < width_px:
                 out[i] = np.int64(r) * width_px + np.int64(c)
     return out
+
+
+@njit(cache=True, nogil=True)
+def ray_samples(origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.ndarray,
+                fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Ray parameters t (R, S) = t0 + (t_end - t0) * fractions and the points (R * S, 3)
+    origin + t * dirs of rays (R, 3)."""
+    n_rays, n_samples = dirs.shape[0], fractions.shape[0]
+    t = np.empty((n_rays, n_samples))
+    pts = np.empty((n_rays * n_samples, 3))
+    for r in range(n_rays):
+        span = t_end[r] - t0[r]
+        for k in range(n_samples):
+            tk = t0[r] + span * fractions[k]
+            t[r, k] = tk
+            for j in range(3):
+                pts[r * n_samples + k, j] = origin[j] + tk * dirs[r, j]
+    return t, pts
 
 
 @njit(cache=True, nogil=True)

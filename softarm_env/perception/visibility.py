@@ -38,12 +38,13 @@ import numpy as np
 
 from ..names import DropoutFill
 from .camera_model import PinholeCamera
-from .kernels import clear_until, first_unseen, mark_seen_free, mark_seen_person, min_filter_3x3
+from .kernels import clear_until, first_unseen, ray_samples, mark_seen_free, mark_seen_person, min_filter_3x3
 
 DROPOUT_FILLS: tuple[str, ...] = get_args(DropoutFill)
 SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside its shadow
 SHADOW_SAMPLES = 48
 PERSON_BAND = 2.0  # a point within this many tolerances of a seen person's surface is "seen person"
+_SHADOW_FRACTIONS = np.linspace(0.0, 1.0, SHADOW_SAMPLES)
 
 
 def clear_until_m(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray,
@@ -103,8 +104,7 @@ def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: n
     origin = np.asarray(cam.position_m, float)
     dirs = cam.ray_directions()[rays]
     t_end = np.maximum(camera_sphere_exit(cam, centre_m, radius_m, rays), t0)
-    t = t0[:, None] + (t_end - t0)[:, None] * np.linspace(0.0, 1.0, SHADOW_SAMPLES)[None, :]   # (R, S)
-    pts = (origin + t[..., None] * dirs[:, None, :]).reshape(-1, 3)
+    t, pts = ray_samples(origin, dirs, t0, t_end, _SHADOW_FRACTIONS)   # (R, S), (R * S, 3)
     free = np.zeros(t.size, dtype=bool)
     person = np.zeros(t.size, dtype=bool)
     for j, other in enumerate(cameras):
