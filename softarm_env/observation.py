@@ -97,6 +97,7 @@ class ObservationSpec:
     def __init__(self, context: BoundsContext, slots: tuple[Slot, ...] = SLOTS) -> None:
         self.slots = slots
         self.slices = obs_slices(slots)
+        self._slice_list = [self.slices[slot.name] for slot in slots]
         self.max_range_m = context.max_range_m
         bounds = [slot.bounds(context) for slot in slots]
         self.low = np.concatenate([lo for lo, _ in bounds]).astype(np.float32)
@@ -105,8 +106,11 @@ class ObservationSpec:
 
     def assemble(self, readings: Readings) -> np.ndarray:
         """The observation (float32) for these readings, clipped to the bounds."""
-        obs = np.concatenate([np.asarray(slot.read(readings), dtype=np.float64).reshape(-1) for slot in self.slots])
-        obs = np.nan_to_num(obs, posinf=self.max_range_m, neginf=-self.max_range_m)
+        obs = np.empty(self.low.shape[0])
+        for slot, where in zip(self.slots, self._slice_list):
+            obs[where] = slot.read(readings)
+        if not np.isfinite(obs).all():
+            obs = np.nan_to_num(obs, posinf=self.max_range_m, neginf=-self.max_range_m)
         return np.clip(obs, self.low, self.high).astype(np.float32)
 
 

@@ -12,7 +12,6 @@ a missing, corrupt or mismatched file is rebuilt with a warning.
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
 import os
@@ -179,46 +178,36 @@ def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, gro
 
 
 def arm_sides_m(kin: ArmKinematics, camera: PinholeCamera, q_rad: np.ndarray, grow_m: float = 0.0,
-                moving: bool = True, pixels: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                moving: bool = True, pixels: np.ndarray | None = None,
+                fixed_sides_m: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Near and far side (P,) each, in m, of the whole arm (column and yaw housing
     included) at q, its capsules grown by grow_m; only the parts that do not move if not
     `moving`; +inf / -inf where it covers no pixel, and outside `pixels` (flat indices; all
-    pixels if None). The parts that do not move are ray-cast once per camera and kept."""
+    pixels if None).
+
+    fixed_sides_m: this function's result for every pixel with moving=False at the same
+    growth, if the caller keeps it; its pixels are then read, not cast again. A pixel's
+    values are those of casting it with any other rays (numpy's matrix product gives a row
+    the same bits whichever rows it is computed with), but not alone: a product of one row
+    takes another path, so a lone pixel is always cast."""
     caps = kin.capsules(np.asarray(q_rad, float)[None])
     rays = camera.ray_directions() if pixels is None else camera.ray_directions()[pixels]
-    front = np.full(len(rays), np.inf)
-    back = np.full(len(rays), -np.inf)
+    origin = np.asarray(camera.position_m, float)
+    read_fixed = fixed_sides_m is not None and (pixels is None or len(pixels) != 1)
+    if read_fixed:
+        front, back = ((side.copy() if pixels is None else side[pixels]) for side in fixed_sides_m)
+    else:
+        front, back = np.full(len(rays), np.inf), np.full(len(rays), -np.inf)
     for part in range(caps.p0.shape[1]):
-        radius = float(caps.radius_m[part]) + grow_m
-        if part not in MOVING_CAPSULES and (pixels is None or len(pixels) != 1):
-            f, b = _fixed_part_sides_m(camera, tuple(caps.p0[0, part]), tuple(caps.p1[0, part]), radius)
-            if pixels is not None:
-                f, b = f[pixels], b[pixels]
-        elif moving or part not in MOVING_CAPSULES:
-            f, b = (x[0] for x in ray_capsule_interval(np.asarray(camera.position_m, float), rays,
-                                                       caps.p0[:, part], caps.p1[:, part], radius))
-        else:
+        if (part in MOVING_CAPSULES and not moving) or (part not in MOVING_CAPSULES and read_fixed):
             continue
-        front, back = np.minimum(front, f), np.maximum(back, b)
+        f, b = ray_capsule_interval(origin, rays, caps.p0[:, part], caps.p1[:, part], float(caps.radius_m[part]) + grow_m)
+        front, back = np.minimum(front, f[0]), np.maximum(back, b[0])
     if pixels is None:
         return front, back
     full_front, full_back = np.full(camera.n_pixels, np.inf), np.full(camera.n_pixels, -np.inf)
     full_front[pixels], full_back[pixels] = front, back
     return full_front, full_back
-
-
-@functools.lru_cache(maxsize=64)
-def _fixed_part_sides_m(camera: PinholeCamera, p0: tuple, p1: tuple, radius_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """Entry and exit (P,) of every pixel ray of `camera` through one capsule that never
-    moves (read-only). A pixel's values are those of casting it with any other rays (numpy's
-    matrix product gives a row the same bits whichever rows it is computed with), but not
-    alone: a product of one row takes another path, so a lone pixel is cast by itself."""
-    f, b = ray_capsule_interval(np.asarray(camera.position_m, float), camera.ray_directions(),
-                                np.array([p0]), np.array([p1]), radius_m)
-    f, b = f[0], b[0]
-    f.setflags(write=False)
-    b.setflags(write=False)
-    return f, b
 
 
 def _fully_in_view(kin: ArmKinematics, camera: PinholeCamera, q: np.ndarray) -> np.ndarray:

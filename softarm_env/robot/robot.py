@@ -124,10 +124,15 @@ class SoftArmRobot:
             if not all(math.isfinite(v) and abs(v) <= limit for v in qdot) or not all(map(math.isfinite, q)):
                 blowup = True
                 break
-        self.q = np.nan_to_num(np.array(q))
-        self.qdot = np.nan_to_num(np.array(qdot))
+        self.q, self.qdot = _finite_array(q), _finite_array(qdot)
         return t_s, blowup
 
     @property
     def stiffness_fraction(self) -> np.ndarray:
         return self.vsa.stiffness_fraction
+
+
+def _finite_array(values: list[float]) -> np.ndarray:
+    """The values as an array, NaN as 0 and +-inf as the largest finite floats (np.nan_to_num)."""
+    out = np.array(values)
+    return out if all(map(math.isfinite, values)) else np.nan_to_num(out)

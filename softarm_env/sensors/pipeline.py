@@ -59,7 +59,9 @@ class SensingPipeline:
         self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
         shoulder = kin.points(np.zeros(3))["shoulder"]
         self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
-        self.tables, self.table_paths, self._static_sides_m, self._grow_m = [], [], [], []
+        # per camera: the grown (exempt zone) and the true (far side behind the arm) sides of
+        # the parts that never move, every pixel
+        self.tables, self.table_paths, self._static_sides_m, self._fixed_sides_m, self._grow_m = [], [], [], [], []
         for i, cam in enumerate(self.cameras):
             self._check_sees_the_arm(i, cam.model, cfg.cameras[i].max_range_m)
             grow = inflation_m(kin, cam.model, self.grid, cfg.margin_m)
@@ -71,6 +73,7 @@ class SensingPipeline:
             self.tables.append(table)
             self.table_paths.append(path)
             self._static_sides_m.append(arm_sides_m(kin, cam.model, np.zeros(3), grow, moving=False))
+            self._fixed_sides_m.append(arm_sides_m(kin, cam.model, np.zeros(3), 0.0, moving=False))
         self.cobstacle = CObstacleMap(self.tables, cfg.margin_m)
         self.frame_period_s = [1.0 / c.frame_rate_hz for c in cfg.cameras]
         self.max_range_m = max(c.max_range_m for c in cfg.cameras)
@@ -155,7 +158,8 @@ class SensingPipeline:
         shape = (cam.height_px, cam.width_px)
         self.depth_frames[i] = frame.depth_m
         # the arm's far side is only read where the arm is the first surface
-        arm_back = arm_sides_m(self.kin, cam, frame.arm_q_rad, pixels=np.flatnonzero(frame.arm))[1].reshape(shape)
+        arm_back = arm_sides_m(self.kin, cam, frame.arm_q_rad, pixels=np.flatnonzero(frame.arm),
+                               fixed_sides_m=self._fixed_sides_m[i])[1].reshape(shape)
         self.clear_until_m[i] = clear_until_m(frame.depth_m, frame.person, frame.arm, arm_back, self.cfg.dropout_fill)
         self._person_m[i] = frame.obstacle_m
         self._frame_q_rad[i] = frame.arm_q_rad
