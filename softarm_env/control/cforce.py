@@ -1,4 +1,5 @@
-"""Repulsive C-forces in joint space (method.md section 4); pure numpy.
+"""Repulsive C-forces in joint space (method.md section 4); numpy, the sums over cells compiled
+(control.kernels).
 
 Inputs are the configuration q (N,) in rad, the joint speeds, and the C-obstacle cells
 near q as centres (K, N) in rad, from any source (depth maps in the 3-DOF arm env, an
@@ -19,31 +20,19 @@ import numpy as np
 
 from ..config import CForceConfig
 from ..names import CFORCE_VARIANTS
+from .kernels import cells_within, influence_sum, mean_direction_and_distance, mean_distance
 
 
-def _influence(q: np.ndarray, cells: np.ndarray, p: CForceConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """(q - c_i) (K, N), f(d_i) (K,) and d_i of the cells within the influence radius, or
-    None if there is none: the shared part of the C-force sums."""
-    if len(cells) == 0:
-        return None
-    diff = q[None, :] - np.asarray(cells, float)
-    d = np.linalg.norm(diff, axis=1)
-    inside = d < p.influence_radius_rad
-    if not inside.any():
-        return None
-    d_in = np.maximum(d[inside], p.min_distance_rad)
-    return diff[inside], np.maximum(d[inside], 1e-12), 1.0 / d_in**2 - 1.0 / p.influence_radius_rad**2
+def _cells(cells: np.ndarray, n_joints: int) -> np.ndarray:
+    return np.ascontiguousarray(np.asarray(cells, dtype=np.float64).reshape(-1, n_joints))
 
 
 def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
     """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
     q = np.asarray(q, float)
-    near = _influence(q, cells, p)
-    if near is None:
-        return np.zeros_like(q)
-    diff, d, f = near
-    u = diff / d[:, None]
-    return p.static_gain_nm_rad * cell_volume_rad3 * (f[:, None] * u).sum(axis=0)
+    total = influence_sum(q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad,
+                          1.0 / p.influence_radius_rad**2, False)
+    return p.static_gain_nm_rad * cell_volume_rad3 * total
 
 
 def unsigned_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
@@ -51,12 +40,9 @@ def unsigned_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volu
     without the cancellation of opposite cells, a risk measure that stays high when q is
     deep inside the C-obstacle (where F_RS from all sides cancels)."""
     q = np.asarray(q, float)
-    near = _influence(q, cells, p)
-    if near is None:
-        return np.zeros_like(q)
-    diff, d, f = near
-    u = np.abs(diff) / d[:, None]
-    return p.static_gain_nm_rad * cell_volume_rad3 * (f[:, None] * u).sum(axis=0)
+    total = influence_sum(q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad,
+                          1.0 / p.influence_radius_rad**2, True)
+    return p.static_gain_nm_rad * cell_volume_rad3 * total
 
 
 def cluster_centres(cells: np.ndarray, link_rad: float) -> np.ndarray:
@@ -132,10 +118,8 @@ class CForce:
         """K (-d d_M / dt) V: mean distance's rate of decrease along the mean unit vector."""
         if not (len(cells) and len(prev)):
             return None
-        away = q - cells
-        direction = (away / np.maximum(np.linalg.norm(away, axis=1), 1e-12)[:, None]).mean(axis=0)
-        d_now = np.linalg.norm(away, axis=1).mean()
-        d_before = np.linalg.norm(q - prev, axis=1).mean()
+        direction, d_now = mean_direction_and_distance(q, cells)
+        d_before = mean_distance(q, prev)
         return self.cfg.velocity_gain_nms_per_rad * (-(d_now - d_before) / self.dt_s) * direction
 
     def _pd_term(self, q, qdot, cells, prev, static) -> np.ndarray:
@@ -145,7 +129,7 @@ class CForce:
     def _within(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
         if len(cells) == 0:
             return cells
-        return cells[np.linalg.norm(cells - q, axis=1) < self.cfg.influence_radius_rad]
+        return cells_within(q, _cells(cells, q.shape[0]), self.cfg.influence_radius_rad)
 
     def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray, prev_cells: np.ndarray,
                   static: np.ndarray) -> np.ndarray:
