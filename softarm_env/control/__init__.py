@@ -1,5 +1,5 @@
-"""Controllers: pure numpy, never pybullet or gymnasium; inputs are joint state, models and
-the C-obstacle cells near q."""
+"""Controllers: numpy (the sums over cells compiled by numba), never pybullet or gymnasium;
+inputs are joint state, models and the C-obstacle cells near q."""
 
 from .arimoto import ArimotoController
 from .baseline import BaselineController, CObstacleSource, Command, baseline_from_config

@@ -1,7 +1,7 @@
 """Perception: C-space grid, manipulator depth tables, C-obstacle and distances.
 
-Pure numpy: nothing here imports pybullet or knows about rewards. Inputs are depth
-frames (metres, +inf where nothing was measured) and the arm's capsule model.
+numpy, its loops compiled by numba (kernels.py): nothing here imports pybullet or knows about
+rewards. Inputs are depth frames (metres, +inf where nothing was measured) and the arm's capsule model.
 """
 
 from .camera_model import PinholeCamera

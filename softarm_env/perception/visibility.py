@@ -1,4 +1,5 @@
-"""What the cameras' frames say about the space along each pixel's ray: pure numpy.
+"""What the cameras' frames say about the space along each pixel's ray: numpy, loops in
+perception.kernels.
 
 Per camera, each pixel is in one of three states:
 - **seen obstacle**: a person is the first surface, at depth O: free up to O, possibly

@@ -2,7 +2,7 @@
 
 Camera frames are due at the cameras' own rates; between frames the last C-obstacle holds.
 
-Owns the pybullet-side cameras and the pure-numpy perception objects; builds or loads the
+Owns the pybullet-side cameras and the numpy perception objects; builds or loads the
 cached depth tables at construction.
 """
 
