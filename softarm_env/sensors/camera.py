@@ -19,6 +19,7 @@ import numpy as np
 from ..config import CameraConfig
 from ..perception.camera_model import PinholeCamera
 from ..sim import PhysicsClient
+from .kernels import metric_depth, noisy_depth, segment_masks
 
 
 def pinhole_from_config(cfg: CameraConfig) -> PinholeCamera:
@@ -61,29 +62,21 @@ class DepthCamera:
         """Noise-free z-depth (H, W) in metres (+inf beyond range) and segmentation ids."""
         cfg = self.cfg
         z, seg = self.sim.render_depth(cfg.width_px, cfg.height_px, self.view, self.projection)
-        depth = cfg.far_m * cfg.near_m / (cfg.far_m - (cfg.far_m - cfg.near_m) * z)
-        depth[(z >= 1.0) | (depth > cfg.max_range_m)] = np.inf
-        return depth, seg
-
-    def noise_std_m(self, depth_m: np.ndarray) -> np.ndarray:
-        return self.cfg.noise_std_base_m + self.cfg.noise_std_per_m2 * depth_m**2
+        return metric_depth(z, cfg.far_m * cfg.near_m, cfg.far_m - cfg.near_m, cfg.far_m, cfg.max_range_m), seg
 
     def add_noise(self, depth_m: np.ndarray) -> np.ndarray:
-        """Seeded noise growing with depth, range limit (+inf), and dropout (NaN) pixels."""
-        finite = np.isfinite(depth_m)
-        noisy = depth_m + self.rng.standard_normal(depth_m.shape) * np.where(finite, self.noise_std_m(
-            np.where(finite, depth_m, 0.0)), 0.0)
-        dropped = self.rng.random(depth_m.shape) < self.cfg.dropout_probability
-        noisy[(noisy > self.cfg.max_range_m) | ~finite] = np.inf
-        noisy[dropped] = np.nan
-        return noisy
+        """Seeded noise of standard deviation noise_std_base_m + noise_std_per_m2 depth^2, range
+        limit (+inf), and dropout (NaN) pixels."""
+        cfg = self.cfg
+        normal = self.rng.standard_normal(depth_m.shape)
+        uniform = self.rng.random(depth_m.shape)
+        return noisy_depth(np.asarray(depth_m, dtype=np.float64), normal, uniform, cfg.noise_std_base_m,
+                           cfg.noise_std_per_m2, cfg.max_range_m, cfg.dropout_probability)
 
     def capture(self, obstacle_ids: Iterable[int], arm_id: int, arm_q_rad: np.ndarray) -> DepthFrame:
         """Take a frame now (the arm at arm_q_rad); returns the frame delivered after the
         camera's latency (the oldest in the buffer)."""
         depth, seg = self.render()
-        ids = np.fromiter(obstacle_ids, dtype=np.int64)
-        person = np.isin(seg, ids) if ids.size else np.zeros(seg.shape, dtype=bool)
-        self._buffer.append(DepthFrame(self.add_noise(depth), person, seg == arm_id,
-                                       np.array(arm_q_rad, dtype=float)))
+        person, arm = segment_masks(seg, np.fromiter(obstacle_ids, dtype=np.int64), int(arm_id))
+        self._buffer.append(DepthFrame(self.add_noise(depth), person, arm, np.array(arm_q_rad, dtype=float)))
         return self._buffer[0]
