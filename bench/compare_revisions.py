@@ -1,0 +1,115 @@
+"""Speed and episodes of this checkout against an earlier git revision, in one process.
+
+    python bench/compare_revisions.py --base bff5b2a [--steps 1500] [--repeats 3] [--episodes 8]
+
+The base revision's `softarm_env` is exported (git archive) into a temporary folder under
+another package name, and both envs run the "everything on" scene (two cameras, a person
+between random waypoints) in turns, the median of the repeats kept: a speed-up measured in
+one run, so machine noise hits both alike. Then `--episodes` episodes of the default random
+scenario distribution (random actions, 300 steps, seeds 0, 1, ...) run under both and are
+compared bit for bit: speed work must leave every episode as it was.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+import warnings
+from io import BytesIO
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = {"people": {"scenario": "random_waypoints"}}
+
+
+def load_base(revision: str, folder: Path):
+    """The base revision's env class, imported as package `softarm_base`."""
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "softarm_env"], check=True,
+                             capture_output=True).stdout
+    with tarfile.open(fileobj=BytesIO(archive)) as tar:
+        tar.extractall(folder, filter="data")
+    (folder / "softarm_env").rename(folder / "softarm_base")
+    for path in (folder / "softarm_base").rglob("*.py"):   # absolute self-imports would load this checkout
+        if any(line.lstrip().startswith(("from softarm_env", "import softarm_env")) for line in path.read_text().splitlines()):
+            raise RuntimeError(f"{path.name} of {revision} imports softarm_env by name; cannot load it beside this checkout")
+    sys.path.insert(0, str(folder))
+    return importlib.import_module("softarm_base.env").SoftArmHRCEnv
+
+
+def ms_per_step(env_class, steps: int) -> float:
+    env = env_class(config=SCENE)
+    rng = np.random.default_rng(0)
+    env.reset(seed=0)
+    actions = rng.uniform(-1, 1, (steps, 6)).astype(np.float32)
+    t0 = time.perf_counter()
+    for a in actions:
+        *_, terminated, truncated, _ = env.step(a)
+        if terminated or truncated:
+            env.reset()
+    elapsed = time.perf_counter() - t0
+    env.close()
+    return elapsed / steps * 1e3
+
+
+def episode(env_class, seed: int, steps: int = 300) -> np.ndarray:
+    """Observations, rewards, flags and the numeric info values of one run, flattened."""
+    env = env_class()
+    rng = np.random.default_rng(seed)
+    obs, _ = env.reset(seed=seed)
+    out = [np.ravel(obs)]
+    for _ in range(steps):
+        obs, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
+        out += [np.ravel(obs), [reward, terminated, truncated]]
+        out += [np.ravel(np.asarray(info[k], dtype=float)) for k in sorted(info)
+                if isinstance(info[k], (bool, int, float, np.ndarray, np.number))]
+        if terminated or truncated:
+            obs, _ = env.reset()
+            out.append(np.ravel(obs))
+    env.close()
+    return np.concatenate([np.asarray(x, dtype=float).ravel() for x in out])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--base", required=True, help="git revision to compare with (a commit, tag or branch)")
+    parser.add_argument("--steps", type=int, default=1500)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--episodes", type=int, default=8)
+    args = parser.parse_args()
+    if args.steps < 1 or args.repeats < 1 or args.episodes < 0:
+        parser.error(f"--steps {args.steps} and --repeats {args.repeats} must be >= 1, --episodes {args.episodes} >= 0")
+    warnings.simplefilter("ignore")
+    from softarm_env.env import SoftArmHRCEnv as Current
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            Base = load_base(args.base, Path(tmp))
+        except subprocess.CalledProcessError as exc:
+            sys.exit(f"cannot export revision {args.base!r}: {exc.stderr.decode().strip()}")
+        except RuntimeError as exc:
+            sys.exit(str(exc))
+        times = {"base": [], "current": []}
+        for _ in range(args.repeats):
+            times["base"].append(ms_per_step(Base, args.steps))
+            times["current"].append(ms_per_step(Current, args.steps))
+        base, current = np.median(times["base"]), np.median(times["current"])
+        print(f"{'revision':<24} {'ms/step':>8} {'steps/s':>8}")
+        print(f"{args.base:<24} {base:>8.3f} {1e3 / base:>8.0f}")
+        print(f"{'this checkout':<24} {current:>8.3f} {1e3 / current:>8.0f}")
+        print(f"speed-up {base / current:.2f}x (median of {args.repeats}, {args.steps} steps each, everything on)")
+        different = [s for s in range(args.episodes) if not np.array_equal(episode(Base, s), episode(Current, s),
+                                                                            equal_nan=True)]
+        if args.episodes:
+            print(f"{args.episodes} episodes of the default distribution: "
+                  + ("identical bit for bit" if not different else f"DIFFERENT for seeds {different}"))
+    print(f"reproduce: python {' '.join(sys.argv)}")
+
+
+if __name__ == "__main__":
+    main()
