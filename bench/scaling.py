@@ -5,7 +5,7 @@ cameras, C-obstacle, MD C-force + CF-VST, residual mode), all in one run.
     python bench/scaling.py [--steps 1500] [--out docs/figures/step_time_scaling.png]
 
 Prints a Markdown table (ms per step, and relative to the smallest scene) and writes a PNG.
-The first run at 160x120 builds and caches its two depth tables (about a minute each).
+The first run at 160x120 builds and caches its two depth tables (about 17 s each here).
 """
 
 from __future__ import annotations
