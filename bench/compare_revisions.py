@@ -7,7 +7,7 @@ another package name, and both envs run the "everything on" scene (two cameras, 
 between random waypoints) in turns, the median of the repeats kept: a speed-up measured in
 one run, so machine noise hits both alike. Then `--episodes` episodes of the default random
 scenario distribution (random actions, 300 steps, seeds 0, 1, ...) run under both and are
-compared bit for bit: speed work must leave every episode as it was.
+compared byte for byte (signs of zero included): speed work must leave every episode as it was.
 """
 
 from __future__ import annotations
@@ -34,7 +34,10 @@ def load_base(revision: str, folder: Path):
     archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "softarm_env"], check=True,
                              capture_output=True).stdout
     with tarfile.open(fileobj=BytesIO(archive)) as tar:
-        tar.extractall(folder, filter="data")
+        if hasattr(tarfile, "data_filter"):   # Python >= 3.10.12 / 3.11.4
+            tar.extractall(folder, filter="data")
+        else:
+            tar.extractall(folder)
     (folder / "softarm_env").rename(folder / "softarm_base")
     for path in (folder / "softarm_base").rglob("*.py"):   # absolute self-imports would load this checkout
         if any(line.lstrip().startswith(("from softarm_env", "import softarm_env")) for line in path.read_text().splitlines()):
@@ -95,6 +98,7 @@ def main() -> None:
         except RuntimeError as exc:
             sys.exit(str(exc))
         times = {"base": [], "current": []}
+        ms_per_step(Base, 50), ms_per_step(Current, 50)   # warm-up: tables loaded, kernels compiled
         for _ in range(args.repeats):
             times["base"].append(ms_per_step(Base, args.steps))
             times["current"].append(ms_per_step(Current, args.steps))
@@ -103,8 +107,7 @@ def main() -> None:
         print(f"{args.base:<24} {base:>8.3f} {1e3 / base:>8.0f}")
         print(f"{'this checkout':<24} {current:>8.3f} {1e3 / current:>8.0f}")
         print(f"speed-up {base / current:.2f}x (median of {args.repeats}, {args.steps} steps each, everything on)")
-        different = [s for s in range(args.episodes) if not np.array_equal(episode(Base, s), episode(Current, s),
-                                                                            equal_nan=True)]
+        different = [s for s in range(args.episodes) if episode(Base, s).tobytes() != episode(Current, s).tobytes()]
         if args.episodes:
             print(f"{args.episodes} episodes of the default distribution: "
                   + ("identical bit for bit" if not different else f"DIFFERENT for seeds {different}"))

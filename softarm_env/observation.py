@@ -108,7 +108,7 @@ class ObservationSpec:
         """The observation (float32) for these readings, clipped to the bounds."""
         obs = np.empty(self.low.shape[0])
         for slot, where in zip(self.slots, self._slice_list):
-            obs[where] = slot.read(readings)
+            obs[where] = np.ravel(slot.read(readings))
         if not np.isfinite(obs).all():
             obs = np.nan_to_num(obs, posinf=self.max_range_m, neginf=-self.max_range_m)
         return np.clip(obs, self.low, self.high).astype(np.float32)

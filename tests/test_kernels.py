@@ -1,6 +1,7 @@
-"""The compiled perception loops (softarm_env/perception/kernels.py) against their plain
-definitions. That they give the same bits as the numpy they replaced is checked by the
-reference episodes (test_structure.py); here: that they compute the right thing."""
+"""The compiled loops (softarm_env/*/kernels.py) against their plain definitions. That they
+give the same bits as the numpy they replaced is checked by the reference episodes
+(test_structure.py); here: that they compute the right thing, and that the tables read in
+place of casts give the casts' own bits."""
 
 from __future__ import annotations
 
@@ -96,11 +97,113 @@ def test_pixel_of_a_pixel_ray_is_that_pixel():
     assert CAMERA.pixel_of(np.concatenate([behind, outside]))[1].tolist() == [-1, -1]
 
 
-def test_sphere_exit_table_gives_each_ray_its_own_value():
-    centre, radius = np.array([0.0, 0.0, 0.5]), 0.8
-    every = ray_sphere_exit(np.asarray(CAMERA.position_m), CAMERA.ray_directions(), centre, radius)
-    for rays in (np.array([5]), np.array([0, 7, 100]), np.arange(CAMERA.n_pixels)):
-        np.testing.assert_allclose(camera_sphere_exit(CAMERA, centre, radius, rays), every[rays], rtol=0, atol=1e-12)
+def test_tables_read_for_a_cast_give_the_cast_bits():
+    """The sphere exits and the fixed parts' sides are read from per-pixel tables; for any
+    subset of pixels they must be the bits of casting those pixels themselves."""
+    from softarm_env.config import EnvConfig
+    from softarm_env.perception.depth_table import arm_sides_m
+    from softarm_env.robot import ArmKinematics
+    from softarm_env.sensors.camera import pinhole_from_config
+    kin = ArmKinematics(EnvConfig().arm)
+    camera = pinhole_from_config(EnvConfig().perception.cameras[0])
+    centre, radius = kin.reach_sphere()
+    fixed = arm_sides_m(kin, camera, np.zeros(3), 0.0, moving=False)
+    rng = np.random.default_rng(0)
+    for size in (1, 2, 3, 40, 700):
+        rays = np.sort(rng.choice(camera.n_pixels, size, replace=False))
+        cast = ray_sphere_exit(np.asarray(camera.position_m), camera.ray_directions()[rays], centre, radius)
+        assert camera_sphere_exit(camera, centre, radius, rays).tobytes() == cast.tobytes()
+        q = rng.uniform(kin.lower_limit_rad, kin.upper_limit_rad)
+        direct = arm_sides_m(kin, camera, q, pixels=rays)
+        read = arm_sides_m(kin, camera, q, pixels=rays, fixed_sides_m=fixed)
+        assert all(a.tobytes() == b.tobytes() for a, b in zip(direct, read))
+
+
+def test_c_force_sums_are_numpy_sums():
+    from softarm_env.control import kernels as ck
+    rng = np.random.default_rng(1)
+    for k in (1, 7, 8, 9, 130, 1000):
+        q, cells = rng.normal(size=3), rng.normal(size=(k, 3))
+        d = np.linalg.norm(q - cells, axis=1)
+        direction, mean_d = ck.mean_direction_and_distance(q, cells)
+        assert mean_d == d.mean() and ck.mean_distance(q, cells) == d.mean()
+        assert direction.tobytes() == ((q - cells) / d[:, None]).mean(axis=0).tobytes()
+        assert np.array_equal(ck.cells_near(q, cells, 1.0), cells[d < 1.0])
+    # only the cells within the radius count; none: zeros
+    q = np.zeros(3)
+    far = np.array([[2.0, 0.0, 0.0]])
+    assert ck.influence_sum(q, far, 0.5, 0.01, 1 / 0.25, False).tolist() == [0.0, 0.0, 0.0]
+    near = np.array([[0.2, 0.0, 0.0], [-0.2, 0.0, 0.0]])
+    signed = ck.influence_sum(q, near, 0.5, 0.01, 1 / 0.25, False)
+    unsigned = ck.influence_sum(q, near, 0.5, 0.01, 1 / 0.25, True)
+    assert signed[0] == pytest.approx(0.0) and unsigned[0] == pytest.approx(2 * (1 / 0.04 - 4.0))
+
+
+def test_person_pose_kernel_keeps_the_arm_lengths_and_points_parts_along_them():
+    """Horizontal reaches. For reaches up or down the people model's elbow offset,
+    (0, 0, -1) - u_z u, is not perpendicular to the reach u and the limbs' lengths drift: a
+    known flaw of the model, kept so that episodes stay as they were recorded."""
+    from softarm_env.world.pose_kernels import PART_ORDER, person_part_poses, quat_z_to_rows
+    rng = np.random.default_rng(2)
+    shoulder = np.tile([0.5, 0.6, 1.3], (50, 1))
+    wrist = shoulder + rng.normal(scale=0.6, size=(50, 3)) * [1.0, 1.0, 0.0]   # some beyond reach
+    facing = -shoulder[:, :2] / np.linalg.norm(shoulder[:, :2], axis=1, keepdims=True)
+    half = np.arctan2(facing[:, 1], facing[:, 0]) / 2
+    upper, fore = 0.28, 0.26
+    pos, quat = person_part_poses(shoulder, wrist, facing, np.sin(half), np.cos(half), upper, fore, upper**2,
+                                  upper**2 - fore**2, 0.1, 0.3, 0.1, 0.05, 0.45)
+    upper_mid, fore_mid = pos[:, PART_ORDER.index("upper_arm")], pos[:, PART_ORDER.index("forearm")]
+    elbow = 2 * upper_mid - shoulder
+    hand = 2 * fore_mid - elbow
+    np.testing.assert_allclose(np.linalg.norm(elbow - shoulder, axis=1), upper, atol=1e-9)
+    assert np.all(np.linalg.norm(hand - elbow, axis=1) <= fore + 1e-9)
+    # each limb's quaternion turns the local z axis onto the limb
+    for name, a, b in (("upper_arm", shoulder, elbow), ("forearm", elbow, hand)):
+        q = quat[:, PART_ORDER.index(name)]
+        x, y, z, w = q.T
+        z_axis = np.stack([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)], axis=1)
+        direction = (b - a) / np.linalg.norm(b - a, axis=1, keepdims=True)
+        np.testing.assert_allclose(z_axis, direction, atol=1e-9)
+    assert quat_z_to_rows(np.array([[0.0, 0.0, -1.0]])).tolist() == [[1.0, 0.0, 0.0, 0.0]]   # half-turn
+
+
+def test_camera_kernels():
+    from softarm_env.sensors.kernels import metric_depth, noisy_depth, segment_masks
+    z = np.array([[0.0, 0.5, 1.0]])
+    near, far = 0.1, 5.0
+    depth = metric_depth(z, far * near, far - near, far, 4.0)
+    assert depth[0, 0] == pytest.approx(near) and depth[0, 2] == np.inf
+    assert depth[0, 1] == pytest.approx(far * near / (far - (far - near) * 0.5))
+    assert metric_depth(np.array([[0.99]]), far * near, far - near, far, 1.0)[0, 0] == np.inf   # beyond range
+    person, arm = segment_masks(np.array([[3, 5, -1, 7]]), np.array([5, 7]), 3)
+    assert person.tolist() == [[False, True, False, True]] and arm.tolist() == [[True, False, False, False]]
+    rng = np.random.default_rng(3)
+    flat = np.full((200, 200), 2.0)
+    noisy = noisy_depth(flat, rng.standard_normal(flat.shape), rng.random(flat.shape), 0.01, 0.002, 4.0, 0.1)
+    dropped = np.isnan(noisy)
+    assert 0.08 < dropped.mean() < 0.12
+    assert np.std(noisy[~dropped]) == pytest.approx(0.01 + 0.002 * 4.0, rel=0.05)
+    assert noisy_depth(np.array([[np.inf, 3.99]]), np.array([[0.0, 10.0]]), np.ones((1, 2)), 0.01, 0.0, 4.0, 0.0
+                       ).tolist() == [[np.inf, np.inf]]   # no return stays none; noise beyond range is none
+
+
+def test_query_of_cells_outside_the_grid_is_refused():
+    from softarm_env.perception import CObstacleMap
+    from softarm_env.config import EnvConfig
+    from softarm_env.perception import CSpaceGrid
+    from softarm_env.perception.depth_table import ManipulatorDepthTable
+    grid = CSpaceGrid(np.zeros(3), np.ones(3), np.full(3, 0.5))   # 27 cells
+    n, p = grid.n_cells, CAMERA.n_pixels
+    empty = ManipulatorDepthTable(CAMERA, grid, np.zeros(n + 1, np.int64), np.empty(0, np.uint16), np.empty(0, np.uint16),
+                                  np.empty(0, np.uint16), np.ones(n, bool), np.zeros(p + 1, np.int64),
+                                  np.empty(0, np.uint32), np.empty(0, np.uint16))
+    cmap = CObstacleMap([empty], 0.05)
+    cmap.set_frames([np.full(p, 1.0)])
+    assert cmap.query_cells(np.array([0, 26])).in_obstacle.tolist() == [False, False]
+    with pytest.raises(IndexError, match="27"):
+        cmap.query_cells(np.array([3, 27]))
+    with pytest.raises(IndexError, match=r"\[-1\]"):
+        cmap.query_cells(np.array([-1]))
 
 
 def test_membership_and_d_min_memos_over_a_small_table():
@@ -125,3 +228,22 @@ def test_membership_and_d_min_memos_over_a_small_table():
     dm = np.array([[0.1, 0.5], [0.3, 0.2]])
     assert kernels.combined_d_min(dm, full_view, np.zeros(2, bool), np.array([0, 1])).tolist() == [0.1, 0.5]
     assert kernels.combined_d_min(dm, np.zeros((2, 2), bool), np.zeros(2, bool), np.array([0])).tolist() == [0.1]
+
+
+def test_cell_sides_combine_a_cells_arm_with_the_floor_maps():
+    from softarm_env.config import EnvConfig
+    from softarm_env.perception import CSpaceGrid
+    from softarm_env.perception.depth_table import build_table
+    from softarm_env.perception.kernels import cell_sides_m
+    from softarm_env.robot import ArmKinematics
+    kin = ArmKinematics(EnvConfig().arm)
+    camera = PinholeCamera((2.0, 0.0, 1.5), (0.0, 0.0, 0.5), (0.0, 0.0, 1.0), 60.0, 16, 12, 0.05, 5.0)
+    grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.full(3, 0.8))
+    table = build_table(kin, camera, grid, 0.02, progress=False)
+    rng = np.random.default_rng(4)
+    near_floor, far_floor = rng.uniform(1, 3, camera.n_pixels), rng.uniform(1, 3, camera.n_pixels)
+    for cell in rng.choice(grid.n_cells, 10, replace=False):
+        near, far = cell_sides_m(table.cell_offsets, table.pixel, table.front_mm, table.back_mm, int(cell),
+                                 near_floor, far_floor)
+        assert np.array_equal(near, np.minimum(table.near_side_m(cell), near_floor))
+        assert np.array_equal(far, np.maximum(table.far_side_m(cell), far_floor))

@@ -19,6 +19,8 @@ def test_episodes_equal_the_recording_made_before_the_redesign(case):
     reference = np.load(PATH)
     for key, value in record(case).items():
         np.testing.assert_array_equal(value, reference[key], err_msg=key)
+        # bit for bit: the sign of zero and NaN payloads too
+        assert value.dtype == reference[key].dtype and value.tobytes() == reference[key].tobytes(), key
 
 
 def test_only_the_sim_module_talks_to_pybullet():

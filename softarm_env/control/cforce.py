@@ -20,7 +20,7 @@ import numpy as np
 
 from ..config import CForceConfig
 from ..names import CFORCE_VARIANTS
-from .kernels import cells_within, influence_sum, mean_direction_and_distance, mean_distance
+from .kernels import cells_near, influence_sum, mean_direction_and_distance, mean_distance
 
 
 def _cells(cells: np.ndarray, n_joints: int) -> np.ndarray:
@@ -129,7 +129,7 @@ class CForce:
     def _within(self, q: np.ndarray, cells: np.ndarray) -> np.ndarray:
         if len(cells) == 0:
             return cells
-        return cells_within(q, _cells(cells, q.shape[0]), self.cfg.influence_radius_rad)
+        return cells_near(q, _cells(cells, q.shape[0]), self.cfg.influence_radius_rad)
 
     def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray, prev_cells: np.ndarray,
                   static: np.ndarray) -> np.ndarray:

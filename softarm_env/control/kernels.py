@@ -2,20 +2,21 @@
 
 Each loop does the numpy expression it replaced in the same order, so results are bit for
 bit the same: a row's squared norm sums its joints in order; a sum over cells along axis 0
-adds the rows in order (numpy's add.reduce over a non-contiguous axis); the sum of a 1-D
-array is numpy's pairwise sum (blocks of eight partial sums); a mean is that sum over the
-count. Shapes: q (N,), cells (K, N), for any number of joints N.
+adds the rows in order to +0.0 (numpy's add.reduce over a non-contiguous axis); the sum of a
+1-D array is +0.0 plus numpy's pairwise sum (blocks of eight partial sums); a mean is that
+sum over the count. Shapes: q (N,), cells (K, N), N < 8 joints (from 8 terms on, numpy sums a
+row pairwise too).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from ..compiled import compiled
 
 _BLOCK = 128   # numpy's PW_BLOCKSIZE
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _block_sum(a: np.ndarray, start: int, n: int) -> float:
     """numpy's pairwise sum of a block of n <= 128 values: eight partial sums."""
     if n < 8:
@@ -36,7 +37,7 @@ def _block_sum(a: np.ndarray, start: int, n: int) -> float:
     return res
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _pairwise_sum(a: np.ndarray, start: int, n: int) -> float:
     """numpy's pairwise sum of a[start:start + n]: blocks of at most 128, halves (rounded
     down to a multiple of 8) added left + right. Iterative (numba's cache and recursion
@@ -67,7 +68,7 @@ def _pairwise_sum(a: np.ndarray, start: int, n: int) -> float:
     return values[0]
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _distances(q: np.ndarray, cells: np.ndarray) -> np.ndarray:
     """|q - c_i| (K,): each row's squares summed in joint order, then the square root."""
     out = np.empty(cells.shape[0])
@@ -80,21 +81,20 @@ def _distances(q: np.ndarray, cells: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True, nogil=True)
-def cells_within(q: np.ndarray, cells: np.ndarray, radius_rad: float) -> np.ndarray:
+@compiled
+def cells_near(q: np.ndarray, cells: np.ndarray, radius_rad: float) -> np.ndarray:
     """The cells (M, N) closer to q than radius_rad, in order."""
     return cells[_distances(q, cells) < radius_rad]
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def influence_sum(q: np.ndarray, cells: np.ndarray, radius_rad: float, min_distance_rad: float,
                   inv_radius_sq: float, unsigned: bool) -> np.ndarray:
     """sum_i f(d_i) u_i (N,) over the cells within radius_rad of q, u_i = (q - c_i) / d_i
     (|q - c_i| / d_i if unsigned), f(d) = 1 / max(d, min)^2 - inv_radius_sq; zeros if none."""
     n = q.shape[0]
     d = _distances(q, cells)
-    out = np.zeros(n)
-    first = True
+    out = np.zeros(n)   # numpy's sums start from +0.0 (which a sum of -0.0 terms shows)
     for i in range(cells.shape[0]):
         if not d[i] < radius_rad:
             continue
@@ -103,29 +103,26 @@ def influence_sum(q: np.ndarray, cells: np.ndarray, radius_rad: float, min_dista
         d_safe = max(d[i], 1e-12)
         for j in range(n):
             diff = q[j] - cells[i, j]
-            u = (np.abs(diff) if unsigned else diff) / d_safe
-            out[j] = f * u if first else out[j] + f * u
-        first = False
+            out[j] += f * ((np.abs(diff) if unsigned else diff) / d_safe)
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def mean_direction_and_distance(q: np.ndarray, cells: np.ndarray) -> tuple[np.ndarray, float]:
-    """Mean of the unit vectors (q - c_i) / max(d_i, 1e-12) (N,) and mean distance d_i (m)
+    """Mean of the unit vectors (q - c_i) / max(d_i, 1e-12) (N,) and mean distance d_i (rad)
     over the cells (K >= 1)."""
     n, k = q.shape[0], cells.shape[0]
     d = _distances(q, cells)
-    total = np.empty(n)
+    total = np.zeros(n)
     for i in range(k):
         d_safe = max(d[i], 1e-12)
         for j in range(n):
-            u = (q[j] - cells[i, j]) / d_safe
-            total[j] = u if i == 0 else total[j] + u
-    return total / k, _pairwise_sum(d, 0, k) / k
+            total[j] += (q[j] - cells[i, j]) / d_safe
+    return total / k, (0.0 + _pairwise_sum(d, 0, k)) / k
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def mean_distance(q: np.ndarray, cells: np.ndarray) -> float:
     """Mean distance (rad) from q to the cells (K >= 1)."""
     d = _distances(q, cells)
-    return _pairwise_sum(d, 0, d.shape[0]) / d.shape[0]
+    return (0.0 + _pairwise_sum(d, 0, d.shape[0])) / d.shape[0]

@@ -51,6 +51,8 @@ class PinholeCamera:
         right = np.cross(forward, np.asarray(self.up, float))
         right /= np.linalg.norm(right)
         up = np.cross(right, forward)
+        for axis in (forward, right, up):
+            axis.setflags(write=False)
         return forward, right, up
 
     @cached_property
@@ -70,7 +72,9 @@ class PinholeCamera:
         cols = (2.0 * np.arange(self.width_px) / self.width_px - 1.0) * tan_v * self.aspect
         rows = (1.0 - 2.0 * (np.arange(self.height_px) + 1.0) / self.height_px) * tan_v
         x, y = np.meshgrid(cols, rows)
-        return (forward[None, :] + x.reshape(-1, 1) * right[None, :] + y.reshape(-1, 1) * up[None, :])
+        rays = forward[None, :] + x.reshape(-1, 1) * right[None, :] + y.reshape(-1, 1) * up[None, :]
+        rays.setflags(write=False)
+        return rays
 
     def view_components(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Components (...,) along the forward (z-depth), right and image-up axes of world
@@ -85,7 +89,7 @@ class PinholeCamera:
         tan_v = self.tan_half_fov
         row, col = image_coords(depth.reshape(-1), right.reshape(-1), up.reshape(-1),
                                 tan_v * self.aspect, tan_v, self.width_px, self.height_px)
-        return row.reshape(depth.shape), col.reshape(depth.shape), depth
+        return row.reshape(depth.shape)[()], col.reshape(depth.shape)[()], depth   # [()]: a scalar for one point
 
     def pixel_of(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Depth (N,) of points (N, 3) and the flat index (N,) of the pixel each falls in,

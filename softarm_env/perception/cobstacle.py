@@ -152,8 +152,15 @@ class CObstacleMap:
         return combined_d_min(self._memo_d, self._full_view, self._empty, np.arange(self.grid.n_cells))
 
     def query_cells(self, cells: np.ndarray, with_d_min: bool = True) -> NeighbourhoodResult:
-        """Membership and (if with_d_min; else NaN) d_min of the given cells."""
-        cells = np.asarray(cells, dtype=np.int64)
+        """Membership and (if with_d_min; else NaN) d_min of the given cells (flat indices)."""
+        cells = np.asarray(cells, dtype=np.int64).reshape(-1)
+        if cells.size and (cells.min() < 0 or cells.max() >= self.grid.n_cells):
+            bad = cells[(cells < 0) | (cells >= self.grid.n_cells)]
+            raise IndexError(f"cell indices {bad[:5].tolist()} are outside the grid's {self.grid.n_cells} cells")
+        return self._query(cells, with_d_min)
+
+    def _query(self, cells: np.ndarray, with_d_min: bool) -> NeighbourhoodResult:
+        """query_cells of valid int64 cells (the compiled loops do not check bounds)."""
         self._fill_membership(cells)
         in_obs = combined_membership(self._memo_in, self._full_view, self._empty, cells)
         if with_d_min:
@@ -169,7 +176,7 @@ class CObstacleMap:
         centre of q's cell if snap, which is memoised and cheaper)."""
         cells = (self.grid.cell_neighbourhood(self.grid.nearest_cell(q), radius_rad) if snap
                  else self.grid.neighbourhood(q, radius_rad))
-        return self.query_cells(cells, with_d_min)
+        return self._query(cells, with_d_min)
 
     @property
     def empty(self) -> bool:

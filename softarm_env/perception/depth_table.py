@@ -28,7 +28,7 @@ from tqdm import tqdm
 from ..robot.kinematics import MOVING_CAPSULES, ArmKinematics
 from .camera_model import PinholeCamera
 from .grid import CSpaceGrid
-from .raycast import ray_capsule_interval
+from .raycast import ray_capsule_interval, rows_cast_alike
 
 FORMAT_VERSION = 1
 _ARRAYS = ("cell_offsets", "pixel", "front_mm", "back_mm", "full_view", "pixel_offsets",
@@ -186,14 +186,12 @@ def arm_sides_m(kin: ArmKinematics, camera: PinholeCamera, q_rad: np.ndarray, gr
     pixels if None).
 
     fixed_sides_m: this function's result for every pixel with moving=False at the same
-    growth, if the caller keeps it; its pixels are then read, not cast again. A pixel's
-    values are those of casting it with any other rays (numpy's matrix product gives a row
-    the same bits whichever rows it is computed with), but not alone: a product of one row
-    takes another path, so a lone pixel is always cast."""
+    growth, if the caller keeps it; its pixels are then read, not cast again, where that
+    gives the same bits (raycast.rows_cast_alike)."""
     caps = kin.capsules(np.asarray(q_rad, float)[None])
     rays = camera.ray_directions() if pixels is None else camera.ray_directions()[pixels]
     origin = np.asarray(camera.position_m, float)
-    read_fixed = fixed_sides_m is not None and (pixels is None or len(pixels) != 1)
+    read_fixed = fixed_sides_m is not None and rows_cast_alike(len(rays))
     if read_fixed:
         front, back = ((side.copy() if pixels is None else side[pixels]) for side in fixed_sides_m)
     else:

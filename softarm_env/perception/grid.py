@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kernels import cells_within
+from .kernels import grid_cells_within
 
 
 class CSpaceGrid:
@@ -38,10 +38,14 @@ class CSpaceGrid:
         return np.clip(idx, 0, np.array(self.shape) - 1)
 
     def nearest_cell(self, q: np.ndarray) -> int:
-        """Flat index of the cell nearest to q (3,) (as nearest_index, in plain floats)."""
-        (n0, n1, n2), flat = self.shape, 0
-        for qj, lo, step, n in zip(np.asarray(q, float).tolist(), self._lower, self._step, (n0, n1, n2)):
-            flat = flat * n + min(max(round((qj - lo) / step), 0), n - 1)   # round: half to even, as np.rint
+        """Flat index of the cell nearest to q (as nearest_index; in plain floats, which is
+        quicker for one q, unless a coordinate is not finite or far off the grid)."""
+        index = [(qj - lo) / step for qj, lo, step in zip(np.asarray(q, float).tolist(), self._lower, self._step)]
+        if not all(abs(x) < 1e15 for x in index):   # NaN, inf, or beyond an exact int
+            return int(np.ravel_multi_index(tuple(self.nearest_index(q)), self.shape))
+        flat = 0
+        for x, n in zip(index, self.shape):
+            flat = flat * n + min(max(round(x), 0), n - 1)   # round: half to even, as np.rint
         return flat
 
     def _stencil(self, radius_rad: float) -> np.ndarray:
@@ -60,8 +64,8 @@ class CSpaceGrid:
         """Flat indices of the cells whose centre lies within radius_rad of q (joint-space
         Euclidean norm), sorted."""
         q = np.asarray(q, float)
-        return cells_within(self.nearest_index(q), self._stencil(radius_rad), self._shape_array, self.lower_rad,
-                            self.step_rad, q, float(radius_rad))
+        return grid_cells_within(self.nearest_index(q), self._stencil(radius_rad), self._shape_array, self.lower_rad,
+                                 self.step_rad, q, float(radius_rad ** 2))
 
     def cell_neighbourhood(self, cell: int, radius_rad: float) -> np.ndarray:
         """Flat indices of the cells within radius_rad of the centre of `cell` (memoised:

@@ -13,12 +13,12 @@ in numpy and is passed in. Notes on orders that matter:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from ..compiled import compiled
 
 MM_TO_M_F32 = np.float32(1e-3)
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def fill_membership(cell_offsets: np.ndarray, pixel: np.ndarray, back_mm: np.ndarray,
                     threshold_m: np.ndarray, cells: np.ndarray, memo: np.ndarray) -> None:
     """For each cell of `cells` (K,) whose memo (int8 (N,)) is still -1: 1 if some table
@@ -36,7 +36,7 @@ def fill_membership(cell_offsets: np.ndarray, pixel: np.ndarray, back_mm: np.nda
         memo[c] = hit
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def fill_d_min(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray, frame_m: np.ndarray,
                cells: np.ndarray, memo: np.ndarray) -> None:
     """For each cell of `cells` (K,) whose memo (float64 (N,)) is NaN: the smallest
@@ -53,7 +53,7 @@ def fill_d_min(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray
         memo[c] = best
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _capsule_prep(p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     axis = p1 - p0
     den = np.empty(axis.shape[0])
@@ -62,7 +62,7 @@ def _capsule_prep(p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return axis, den
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _gap(p0: np.ndarray, axis: np.ndarray, den: np.ndarray, radius_m: np.ndarray,
          x: float, y: float, z: float) -> float:
     best = np.inf
@@ -77,7 +77,7 @@ def _gap(p0: np.ndarray, axis: np.ndarray, den: np.ndarray, radius_m: np.ndarray
     return best
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def capsule_gaps_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Gap (N,) in m from each point (N, 3) to the nearest capsule p0 -> p1 (S, 3), radii
     (S,); negative inside."""
@@ -88,7 +88,7 @@ def capsule_gaps_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points:
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def min_capsule_gap_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray) -> float:
     """Smallest gap (m) of capsule_gaps_m over the points (+inf without points)."""
     axis, den = _capsule_prep(p0, p1)
@@ -100,7 +100,7 @@ def min_capsule_gap_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, poin
     return best
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def capsule_intervals(dd: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.ndarray, mu: np.ndarray,
                       mm: np.ndarray, mm1: np.ndarray, length_m: np.ndarray,
                       radius_m: float) -> tuple[np.ndarray, np.ndarray]:
@@ -135,7 +135,7 @@ def capsule_intervals(dd: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.nd
     return front, back
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _row_col(depth: float, right: float, up: float, x_scale: float, y_scale: float, width_px: int,
              height_px: int) -> tuple[float, float]:
     x = right / depth / x_scale
@@ -143,7 +143,7 @@ def _row_col(depth: float, right: float, up: float, x_scale: float, y_scale: flo
     return (1.0 - y) * 0.5 * height_px - 1.0, (x + 1.0) * 0.5 * width_px
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def image_coords(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float,
                  width_px: int, height_px: int) -> tuple[np.ndarray, np.ndarray]:
     """Fractional (row, col) (N,) of points with z-depth, right and up components (N,)
@@ -155,7 +155,7 @@ def image_coords(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: 
     return row, col
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def pixels_of(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float,
               width_px: int, height_px: int, near_m: float) -> np.ndarray:
     """Flat index (N,) of the pixel nearest (half to even) to each point's image (as
@@ -170,7 +170,7 @@ def pixels_of(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: flo
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def ray_samples(origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.ndarray,
                 fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Ray parameters t (R, S) = t0 + (t_end - t0) * fractions and the points (R * S, 3)
@@ -188,7 +188,7 @@ def ray_samples(origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.
     return t, pts
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def mark_seen_free(depth: np.ndarray, pix: np.ndarray, clear_m: np.ndarray, tolerance_m: float,
                    free: np.ndarray) -> None:
     """free[i] |= point i lies in front of its pixel's clear-until depth (flat (P,)) less
@@ -199,7 +199,7 @@ def mark_seen_free(depth: np.ndarray, pix: np.ndarray, clear_m: np.ndarray, tole
             free[i] = True
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def mark_seen_person(depth: np.ndarray, pix: np.ndarray, person_m: np.ndarray, band_m: float,
                      person: np.ndarray) -> None:
     """person[i] |= point i lies within band_m of the seen person's depth at its pixel."""
@@ -209,7 +209,7 @@ def mark_seen_person(depth: np.ndarray, pix: np.ndarray, person_m: np.ndarray, b
             person[i] = True
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def first_unseen(t: np.ndarray, free: np.ndarray, person: np.ndarray, zone_near: np.ndarray,
                  zone_far: np.ndarray, margin_m: float, clearance_m: float) -> tuple[np.ndarray, np.ndarray]:
     """(U, S) (R,) of shadow rays sampled at t (R, K) (visibility._shadow_starts): the last
@@ -233,7 +233,7 @@ def first_unseen(t: np.ndarray, free: np.ndarray, person: np.ndarray, zone_near:
     return u, start
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def min_filter_3x3(u: np.ndarray) -> np.ndarray:
     """3x3 minimum filter of u (H, W) over the pixels that exist (NaN spreads, as np.minimum),
     as a row pass then a column pass (a minimum does not depend on the order)."""
@@ -261,7 +261,7 @@ def min_filter_3x3(u: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def clear_until(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray,
                 fill_from_neighbours: bool) -> np.ndarray:
     """Per pixel (H, W) the depth (m) up to which the ray is seen free of people
@@ -297,7 +297,7 @@ def clear_until(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_ba
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def cell_sides_m(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray, back_mm: np.ndarray,
                  cell: int, near_floor_m: np.ndarray, far_floor_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(near side, far side) (P,) in m of one table cell's arm, each combined with a floor
@@ -312,14 +312,16 @@ def cell_sides_m(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarr
     return near, far
 
 
-@njit(cache=True, nogil=True)
-def cells_within(centre_index: np.ndarray, stencil: np.ndarray, shape: np.ndarray, lower_rad: np.ndarray,
-                 step_rad: np.ndarray, q_rad: np.ndarray, radius_rad: float) -> np.ndarray:
+@compiled
+def grid_cells_within(centre_index: np.ndarray, stencil: np.ndarray, shape: np.ndarray, lower_rad: np.ndarray,
+                      step_rad: np.ndarray, q_rad: np.ndarray, radius_sq_rad2: float) -> np.ndarray:
     """Flat indices (sorted) of the grid cells centre_index + stencil (M, 3) that lie on the
-    grid and whose centre lower + index * step is within radius_rad of q (CSpaceGrid.neighbourhood)."""
+    grid and whose centre lower + index * step is within sqrt(radius_sq_rad2) of q
+    (CSpaceGrid.neighbourhood; the square comes from Python's **, libm's pow, which is not
+    always numba's x * x)."""
     out = np.empty(stencil.shape[0], dtype=np.int64)
     n = 0
-    rr = radius_rad ** 2
+    rr = radius_sq_rad2
     for m in range(stencil.shape[0]):
         i0, i1, i2 = centre_index[0] + stencil[m, 0], centre_index[1] + stencil[m, 1], centre_index[2] + stencil[m, 2]
         if i0 < 0 or i0 >= shape[0] or i1 < 0 or i1 >= shape[1] or i2 < 0 or i2 >= shape[2]:
@@ -333,24 +335,25 @@ def cells_within(centre_index: np.ndarray, stencil: np.ndarray, shape: np.ndarra
     return np.sort(out[:n])
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def combined_membership(memo: np.ndarray, full_view: np.ndarray, empty: np.ndarray, cells: np.ndarray) -> np.ndarray:
     """Fused C-obstacle membership (K,) of `cells` from the cameras' memos (n_cams, N) int8
-    (1 = possibly occupied; an empty camera's frame counts 0): in, unless some camera sees
-    the whole arm there (full_view (n_cams, N)) and says free."""
+    (0 = free, 1 = possibly occupied, -1 = not computed, which counts as occupied; an empty
+    camera's frame says free): in, unless some camera sees the whole arm there (full_view
+    (n_cams, N)) and says free."""
     out = np.empty(cells.shape[0], dtype=np.bool_)
     for k in range(cells.shape[0]):
         c = cells[k]
         inside = True
         for i in range(memo.shape[0]):
-            if full_view[i, c] and (empty[i] or memo[i, c] <= 0):
+            if full_view[i, c] and (empty[i] or memo[i, c] == 0):
                 inside = False
                 break
         out[k] = inside
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def combined_d_min(memo: np.ndarray, full_view: np.ndarray, empty: np.ndarray, cells: np.ndarray) -> np.ndarray:
     """Fused d_min (K,) in m of `cells` from the cameras' memos (n_cams, N) (an empty
     camera's is +inf): the largest of the cameras seeing the whole arm, else the smallest."""

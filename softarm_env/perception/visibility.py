@@ -39,7 +39,8 @@ import numpy as np
 
 from ..names import DropoutFill
 from .camera_model import PinholeCamera
-from .kernels import clear_until, first_unseen, ray_samples, mark_seen_free, mark_seen_person, min_filter_3x3
+from .kernels import clear_until, first_unseen, mark_seen_free, mark_seen_person, min_filter_3x3, ray_samples
+from .raycast import rows_cast_alike
 
 DROPOUT_FILLS: tuple[str, ...] = get_args(DropoutFill)
 SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside its shadow
@@ -120,9 +121,12 @@ def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: n
 def seen_free(camera: PinholeCamera, clear: np.ndarray, points: np.ndarray, tolerance_m: float = 0.0) -> np.ndarray:
     """Whether each point (N, 3) lies inside `camera`'s image in front of its clear-until
     depth (H, W) less tolerance_m (outside the image: not seen)."""
+    clear_flat = np.ascontiguousarray(clear, dtype=np.float64).reshape(-1)
+    if clear_flat.shape[0] != camera.n_pixels:
+        raise ValueError(f"clear map has {clear_flat.shape[0]} pixels; the camera has {camera.n_pixels}")
     depth, pix = camera.pixel_of(points)
     free = np.zeros(len(points), dtype=bool)
-    mark_seen_free(depth, pix, np.ascontiguousarray(clear, dtype=np.float64).reshape(-1), tolerance_m, free)
+    mark_seen_free(depth, pix, clear_flat, tolerance_m, free)
     return free
 
 
@@ -159,11 +163,10 @@ def _camera_sphere_exit(camera: PinholeCamera, centre_m: tuple, radius_m: float)
 def camera_sphere_exit(camera: PinholeCamera, centre_m: np.ndarray, radius_m: float,
                        rays: np.ndarray) -> np.ndarray:
     """Ray parameter (R,) where the pixel rays `rays` (flat indices (R,)) of `camera` leave
-    the sphere (-inf if they miss), from a table of every pixel's made once per camera and
-    sphere. The table's values are those of casting the rays alone: numpy's matrix product
-    gives a row the same bits whichever other rows it is computed with, except a product
-    of one row, which it computes by another path (a lone ray is cast by itself)."""
-    if len(rays) == 1:
+    the sphere (-inf if they miss): read from a table of every pixel's, made once per camera
+    and sphere, where that gives the bits of casting the rays themselves
+    (raycast.rows_cast_alike), else cast."""
+    if not rows_cast_alike(len(rays)):
         return ray_sphere_exit(np.asarray(camera.position_m, float), camera.ray_directions()[rays],
                                np.asarray(centre_m, float), radius_m)
     return _camera_sphere_exit(camera, tuple(float(x) for x in np.asarray(centre_m, float)), float(radius_m))[rays]

@@ -22,7 +22,8 @@ from ..names import N_JOINTS
 # pybullet's base link (-1); capsule i >= 1 is pybullet link i - 1 (link index = joint index).
 CAPSULE_NAMES = ("column", "yaw_housing", "upper_arm", "forearm")
 # The links that move with q (the column and the yaw housing stay where they are).
-MOVING_CAPSULES = (2, 3)   # contiguous (moving_capsules slices them)
+MOVING_CAPSULES = (2, 3)
+assert MOVING_CAPSULES == tuple(range(MOVING_CAPSULES[0], MOVING_CAPSULES[-1] + 1)), "moving_capsules slices them"
 MOVING_LINK_INDICES = tuple(i - 1 for i in MOVING_CAPSULES)
 
 

@@ -4,10 +4,10 @@ operations in the same order as the numpy expressions they replaced (bit for bit
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from ..compiled import compiled
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def metric_depth(zbuffer: np.ndarray, far_times_near_m2: float, far_minus_near_m: float, far_m: float,
                  max_range_m: float) -> np.ndarray:
     """z-depth (H, W) in m from pybullet's z-buffer (H, W) in [0, 1]: far near / (far - (far -
@@ -22,7 +22,7 @@ def metric_depth(zbuffer: np.ndarray, far_times_near_m2: float, far_minus_near_m
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def segment_masks(segmentation: np.ndarray, person_ids: np.ndarray, arm_id: int) -> tuple[np.ndarray, np.ndarray]:
     """(person, arm) bool masks (H, W): the first surface is one of person_ids / is arm_id."""
     h, w = segmentation.shape
@@ -38,7 +38,7 @@ def segment_masks(segmentation: np.ndarray, person_ids: np.ndarray, arm_id: int)
     return person, arm
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def noisy_depth(depth_m: np.ndarray, normal: np.ndarray, uniform: np.ndarray, std_base_m: float,
                 std_per_m2: float, max_range_m: float, dropout_probability: float) -> np.ndarray:
     """depth + normal * (base + per_m2 depth^2) where finite; +inf beyond max_range_m or where

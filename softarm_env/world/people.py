@@ -129,6 +129,7 @@ class People:
         """Map a drawn scenario onto the template's bodies; park what it does not use."""
         self.scenario = scenario
         self.parts = [self._bodies[(i, name)] for i, person in enumerate(scenario.people) for name in person.parts]
+        self._extent_m = np.array([part_extent_m(p.part) for p in self.parts])   # (P,) m
         in_use = {p.body_id for p in self.parts}
         for part in self._bodies.values():
             if part.body_id not in in_use:
@@ -169,7 +170,6 @@ class People:
             start = person.wrist_m if person.motion.moves == "hand" else person.shoulder_m
             self.scripts.append(MotionScript(person.motion, np.asarray(start, float), rng))
         self.clocks = [MotionClock() for _ in self.scripts]
-        self._extent_m = np.array([part_extent_m(p.part) for p in self.parts])   # (P,) m
         self.withdrawals = 0
         self.moving = any(s.moving for s in self.scripts)
         self.update(0.0)
@@ -239,9 +239,10 @@ class People:
         facing = -shoulder[:, :2] / np.maximum(np.linalg.norm(shoulder[:, :2], axis=-1, keepdims=True), 1e-9)
         half_yaw = np.arctan2(facing[:, 1], facing[:, 0]) / 2
         cfg, lay = self.part_cfg, self.layout
+        upper, fore = cfg["upper_arm"].length_m, cfg["forearm"].length_m
         pos, quat = person_part_poses(
             np.ascontiguousarray(shoulder), np.ascontiguousarray(wrist, dtype=np.float64), np.ascontiguousarray(facing),
-            np.sin(half_yaw), np.cos(half_yaw), cfg["upper_arm"].length_m, cfg["forearm"].length_m,
+            np.sin(half_yaw), np.cos(half_yaw), upper, fore, upper**2, upper**2 - fore**2,
             cfg["hand"].length_m + cfg["hand"].radius_m, lay.torso_below_shoulder_m, lay.torso_sideways_m,
             lay.torso_behind_shoulder_m, lay.head_above_torso_m)
         index = [PART_ORDER.index(name) for name in person.parts]

@@ -9,18 +9,18 @@ sin/cos need not match libm's.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from ..compiled import compiled
 
 # the parts person_part_poses returns, in this order
 PART_ORDER = ("upper_arm", "forearm", "hand", "torso", "head")
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _norm3(x: float, y: float, z: float) -> float:
     return np.sqrt((x * x + y * y) + z * z)
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _quat_z_to(dx: float, dy: float, dz: float, out: np.ndarray) -> None:
     """out (4,) = quaternion (x, y, z, w) turning the local z axis onto direction d."""
     n = max(_norm3(dx, dy, dz), 1e-12)
@@ -33,7 +33,7 @@ def _quat_z_to(dx: float, dy: float, dz: float, out: np.ndarray) -> None:
     out[0], out[1], out[2], out[3] = (-y) / m, x / m, 0.0 / m, w / m
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def quat_z_to_rows(directions: np.ndarray) -> np.ndarray:
     """Quaternions (N, 4) turning the local z axis onto each direction (N, 3)."""
     out = np.empty((directions.shape[0], 4))
@@ -42,18 +42,21 @@ def quat_z_to_rows(directions: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float, forearm_m: float,
-               elbow_out: np.ndarray, wrist_out: np.ndarray) -> None:
+               upper_arm_sq_m2: float, sq_difference_m2: float, elbow_out: np.ndarray,
+               wrist_out: np.ndarray) -> None:
     """Elbow and wrist (3,) of an arm reaching from shoulder towards wrist (3,), the elbow
-    hanging down; a wrist beyond reach is pulled back within reach."""
+    hanging down; a wrist beyond reach is pulled back within reach. The squares come from
+    Python (upper_arm**2, upper_arm**2 - forearm**2): Python's ** is libm's pow, numba's is
+    x * x, and the two differ in the last bit for about 0.1 % of doubles."""
     v0, v1, v2 = wrist[0] - shoulder[0], wrist[1] - shoulder[1], wrist[2] - shoulder[2]
     dist = _norm3(v0, v1, v2)
     s = max(dist, 1e-9)
     u0, u1, u2 = v0 / s, v1 / s, v2 / s
     dist = min(max(dist, abs(upper_arm_m - forearm_m) + 1e-6), upper_arm_m + forearm_m - 1e-6)
-    a = (upper_arm_m ** 2 - forearm_m ** 2 + dist * dist) / (2 * dist)
-    h = np.sqrt(max(upper_arm_m ** 2 - a * a, 0.0))
+    a = (sq_difference_m2 + dist * dist) / (2 * dist)
+    h = np.sqrt(max(upper_arm_sq_m2 - a * a, 0.0))
     d0, d1, d2 = 0.0 - u2 * u0, 0.0 - u2 * u1, -1.0 - u2 * u2   # straight down, less its part along u
     n = _norm3(d0, d1, d2)
     if n > 1e-9:
@@ -67,20 +70,21 @@ def _arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float, fore
     wrist_out[0], wrist_out[1], wrist_out[2] = shoulder[0] + dist * u0, shoulder[1] + dist * u1, shoulder[2] + dist * u2
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def person_part_poses(shoulder: np.ndarray, wrist: np.ndarray, facing: np.ndarray, sin_half_yaw: np.ndarray,
-                      cos_half_yaw: np.ndarray, upper_arm_m: float, forearm_m: float, hand_len_m: float,
-                      below_m: float, sideways_m: float, behind_m: float,
-                      head_above_m: float) -> tuple[np.ndarray, np.ndarray]:
+                      cos_half_yaw: np.ndarray, upper_arm_m: float, forearm_m: float, upper_arm_sq_m2: float,
+                      sq_difference_m2: float, hand_len_m: float, below_m: float, sideways_m: float,
+                      behind_m: float, head_above_m: float) -> tuple[np.ndarray, np.ndarray]:
     """Positions (T, 5, 3) and quaternions (T, 5, 4) of PART_ORDER at T times, from the
     shoulder and the wrist target (T, 3), the horizontal facing direction (T, 2) and the
-    torso's half yaw's sine and cosine (T,); lengths and layout offsets in m."""
+    torso's half yaw's sine and cosine (T,); lengths and layout offsets in m, the squares as
+    for _arm_chain."""
     n = shoulder.shape[0]
     pos, quat = np.empty((n, 5, 3)), np.empty((n, 5, 4))
     elbow, reached = np.empty(3), np.empty(3)
     for t in range(n):
         s = shoulder[t]
-        _arm_chain(s, wrist[t], upper_arm_m, forearm_m, elbow, reached)
+        _arm_chain(s, wrist[t], upper_arm_m, forearm_m, upper_arm_sq_m2, sq_difference_m2, elbow, reached)
         f0, f1, f2 = reached[0] - elbow[0], reached[1] - elbow[1], reached[2] - elbow[2]
         m = max(_norm3(f0, f1, f2), 1e-12)
         f0, f1, f2 = f0 / m, f1 / m, f2 / m
