@@ -8,6 +8,10 @@ in numpy and is passed in. Notes on orders that matter:
 - a sum of three terms over a row is (x0 + x1) + x2 (numpy's add.reduce, np.linalg.norm);
 - np.einsum's three-term dot product is (x0 + x2) + x1;
 - float32 stays float32 (NEP 50: a Python float next to a float32 array is a float32).
+These orders are those of the x86-64 numpy 2.x wheels measured here (numpy 2.4.6): on a
+numpy built otherwise (another SIMD baseline, aarch64) numpy's own bits differ, as they do
+across BLAS builds, and these loops need not follow them. Inputs are finite here; where a
+NaN could only come from a NaN input, a loop may drop it where numpy would keep it.
 """
 
 from __future__ import annotations
