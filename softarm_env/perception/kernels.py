@@ -238,31 +238,29 @@ def first_unseen(t: np.ndarray, free: np.ndarray, person: np.ndarray, zone_near:
 
 
 @compiled
-def min_filter_3x3(u: np.ndarray) -> np.ndarray:
-    """3x3 minimum filter of u (H, W) over the pixels that exist (NaN spreads, as np.minimum),
-    as a row pass then a column pass (a minimum does not depend on the order)."""
+def _min_with_neighbours(u: np.ndarray, dr: int, dc: int) -> np.ndarray:
+    """out (H, W): the minimum of u at (r, c) and at (r -+ dr, c -+ dc) where those exist
+    (NaN spreads, as np.minimum)."""
     h, w = u.shape
-    rows = np.empty((h, w))
-    for r in range(h):
-        for c in range(w):
-            m = u[r, c]
-            for cc in (c - 1, c + 1):
-                if 0 <= cc < w and m == m:
-                    v = u[r, cc]
-                    if v < m or v != v:
-                        m = v
-            rows[r, c] = m
     out = np.empty((h, w))
     for r in range(h):
         for c in range(w):
-            m = rows[r, c]
-            for rr in (r - 1, r + 1):
-                if 0 <= rr < h and m == m:
-                    v = rows[rr, c]
+            m = u[r, c]
+            for k in (-1, 1):
+                rr, cc = r + k * dr, c + k * dc
+                if 0 <= rr < h and 0 <= cc < w and m == m:
+                    v = u[rr, cc]
                     if v < m or v != v:
                         m = v
             out[r, c] = m
     return out
+
+
+@compiled
+def min_filter_3x3(u: np.ndarray) -> np.ndarray:
+    """3x3 minimum filter of u (H, W) over the pixels that exist (NaN spreads, as np.minimum),
+    as a row pass then a column pass (a minimum does not depend on the order)."""
+    return _min_with_neighbours(_min_with_neighbours(u, 0, 1), 1, 0)
 
 
 @compiled
