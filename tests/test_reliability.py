@@ -338,3 +338,25 @@ def test_no_warning_when_all_is_well():
         e.reset(seed=0)
         e.step(np.zeros(6, np.float32))
         e.close()
+
+
+def test_loops_compile_without_a_writable_cache(monkeypatch):
+    """Where numba can write no cache (a read-only install and home), the package still
+    imports: its loops are compiled per process instead."""
+    import numba
+
+    from softarm_env import compiled as compiled_module
+
+    real_njit = numba.njit
+
+    def njit_without_cache(*args, **kwargs):
+        if kwargs.get("cache"):
+            raise RuntimeError("cannot cache function 'f': no locator available for file 'x.py'")
+        return real_njit(*args, **kwargs)
+
+    monkeypatch.setattr(compiled_module, "njit", njit_without_cache)
+
+    def add_one(x):
+        return x + 1.0
+
+    assert compiled_module.compiled(add_one)(1.5) == 2.5
