@@ -110,7 +110,7 @@ def main() -> None:
         different = [s for s in range(args.episodes) if episode(Base, s).tobytes() != episode(Current, s).tobytes()]
         if args.episodes:
             print(f"{args.episodes} episodes of the default distribution: "
-                  + ("identical bit for bit" if not different else f"DIFFERENT for seeds {different}"))
+                  + ("identical byte for byte" if not different else f"DIFFERENT for seeds {different}"))
     print(f"reproduce: python {' '.join(sys.argv)}")
 
 

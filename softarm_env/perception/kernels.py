@@ -105,14 +105,37 @@ def min_capsule_gap_m(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, poin
 
 
 @compiled
-def capsule_intervals(dd: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.ndarray, mu: np.ndarray,
+def capsule_axes(origin: np.ndarray, p0: np.ndarray, p1: np.ndarray):
+    """Per capsule p0 -> p1 (C, 3) seen from origin (3,): the unit axis u, m = origin - p0 and
+    m1 = origin - p1 (C, 3) each; m.u, |m|^2, |m1|^2 and the axis length floored at 1e-12 (C,)."""
+    n = p0.shape[0]
+    u, m, m1 = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    mu, mm, mm1, length = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    for k in range(n):
+        a0, a1, a2 = p1[k, 0] - p0[k, 0], p1[k, 1] - p0[k, 1], p1[k, 2] - p0[k, 2]
+        ls = max(np.sqrt((a0 * a0 + a1 * a1) + a2 * a2), 1e-12)
+        length[k] = ls
+        u[k, 0], u[k, 1], u[k, 2] = a0 / ls, a1 / ls, a2 / ls
+        for j in range(3):
+            m[k, j] = origin[j] - p0[k, j]
+            m1[k, j] = origin[j] - p1[k, j]
+        mu[k] = (m[k, 0] * u[k, 0] + m[k, 1] * u[k, 1]) + m[k, 2] * u[k, 2]
+        mm[k] = (m[k, 0] * m[k, 0] + m[k, 1] * m[k, 1]) + m[k, 2] * m[k, 2]
+        mm1[k] = (m1[k, 0] * m1[k, 0] + m1[k, 1] * m1[k, 1]) + m1[k, 2] * m1[k, 2]
+    return u, m, m1, mu, mm, mm1, length
+
+
+@compiled
+def capsule_intervals(dirs: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.ndarray, mu: np.ndarray,
                       mm: np.ndarray, mm1: np.ndarray, length_m: np.ndarray,
                       radius_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """Entry and exit ray parameters (C, P) of rays through capsules (raycast.ray_capsule_interval),
-    from the products numpy computes: dd (P,) = |d|^2; du, md, m1d (C, P) = u.d, m.d and
-    m1.d (u the unit axis, m = origin - p0, m1 = origin - p1); mu, mm, mm1 (C,) = m.u, |m|^2,
-    |m1|^2; length_m (C,) the axis length floored at 1e-12. +inf / -inf where a ray misses."""
+    """Entry and exit ray parameters (C, P) of rays dirs (P, 3) through capsules
+    (raycast.ray_capsule_interval), from capsule_axes and the products numpy computes: du, md,
+    m1d (C, P) = u.d, m.d and m1.d. +inf / -inf where a ray misses."""
     n_caps, n_rays = du.shape
+    dd = np.empty(n_rays)
+    for p in range(n_rays):
+        dd[p] = (dirs[p, 0] * dirs[p, 0] + dirs[p, 1] * dirs[p, 1]) + dirs[p, 2] * dirs[p, 2]
     rr = radius_m * radius_m
     front = np.full((n_caps, n_rays), np.inf)
     back = np.full((n_caps, n_rays), -np.inf)

@@ -7,7 +7,7 @@ import functools
 
 import numpy as np
 
-from .kernels import capsule_intervals
+from .kernels import capsule_axes, capsule_intervals
 
 
 def ray_capsule_interval(origin: np.ndarray, dirs: np.ndarray, p0: np.ndarray, p1: np.ndarray,
@@ -19,17 +19,11 @@ def ray_capsule_interval(origin: np.ndarray, dirs: np.ndarray, p0: np.ndarray, p
     through it runs from the smallest to the largest valid surface crossing. The dot
     products are numpy's (BLAS); the per-ray work is a compiled loop (perception.kernels).
     """
-    o = np.asarray(origin, float)
-    d = np.asarray(dirs, float)
-    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
-    dd = np.sum(d * d, axis=1)                                    # (P,)
-    axis = p1 - p0
-    length = np.linalg.norm(axis, axis=1, keepdims=True)          # (C, 1)
-    u = axis / np.maximum(length, 1e-12)                          # (C, 3)
-    m = o[None, :] - p0                                           # (C, 3)
-    m1 = o[None, :] - p1
-    return capsule_intervals(dd, u @ d.T, m @ d.T, m1 @ d.T, np.sum(m * u, axis=1), np.sum(m * m, axis=1),
-                             np.sum(m1 * m1, axis=1), np.maximum(length[:, 0], 1e-12), float(radius))
+    d = np.ascontiguousarray(dirs, dtype=np.float64)
+    u, m, m1, mu, mm, mm1, length = capsule_axes(np.asarray(origin, dtype=np.float64),
+                                                 np.ascontiguousarray(p0, dtype=np.float64),
+                                                 np.ascontiguousarray(p1, dtype=np.float64))
+    return capsule_intervals(d, u @ d.T, m @ d.T, m1 @ d.T, mu, mm, mm1, length, float(radius))
 
 
 def rows_cast_alike(n_rays: int) -> bool:

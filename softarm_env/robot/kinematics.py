@@ -56,6 +56,8 @@ class ArmKinematics:
         self.radius_m = np.array(
             [cfg.base_radius_m, j1.link_radius_m, j2.link_radius_m, j3.link_radius_m])
         self.link_names = CAPSULE_NAMES
+        self.radius_m.setflags(write=False)
+        self._last_capsules: tuple[bytes | None, Capsules | None] = (None, None)
 
     def points(self, q: np.ndarray) -> dict[str, np.ndarray]:
         """Shoulder, elbow and tip positions (..., 3) for joint angles q (..., 3) in rad."""
@@ -82,14 +84,24 @@ class ArmKinematics:
         return shoulder, max(reach, column)
 
     def capsules(self, q: np.ndarray) -> Capsules:
-        """The arm's primitives for configurations q (N, 3): column, yaw housing, links."""
+        """The arm's primitives for configurations q (N, 3): column, yaw housing, links
+        (read-only arrays; the last single configuration's are kept, since a camera frame
+        asks for the same q several times)."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
+        key = q.tobytes() if q.shape[0] == 1 else None
+        if key is not None and self._last_capsules[0] == key:
+            return self._last_capsules[1]
         pts = self.points(q)
         p0, p1 = np.zeros((q.shape[0], 4, 3)), np.empty((q.shape[0], 4, 3))   # column from the floor
         p0[:, 1] = p0[:, 2] = p1[:, 0] = p1[:, 1] = pts["shoulder"]
         p0[:, 3] = p1[:, 2] = pts["elbow"]
         p1[:, 3] = pts["tip"]
-        return Capsules(p0=p0, p1=p1, radius_m=self.radius_m, names=self.link_names)
+        p0.setflags(write=False)
+        p1.setflags(write=False)
+        caps = Capsules(p0=p0, p1=p1, radius_m=self.radius_m, names=self.link_names)
+        if key is not None:
+            self._last_capsules = (key, caps)
+        return caps
 
     def moving_capsules(self, q: np.ndarray) -> Capsules:
         """The moving links' primitives only (upper arm, forearm) for configurations q (N, 3)."""
