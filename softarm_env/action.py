@@ -39,14 +39,14 @@ class ActionCodec:
         a = raw.astype(np.float64)
         if a.shape != self.space.shape:
             raise ValueError(f"action has shape {a.shape}; expected {self.space.shape}")
-        if not np.all(np.isfinite(a)):
+        if not np.isfinite(a).all():
             raise ValueError(f"action has non-finite entries at {np.flatnonzero(~np.isfinite(a)).tolist()}: {a}")
-        return np.clip(a, -1.0, 1.0)
+        return _clip_unit(a)
 
     def mix(self, base_command: np.ndarray, action: np.ndarray) -> np.ndarray:
         """The command (6,) an already checked action gives on top of the base command."""
         if self.residual:
-            return np.clip(base_command + self.residual_scale * action, -1.0, 1.0)
+            return _clip_unit(base_command + self.residual_scale * action)
         return action
 
     def decode(self, command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -75,3 +75,8 @@ class ActionCodec:
         if self.residual_scale == 0:
             return np.zeros(N_ACTIONS)
         return np.clip((np.asarray(command) - base_command) / self.residual_scale, -1.0, 1.0)
+
+
+def _clip_unit(x: np.ndarray) -> np.ndarray:
+    """np.clip(x, -1, 1) for a finite float array, without np.clip's dispatch overhead."""
+    return np.minimum(np.maximum(x, -1.0), 1.0)

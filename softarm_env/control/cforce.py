@@ -30,6 +30,8 @@ def _cells(cells: np.ndarray, n_joints: int) -> np.ndarray:
 def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
     """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
     q = np.asarray(q, float)
+    if len(cells) == 0:
+        return np.zeros_like(q)
     total = influence_sum(q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad,
                           1.0 / p.influence_radius_rad**2, False)
     return p.static_gain_nm_rad * cell_volume_rad3 * total
@@ -40,6 +42,8 @@ def unsigned_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volu
     without the cancellation of opposite cells, a risk measure that stays high when q is
     deep inside the C-obstacle (where F_RS from all sides cancels)."""
     q = np.asarray(q, float)
+    if len(cells) == 0:
+        return np.zeros_like(q)
     total = influence_sum(q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad,
                           1.0 / p.influence_radius_rad**2, True)
     return p.static_gain_nm_rad * cell_volume_rad3 * total
