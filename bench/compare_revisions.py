@@ -18,12 +18,13 @@ import subprocess
 import sys
 import tarfile
 import tempfile
-import time
 import warnings
 from io import BytesIO
 from pathlib import Path
 
 import numpy as np
+
+from steptimer import timed_steps   # bench/, beside this script
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = {"people": {"scenario": "random_waypoints"}}
@@ -50,13 +51,7 @@ def ms_per_step(env_class, steps: int) -> float:
     env = env_class(config=SCENE)
     rng = np.random.default_rng(0)
     env.reset(seed=0)
-    actions = rng.uniform(-1, 1, (steps, 6)).astype(np.float32)
-    t0 = time.perf_counter()
-    for a in actions:
-        *_, terminated, truncated, _ = env.step(a)
-        if terminated or truncated:
-            env.reset()
-    elapsed = time.perf_counter() - t0
+    elapsed = timed_steps(env, rng.uniform(-1, 1, (steps, 6)).astype(np.float32))
     env.close()
     return elapsed / steps * 1e3
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import gymnasium as gym
@@ -21,6 +20,7 @@ import numpy as np
 import yaml
 
 import softarm_env  # noqa: F401
+from steptimer import timed_steps   # bench/, beside this script
 
 PEOPLE = (0, 1, 3, 5)
 RESOLUTIONS = ((64, 48), (160, 120))
@@ -50,12 +50,7 @@ def step_time_ms(n_people: int, width: int, height: int, steps: int, scenarios: 
     zero = np.zeros(6, np.float32)
     for _ in range(50):
         env.step(zero)
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        *_, terminated, truncated, _ = env.step(zero)
-        if terminated or truncated:
-            env.reset()
-    ms = 1000.0 * (time.perf_counter() - t0) / steps
+    ms = 1000.0 * timed_steps(env, [zero] * steps) / steps
     env.close()
     return ms
 

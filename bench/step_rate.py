@@ -23,6 +23,7 @@ import softarm_env  # noqa: F401
 from softarm_env.robot import ArmBody
 from softarm_env.config import EnvConfig
 from softarm_env.sim import PhysicsClient
+from steptimer import timed_steps   # bench/, beside this script
 
 
 def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
@@ -49,12 +50,7 @@ def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
     actions = [env.action_space.sample() for _ in range(steps)]
     for s in stages:
         stages[s] = 0.0
-    t0 = time.perf_counter()
-    for a in actions:
-        *_, terminated, truncated, _ = env.step(a)
-        if terminated or truncated:
-            env.reset()
-    total = time.perf_counter() - t0
+    total = timed_steps(env, actions)
     env.close()
     return steps / total, {k: v / steps for k, v in stages.items()}, total / steps
 
@@ -85,12 +81,7 @@ def panda_rate(steps: int) -> float | None:
     env = gym.make("PandaReach-v3")
     env.action_space.seed(0)
     env.reset(seed=0)
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        *_, terminated, truncated, _ = env.step(env.action_space.sample())
-        if terminated or truncated:
-            env.reset()
-    rate = steps / (time.perf_counter() - t0)
+    rate = steps / timed_steps(env, [env.action_space.sample() for _ in range(steps)])
     env.close()
     return rate
 

@@ -27,26 +27,27 @@ def _cells(cells: np.ndarray, n_joints: int) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(cells, dtype=np.float64).reshape(-1, n_joints))
 
 
-def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
-    """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
+def _weighted_sum(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float,
+                  unsigned: bool) -> np.ndarray:
+    """K_S sum_i f(d_i) u_i dV (|u_i| if unsigned) over the cells within the influence radius."""
     q = np.asarray(q, float)
     if len(cells) == 0:
         return np.zeros_like(q)
     total = influence_sum(q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad,
-                          1.0 / p.influence_radius_rad**2, False)
+                          1.0 / p.influence_radius_rad**2, unsigned)
     return p.static_gain_nm_rad * cell_volume_rad3 * total
+
+
+def static_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
+    """F_RS(q) = K_S sum_i f(d_i) u_i dV over obstacle cells within the influence radius."""
+    return _weighted_sum(q, cells, p, cell_volume_rad3, unsigned=False)
 
 
 def unsigned_cforce(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float) -> np.ndarray:
     """K_S sum_i f(d_i) |u_i| dV per joint (N*m, >= 0): the static C-force's magnitude
     without the cancellation of opposite cells, a risk measure that stays high when q is
     deep inside the C-obstacle (where F_RS from all sides cancels)."""
-    q = np.asarray(q, float)
-    if len(cells) == 0:
-        return np.zeros_like(q)
-    total = influence_sum(q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad,
-                          1.0 / p.influence_radius_rad**2, True)
-    return p.static_gain_nm_rad * cell_volume_rad3 * total
+    return _weighted_sum(q, cells, p, cell_volume_rad3, unsigned=True)
 
 
 def cluster_centres(cells: np.ndarray, link_rad: float) -> np.ndarray:

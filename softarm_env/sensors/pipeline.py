@@ -59,9 +59,9 @@ class SensingPipeline:
         self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
         shoulder = kin.points(np.zeros(3))["shoulder"]
         self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
-        # per camera: the grown (exempt zone) and the true (far side behind the arm) sides of
-        # the parts that never move, every pixel
-        self.tables, self.table_paths, self._static_sides_m, self._fixed_sides_m, self._grow_m = [], [], [], [], []
+        # per camera, every pixel: the sides of the parts that never move, grown (the exempt
+        # zone's floor) and as they are (the far side behind the arm)
+        self.tables, self.table_paths, self._fixed_sides_grown_m, self._fixed_sides_m, self._grow_m = [], [], [], [], []
         for i, cam in enumerate(self.cameras):
             self._check_sees_the_arm(i, cam.model, cfg.cameras[i].max_range_m)
             grow = inflation_m(kin, cam.model, self.grid, cfg.margin_m)
@@ -72,7 +72,7 @@ class SensingPipeline:
                                   "point it at the workspace")
             self.tables.append(table)
             self.table_paths.append(path)
-            self._static_sides_m.append(arm_sides_m(kin, cam.model, np.zeros(3), grow, moving=False))
+            self._fixed_sides_grown_m.append(arm_sides_m(kin, cam.model, np.zeros(3), grow, moving=False))
             self._fixed_sides_m.append(arm_sides_m(kin, cam.model, np.zeros(3), 0.0, moving=False))
         self.cobstacle = CObstacleMap(self.tables, cfg.margin_m)
         self.frame_period_s = [1.0 / c.frame_rate_hz for c in cfg.cameras]
@@ -166,7 +166,7 @@ class SensingPipeline:
         self._arm_masks[i] = frame.arm | np.isnan(frame.depth_m)  # unseen: behind the arm, or dropped out
         t = self.tables[i]
         near, far = cell_sides_m(t.cell_offsets, t.pixel, t.front_mm, t.back_mm, self.grid.nearest_cell(frame.arm_q_rad),
-                                 *self._static_sides_m[i])
+                                 *self._fixed_sides_grown_m[i])
         self._exempt_m[i] = (near.reshape(shape), far.reshape(shape))
 
     def percept(self, q: np.ndarray) -> Percept:

@@ -111,14 +111,18 @@ class People:
             self.fixed_body_ids.append(sim.create_static_body(
                 box, fixed.position_m, TABLE_RGBA, fixed.contact_stiffness_n_per_m, fixed.contact_damping_ns_per_m,
                 lateral_friction))
-        self.parts: list[PartBody] = list(self._bodies.values())  # the parts in use, in scenario order
+        self._set_parts(list(self._bodies.values()))
         self.part_of_body = {p.body_id: p for p in self._bodies.values()}
-        self._extent_m = np.array([part_extent_m(p.part) for p in self.parts])   # (P,) m, set with the parts
         self.scripts: list[MotionScript] = []
         self.clocks: list[MotionClock] = []
         self.withdrawals = 0    # withdrawals started since reset
         self.moving = False
         self._plan: list[list[tuple[list[float], list[float]]]] = []
+
+    def _set_parts(self, parts: list[PartBody]) -> None:
+        """The parts in use, in scenario order, and their extents (P,) in m."""
+        self.parts = parts
+        self._extent_m = np.array([part_extent_m(p.part) for p in parts])
 
     @property
     def body_ids(self) -> list[int]:
@@ -128,8 +132,7 @@ class People:
     def _use(self, scenario: ScenarioConfig) -> None:
         """Map a drawn scenario onto the template's bodies; park what it does not use."""
         self.scenario = scenario
-        self.parts = [self._bodies[(i, name)] for i, person in enumerate(scenario.people) for name in person.parts]
-        self._extent_m = np.array([part_extent_m(p.part) for p in self.parts])   # (P,) m
+        self._set_parts([self._bodies[(i, name)] for i, person in enumerate(scenario.people) for name in person.parts])
         in_use = {p.body_id for p in self.parts}
         for part in self._bodies.values():
             if part.body_id not in in_use:
