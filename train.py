@@ -34,8 +34,11 @@ def main(argv: list[str] | None = None) -> Path:
     parser.add_argument("--resume", default=None, help="a checkpoint .zip to continue from")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
     args = parser.parse_args(argv)
-    overrides = {k: v for k, v in (("total_timesteps", args.total_timesteps), ("seed", args.seed),
-                                   ("n_envs", args.n_envs)) if v is not None}
+    overrides = {
+        k: v
+        for k, v in (("total_timesteps", args.total_timesteps), ("seed", args.seed), ("n_envs", args.n_envs))
+        if v is not None
+    }
     try:
         cfg = load_train_config(args.config, overrides)  # fails here, naming the key, before any work
     except ConfigError as exc:
@@ -49,8 +52,10 @@ def main(argv: list[str] | None = None) -> Path:
         raise SystemExit(str(exc)) from None
     final = train(cfg, run_dir, resume=args.resume)
     curve = plot_run(run_dir)
-    print(f"final model {final}; best model {run_dir / 'best_model.zip'}; evaluations {run_dir / 'eval.csv'}; "
-          f"learning curve {curve}")
+    print(
+        f"final model {final}; best model {run_dir / 'best_model.zip'}; evaluations {run_dir / 'eval.csv'}; "
+        f"learning curve {curve}"
+    )
     print(f"reproduce: python train.py {' '.join(sys.argv[1:])}")
     return final
 

@@ -75,8 +75,9 @@ class BaselinePolicy:
             return np.zeros(state.shape[:-1] + (N_ACTIONS,), dtype=np.float32)
         return state[..., self.base_slice].astype(np.float32)
 
-    def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+    def predict(
+        self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]:
         return self.action(observation), state
 
 

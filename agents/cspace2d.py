@@ -68,9 +68,11 @@ class Setup:
     dt_s: float = 0.01
     sample_period_s: float = 0.1
     duration_s: float = 15.0
-    cforce: CForceConfig = field(default_factory=lambda: CForceConfig(
-        influence_radius_rad=0.6, static_gain_nm_rad=2.0, velocity_gain_nms_per_rad=6.0,
-        derivative_gain_s=0.2))
+    cforce: CForceConfig = field(
+        default_factory=lambda: CForceConfig(
+            influence_radius_rad=0.6, static_gain_nm_rad=2.0, velocity_gain_nms_per_rad=6.0, derivative_gain_s=0.2
+        )
+    )
 
 
 # The figures' cases: a static ellipse on the path; one crossing the path from above.
@@ -84,20 +86,20 @@ SIZES_RAD = {"small": (0.25, 0.15), "medium": (0.4, 0.25), "large": (0.6, 0.4)}
 
 @dataclass
 class Result:
-    path_rad: np.ndarray          # (T + 1, 2)
-    force: np.ndarray             # (T, 2) C-force applied at each control step
+    path_rad: np.ndarray  # (T + 1, 2)
+    force: np.ndarray  # (T, 2) C-force applied at each control step
     collided: bool
     reached: bool
-    time_to_target_s: float       # inf if never within 0.05 rad
-    min_level: float              # smallest (q - c)^T A (q - c) along the path (1 = touching)
-    turning_rad: float            # total change of heading along the path
-    squared_acceleration: float   # integral of |q''|^2 dt (rad^2 / s^3)
+    time_to_target_s: float  # inf if never within 0.05 rad
+    min_level: float  # smallest (q - c)^T A (q - c) along the path (1 = touching)
+    turning_rad: float  # total change of heading along the path
+    squared_acceleration: float  # integral of |q''|^2 dt (rad^2 / s^3)
 
 
 def simulate(variant: str, obstacle: Ellipse, setup: Setup = Setup()) -> Result:
     cfg = replace(setup.cforce, variant=variant)
-    volume = setup.cell_rad ** 2
-    law = CForce(cfg, setup.sample_period_s, volume)   # its velocity terms span one sample period
+    volume = setup.cell_rad**2
+    law = CForce(cfg, setup.sample_period_s, volume)  # its velocity terms span one sample period
     pd = ArimotoController(np.full(2, setup.kp), np.full(2, setup.kd), max_error_rad=setup.max_error_rad)
     q, v = np.array(setup.start_rad, float), np.zeros(2)
     target = np.array(setup.target_rad, float)
@@ -107,7 +109,7 @@ def simulate(variant: str, obstacle: Ellipse, setup: Setup = Setup()) -> Result:
     for k in range(int(round(setup.duration_s / setup.dt_s))):
         t = k * setup.dt_s
         static = None
-        if k % every == 0:   # sensing: the controller learns the obstacle only now
+        if k % every == 0:  # sensing: the controller learns the obstacle only now
             cells = obstacle.cells(t, setup.cell_rad)
             static = law.static_part(q, cells)
             held_velocity_term = law(q, v, cells) - static
@@ -125,15 +127,21 @@ def simulate(variant: str, obstacle: Ellipse, setup: Setup = Setup()) -> Result:
     steps = np.diff(path, axis=0)
     moving = np.linalg.norm(steps, axis=1) > 1e-6
     heading = np.unwrap(np.arctan2(steps[moving, 1], steps[moving, 0]))
-    return Result(path, np.array(forces), bool(min(levels) <= 1.0), bool(np.linalg.norm(path[-1] - target) < 0.05),
-                  float(reached_at), float(min(levels)), float(np.abs(np.diff(heading)).sum()),
-                  float(np.sum(np.square(accelerations)) * setup.dt_s))
+    return Result(
+        path,
+        np.array(forces),
+        bool(min(levels) <= 1.0),
+        bool(np.linalg.norm(path[-1] - target) < 0.05),
+        float(reached_at),
+        float(min(levels)),
+        float(np.abs(np.diff(heading)).sum()),
+        float(np.sum(np.square(accelerations)) * setup.dt_s),
+    )
 
 
 def crossing(speed: float, crossing_time_s: float, semi_axes: tuple[float, float]) -> Ellipse:
     """An ellipse moving down across the path that its centre crosses at x = 0, t = crossing_time_s."""
-    return Ellipse(centre0_rad=(0.0, speed * crossing_time_s), velocity_rad_per_s=(0.0, -speed),
-                   semi_axes_rad=semi_axes)
+    return Ellipse(centre0_rad=(0.0, speed * crossing_time_s), velocity_rad_per_s=(0.0, -speed), semi_axes_rad=semi_axes)
 
 
 def sweep(setup: Setup = Setup()) -> list[dict]:
@@ -145,15 +153,26 @@ def sweep(setup: Setup = Setup()) -> list[dict]:
         ob = Ellipse((0.0, 0.05), (0.0, 0.0), SIZES_RAD[size]) if kind == "static" else crossing(speed, tc, SIZES_RAD[size])
         for variant in VARIANTS:
             r = simulate(variant, ob, setup)
-            rows.append({"obstacle": kind, "speed_rad_per_s": speed, "crossing_time_s": tc, "size": size,
-                         "variant": variant, "collided": r.collided, "reached": r.reached,
-                         "time_to_target_s": r.time_to_target_s, "squared_acceleration": r.squared_acceleration,
-                         "turning_rad": r.turning_rad, "min_level": r.min_level})
+            rows.append(
+                {
+                    "obstacle": kind,
+                    "speed_rad_per_s": speed,
+                    "crossing_time_s": tc,
+                    "size": size,
+                    "variant": variant,
+                    "collided": r.collided,
+                    "reached": r.reached,
+                    "time_to_target_s": r.time_to_target_s,
+                    "squared_acceleration": r.squared_acceleration,
+                    "turning_rad": r.turning_rad,
+                    "min_level": r.min_level,
+                }
+            )
     return rows
 
 
-TIME_TIE_S = 0.015          # times to target closer than this count as a tie
-ACCELERATION_TIE = 0.02     # squared-acceleration integrals within 2 % count as a tie
+TIME_TIE_S = 0.015  # times to target closer than this count as a tie
+ACCELERATION_TIE = 0.02  # squared-acceleration integrals within 2 % count as a tie
 
 
 def claims(rows: list[dict]) -> dict[str, tuple[int, int, int]]:
@@ -165,19 +184,33 @@ def claims(rows: list[dict]) -> dict[str, tuple[int, int, int]]:
             by_case.setdefault((r["speed_rad_per_s"], r["crossing_time_s"], r["size"]), {})[r["variant"]] = r
     both = [c for c in by_case.values() if all(not c[v]["collided"] and c[v]["reached"] for v in ("md", "pd"))]
     dt = [c["md"]["time_to_target_s"] - c["pd"]["time_to_target_s"] for c in both]
-    da = [(c["pd"]["squared_acceleration"] - c["md"]["squared_acceleration"])
-          / max(c["pd"]["squared_acceleration"], c["md"]["squared_acceleration"], 1e-12) for c in both]
-    return {"PD reaches the target sooner than MD": (sum(x > TIME_TIE_S for x in dt),
-                                                     sum(abs(x) <= TIME_TIE_S for x in dt), len(both)),
-            "MD moves more smoothly than PD": (sum(x > ACCELERATION_TIE for x in da),
-                                               sum(abs(x) <= ACCELERATION_TIE for x in da), len(both))}
+    da = [
+        (c["pd"]["squared_acceleration"] - c["md"]["squared_acceleration"])
+        / max(c["pd"]["squared_acceleration"], c["md"]["squared_acceleration"], 1e-12)
+        for c in both
+    ]
+    return {
+        "PD reaches the target sooner than MD": (
+            sum(x > TIME_TIE_S for x in dt),
+            sum(abs(x) <= TIME_TIE_S for x in dt),
+            len(both),
+        ),
+        "MD moves more smoothly than PD": (
+            sum(x > ACCELERATION_TIE for x in da),
+            sum(abs(x) <= ACCELERATION_TIE for x in da),
+            len(both),
+        ),
+    }
 
 
 def summary_table(rows: list[dict]) -> str:
     """Markdown: per obstacle kind and variant, the share of cases avoided (no collision)
     and reached, and the median time to target and squared acceleration over avoided cases."""
-    lines = ["| obstacle | C-force | cases | avoided | avoided and reached | median time to target (s) | "
-             "median integral of squared acceleration (rad²/s³) |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| obstacle | C-force | cases | avoided | avoided and reached | median time to target (s) | "
+        "median integral of squared acceleration (rad²/s³) |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for kind in ("static", "moving"):
         for variant in VARIANTS:
             sel = [r for r in rows if r["obstacle"] == kind and r["variant"] == variant]
@@ -185,21 +218,25 @@ def summary_table(rows: list[dict]) -> str:
             good = [r for r in ok if r["reached"]]
             t = np.median([r["time_to_target_s"] for r in good]) if good else np.nan
             a = np.median([r["squared_acceleration"] for r in ok]) if ok else np.nan
-            lines.append(f"| {kind} | {variant} | {len(sel)} | {len(ok) / len(sel):.2f} | {len(good) / len(sel):.2f} | "
-                         f"{t:.2f} | {a:.2f} |")
+            lines.append(
+                f"| {kind} | {variant} | {len(sel)} | {len(ok) / len(sel):.2f} | {len(good) / len(sel):.2f} | "
+                f"{t:.2f} | {a:.2f} |"
+            )
     return "\n".join(lines)
 
 
 def plot_paths(path: Path, setup: Setup = Setup()) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     for ax, (name, ob) in zip(axes, (("static", STATIC), ("moving", MOVING))):
         for v in VARIANTS:
             r = simulate(v, ob, setup)
             ax.plot(r.path_rad[:, 0], r.path_rad[:, 1], label=f"{v}{' (hit)' if r.collided else ''}")
-        for t in ((0.0,) if name == "static" else (2.0, 2.75, 3.5)):
+        for t in (0.0,) if name == "static" else (2.0, 2.75, 3.5):
             c = ob.centre(t)
             ang = np.linspace(0, 2 * np.pi, 100)
             ax.plot(c[0] + ob.semi_axes_rad[0] * np.cos(ang), c[1] + ob.semi_axes_rad[1] * np.sin(ang), "k--", lw=0.8)
@@ -231,12 +268,20 @@ def main(argv: list[str] | None = None) -> list[dict]:
         w.writeheader()
         w.writerows(rows)
     found = claims(rows)
-    md = summary_table(rows) + "\n\n" + "\n".join(
-        f"- {claim}: holds in {held} of {n} moving cases where both avoid and reach ({held / max(n, 1):.0%}), "
-        f"ties in {ties}, the opposite in {n - held - ties}" for claim, (held, ties, n) in found.items())
+    md = (
+        summary_table(rows)
+        + "\n\n"
+        + "\n".join(
+            f"- {claim}: holds in {held} of {n} moving cases where both avoid and reach ({held / max(n, 1):.0%}), "
+            f"ties in {ties}, the opposite in {n - held - ties}"
+            for claim, (held, ties, n) in found.items()
+        )
+    )
     n_moving = len(SPEEDS_RAD_PER_S) * len(CROSSING_TIMES_S) * len(SIZES_RAD)
-    header = (f"Sweep: {n_moving} moving cases (speeds {SPEEDS_RAD_PER_S} rad/s x crossing times "
-              f"{CROSSING_TIMES_S} s x sizes {list(SIZES_RAD)}) and a static ellipse of each size.\n\n")
+    header = (
+        f"Sweep: {n_moving} moving cases (speeds {SPEEDS_RAD_PER_S} rad/s x crossing times "
+        f"{CROSSING_TIMES_S} s x sizes {list(SIZES_RAD)}) and a static ellipse of each size.\n\n"
+    )
     outputs[2].write_text(header + md + "\n")
     plot_paths(outputs[0])
     print(header + md)

@@ -27,7 +27,6 @@ import numpy as np
 from tqdm import tqdm
 
 import softarm_env  # noqa: F401
-
 from softarm_env.config import merge
 
 from .baselines import BaselinePolicy, baseline_overrides
@@ -52,10 +51,11 @@ def make_env(experiment: str, cforce: str, stiffness: str) -> gym.Env:
     """The experiment's env with its baseline set to (cforce, stiffness preset)."""
     scenario, start, target, seconds, hold, cforce_in_torque = EXPERIMENTS[experiment]
     # the paper's impacts: the obstacle presses on, so people do not withdraw here
-    cfg = {"people": {"scenario": scenario, "withdrawal": {"enabled": False}},
-           "task": {"start_rad": start, "target_rad": target, "time_limit_s": seconds,
-                    "terminate_on_success": not hold},
-           "controller": {"action_mode": "residual", "cforce_in_torque": cforce_in_torque}}
+    cfg = {
+        "people": {"scenario": scenario, "withdrawal": {"enabled": False}},
+        "task": {"start_rad": start, "target_rad": target, "time_limit_s": seconds, "terminate_on_success": not hold},
+        "controller": {"action_mode": "residual", "cforce_in_torque": cforce_in_torque},
+    }
     return gym.make("SoftArmHRC-v0", config=merge(cfg, baseline_overrides(cforce, stiffness)))
 
 
@@ -77,9 +77,15 @@ def run(experiment: str, cforce: str, stiffness: str, seed: int = 0) -> dict:
         if terminated or truncated:
             break
     env.close()
-    return {"t_s": np.array(t), "force_n": np.array(force), "error_rad": np.array(error),
-            "stiffness_fraction": np.array(stiff), "distance_m": np.array(distance),
-            "success": bool(info["is_success"]), "impact": info["episode_impact"]}
+    return {
+        "t_s": np.array(t),
+        "force_n": np.array(force),
+        "error_rad": np.array(error),
+        "stiffness_fraction": np.array(stiff),
+        "distance_m": np.array(distance),
+        "success": bool(info["is_success"]),
+        "impact": info["episode_impact"],
+    }
 
 
 def overshoot_rad(error: np.ndarray) -> float:
@@ -103,16 +109,19 @@ def vst(out: Path, overwrite: bool) -> list[dict]:
         series[(experiment, method)] = run(experiment, "md", method)
     for method in STIFFNESS_METHODS:
         step = series[("step_response", method)]
-        row = {"method": method,
-               "step_overshoot_rad": overshoot_rad(step["error_rad"]),
-               "step_mean_error_rad": float(step["error_rad"].mean())}
+        row = {
+            "method": method,
+            "step_overshoot_rad": overshoot_rad(step["error_rad"]),
+            "step_mean_error_rad": float(step["error_rad"].mean()),
+        }
         for experiment in IMPACTS:
             imp = series[(experiment, method)]["impact"]
             row[f"{experiment}_peak_n"] = imp["peak_force_n"]
             row[f"{experiment}_impulse_3s_ns"] = imp["impulse_after_impact_ns"]
         rows.append(row)
     header = ["method", "step_overshoot_rad", "step_mean_error_rad"] + [
-        f"{e}_{m}" for e in IMPACTS for m in ("peak_n", "impulse_3s_ns")]
+        f"{e}_{m}" for e in IMPACTS for m in ("peak_n", "impulse_3s_ns")
+    ]
     print(" ".join(f"{h:>22}" for h in header))
     for r in rows:
         print(" ".join(f"{r[h]:>22}" if isinstance(r[h], str) else f"{r[h]:>22.3f}" for h in header))
@@ -125,8 +134,10 @@ def vst(out: Path, overwrite: bool) -> list[dict]:
 
 def _plot(series: dict, path: Path) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(2, len(IMPACTS), figsize=(15, 7), sharex="col")
     for col, experiment in enumerate(IMPACTS):
         for method in STIFFNESS_METHODS:
@@ -149,28 +160,42 @@ def avoidance(out: Path, overwrite: bool) -> list[dict]:
     rows = []
     for variant in tqdm(CFORCE_VARIANTS, desc="avoidance episodes"):
         s = run("static_hand", variant, "cf_vsta")
-        rows.append({"cforce": variant, "success": s["success"],
-                     "time_s": float(s["t_s"][-1]), "min_distance_estimate_m": float(s["distance_m"].min()),
-                     "person_contact": bool(s["impact"]["peak_force_by_part_n"]),
-                     "peak_n": s["impact"]["peak_force_n"]})
+        rows.append(
+            {
+                "cforce": variant,
+                "success": s["success"],
+                "time_s": float(s["t_s"][-1]),
+                "min_distance_estimate_m": float(s["distance_m"].min()),
+                "person_contact": bool(s["impact"]["peak_force_by_part_n"]),
+                "peak_n": s["impact"]["peak_force_n"],
+            }
+        )
     _write_table(rows, AVOIDANCE_COLUMNS, table)
     return rows
 
 
 # (row key, header, width, number format): what the avoidance and scenario tables print
-AVOIDANCE_COLUMNS = (("cforce", "cforce", 8, ""), ("success", "success", 8, ""), ("time_s", "time_s", 7, ".2f"),
-                     ("min_distance_estimate_m", "min_dist_m", 11, ".3f"), ("person_contact", "contact", 8, ""),
-                     ("peak_n", "peak_N", 7, ".1f"))
-SCENARIO_COLUMNS = (("scenario", "scenario", 20, ""), ("success_rate", "success", 8, ".2f"),
-                    ("mean_time_to_target_s", "time_s", 7, ".2f"), ("mean_impulse_ns", "impulse_Ns", 10, ".3f"))
+AVOIDANCE_COLUMNS = (
+    ("cforce", "cforce", 8, ""),
+    ("success", "success", 8, ""),
+    ("time_s", "time_s", 7, ".2f"),
+    ("min_distance_estimate_m", "min_dist_m", 11, ".3f"),
+    ("person_contact", "contact", 8, ""),
+    ("peak_n", "peak_N", 7, ".1f"),
+)
+SCENARIO_COLUMNS = (
+    ("scenario", "scenario", 20, ""),
+    ("success_rate", "success", 8, ".2f"),
+    ("mean_time_to_target_s", "time_s", 7, ".2f"),
+    ("mean_impulse_ns", "impulse_Ns", 10, ".3f"),
+)
 
 
 def _write_table(rows: list[dict], columns: tuple, table: Path) -> None:
     """Print the rows as an aligned table and write them to `table` as JSON."""
     print(" ".join(f"{header:>{width}}" for _, header, width, _ in columns))
     for r in rows:
-        print(" ".join(f"{r[key]:>{width}{fmt}}" if fmt else f"{str(r[key]):>{width}}"
-                       for key, _, width, fmt in columns))
+        print(" ".join(f"{r[key]:>{width}{fmt}}" if fmt else f"{str(r[key]):>{width}}" for key, _, width, fmt in columns))
     table.parent.mkdir(parents=True, exist_ok=True)
     table.write_text(json.dumps(rows, indent=2))
     print(f"wrote {table}")
@@ -184,14 +209,21 @@ def scenarios(out: Path, overwrite: bool, episodes: int = 10, config: str | None
     _guard([table], overwrite)
     rows = []
     for scenario in tqdm(SCENARIOS, desc="scenarios"):
-        env = gym.make("SoftArmHRC-v0", config=config,
-                       overrides={"people": {"scenario": scenario}, "task": {"time_limit_s": 8.0}})
+        env = gym.make(
+            "SoftArmHRC-v0", config=config, overrides={"people": {"scenario": scenario}, "task": {"time_limit_s": 8.0}}
+        )
         results = run_episodes(BaselinePolicy(env), env, list(range(episodes)))
         env.close()
         ok = [r for r in results if r["success"]]
-        rows.append({"scenario": scenario, "episodes": episodes, "success_rate": len(ok) / episodes,
-                     "mean_time_to_target_s": float(np.mean([r["time_s"] for r in ok])) if ok else float("nan"),
-                     "mean_impulse_ns": float(np.mean([r["impulse_ns"] for r in results]))})
+        rows.append(
+            {
+                "scenario": scenario,
+                "episodes": episodes,
+                "success_rate": len(ok) / episodes,
+                "mean_time_to_target_s": float(np.mean([r["time_s"] for r in ok])) if ok else float("nan"),
+                "mean_impulse_ns": float(np.mean([r["impulse_ns"] for r in results])),
+            }
+        )
     _write_table(rows, SCENARIO_COLUMNS, table)
     return rows
 

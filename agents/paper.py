@@ -23,19 +23,23 @@ import numpy as np
 from tqdm import tqdm
 
 import softarm_env  # noqa: F401
-from softarm_env.config import merge
 
 from . import cspace2d, evaluate
 from .baselines import BaselinePolicy
 
 # Table I of the paper (real arm): method -> (peak force N, impulse over 3 s after impact N s)
-PAPER_TABLE_I = {"max": (175.67, 20.54), "min": (124.08, 12.19), "v_vst": (143.17, 20.78),
-                 "cf_vsta": (146.05, 10.61), "cf_vstb": (104.07, 0.99)}
+PAPER_TABLE_I = {
+    "max": (175.67, 20.54),
+    "min": (124.08, 12.19),
+    "v_vst": (143.17, 20.78),
+    "cf_vsta": (146.05, 10.61),
+    "cf_vstb": (104.07, 0.99),
+}
 NAMES = {"max": "MAX", "min": "MIN (68 %)", "v_vst": "V-VST", "cf_vsta": "CF-VSTa", "cf_vstb": "CF-VSTb"}
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ("vst_forces.png", "cspace2d_paths.png", "fig11_stuck_states.png", "fig12_hand_entering.png")
 STUCK_SEEDS = tuple(range(24))
-GREY_NEIGHBOURHOOD = 0.9      # a stuck q whose neighbourhood cells are at least this occupied
+GREY_NEIGHBOURHOOD = 0.9  # a stuck q whose neighbourhood cells are at least this occupied
 NEIGHBOURHOOD_RAD = 0.2
 
 
@@ -45,25 +49,33 @@ def table_one(rows: list[dict]) -> str:
     ours = {r["method"]: r for r in rows}
     p_max, i_max = PAPER_TABLE_I["max"]
     o_max, oi_max = ours["max"]["crash_peak_n"], ours["max"]["crash_impulse_3s_ns"]
-    lines = ["| method | peak, paper (N) | peak, ours (N) | peak / MAX, paper | peak / MAX, ours | "
-             "impulse, paper (N s) | impulse, ours (N s) | impulse / MAX, paper | impulse / MAX, ours |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| method | peak, paper (N) | peak, ours (N) | peak / MAX, paper | peak / MAX, ours | "
+        "impulse, paper (N s) | impulse, ours (N s) | impulse / MAX, paper | impulse / MAX, ours |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for m, (pp, pi) in PAPER_TABLE_I.items():
         op, oi = ours[m]["crash_peak_n"], ours[m]["crash_impulse_3s_ns"]
-        lines.append(f"| {NAMES[m]} | {pp:.1f} | {op:.1f} | {pp / p_max:.2f} | {op / o_max:.2f} | {pi:.2f} | "
-                     f"{oi:.2f} | {pi / i_max:.2f} | {oi / oi_max:.2f} |")
+        lines.append(
+            f"| {NAMES[m]} | {pp:.1f} | {op:.1f} | {pp / p_max:.2f} | {op / o_max:.2f} | {pi:.2f} | "
+            f"{oi:.2f} | {pi / i_max:.2f} | {oi / oi_max:.2f} |"
+        )
     return "\n".join(lines)
 
 
 def vst_table(rows: list[dict]) -> str:
     """Markdown: every VST test (step response, fast hand, clamp, crash) per method."""
-    lines = ["| method | step overshoot (rad) | step mean error (rad) | fast hand peak (N) | fast hand impulse (N s) "
-             "| clamp peak (N) | clamp impulse (N s) | crash peak (N) | crash impulse (N s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| method | step overshoot (rad) | step mean error (rad) | fast hand peak (N) | fast hand impulse (N s) "
+        "| clamp peak (N) | clamp impulse (N s) | crash peak (N) | crash impulse (N s) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {NAMES[r['method']]} | {r['step_overshoot_rad']:.3f} | {r['step_mean_error_rad']:.3f} | "
-                     + " | ".join(f"{r[f'{e}_peak_n']:.1f} | {r[f'{e}_impulse_3s_ns']:.2f}"
-                                  for e in evaluate.IMPACTS) + " |")
+        lines.append(
+            f"| {NAMES[r['method']]} | {r['step_overshoot_rad']:.3f} | {r['step_mean_error_rad']:.3f} | "
+            + " | ".join(f"{r[f'{e}_peak_n']:.1f} | {r[f'{e}_impulse_3s_ns']:.2f}" for e in evaluate.IMPACTS)
+            + " |"
+        )
     return "\n".join(lines)
 
 
@@ -82,25 +94,34 @@ def stuck_episode(env: gym.Env, seed: int) -> dict | None:
     if info["is_success"]:
         return None
     path = np.array(path)
-    last = path[-int(2.0 / base.dt):]
+    last = path[-int(2.0 / base.dt) :]
     target = base.task.target_rad
     if np.linalg.norm(last[0] - target) - np.linalg.norm(last[-1] - target) >= 0.05:
-        return None                   # still getting closer when time ran out: slow, not stuck
+        return None  # still getting closer when time ran out: slow, not stuck
     q = path[-1]
     grid, occupied = base.perception.grid, base.perception.cobstacle.full_map()
     cells = grid.neighbourhood(q, NEIGHBOURHOOD_RAD)
     grey = float(occupied[cells].mean()) if len(cells) else 0.0
     if np.ptp(last, axis=0).max() > 0.05:
-        kind = "limit cycle"          # moving, but getting nowhere: C-obstacle cells near q come and go
+        kind = "limit cycle"  # moving, but getting nowhere: C-obstacle cells near q come and go
     elif grey >= GREY_NEIGHBOURHOOD:
-        kind = "grey neighbourhood"   # q sits in the grey area: repulsion from every side
+        kind = "grey neighbourhood"  # q sits in the grey area: repulsion from every side
     else:
-        kind = "local minimum"        # the repulsion balances the pull to the target
-    return {"seed": seed, "kind": kind, "q_rad": q.round(3).tolist(), "target_rad": base.task.target_rad.round(3).tolist(),
-            "distance_to_target_rad": float(info["distance_to_target_rad"]), "grey_fraction": grey,
-            "cforce_nm": np.round(info["cforce_nm"], 3).tolist(), "path_rad": path,
-            "occupied_cells": grid.centres(np.flatnonzero(occupied)), "frame": env.render(),
-            "lower_rad": grid.lower_rad, "upper_rad": grid.upper_rad}
+        kind = "local minimum"  # the repulsion balances the pull to the target
+    return {
+        "seed": seed,
+        "kind": kind,
+        "q_rad": q.round(3).tolist(),
+        "target_rad": base.task.target_rad.round(3).tolist(),
+        "distance_to_target_rad": float(info["distance_to_target_rad"]),
+        "grey_fraction": grey,
+        "cforce_nm": np.round(info["cforce_nm"], 3).tolist(),
+        "path_rad": path,
+        "occupied_cells": grid.centres(np.flatnonzero(occupied)),
+        "frame": env.render(),
+        "lower_rad": grid.lower_rad,
+        "upper_rad": grid.upper_rad,
+    }
 
 
 def fig11(png: Path, seeds=STUCK_SEEDS) -> list[dict]:
@@ -120,8 +141,10 @@ def fig11(png: Path, seeds=STUCK_SEEDS) -> list[dict]:
 
 def _plot_fig11(examples: list[dict], png: Path) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     n = max(len(examples), 1)
     fig = plt.figure(figsize=(6 * n, 10))
     rng = np.random.default_rng(0)
@@ -152,33 +175,53 @@ def _plot_fig11(examples: list[dict], png: Path) -> None:
 
 
 # ---------------------------------------------------------------------------- Fig. 12
-FIG12_TASK = {"start_rad": [0.8, 0.5, 0.3], "target_rad": [-0.8, 0.5, 0.3], "time_limit_s": 10.0,
-              "terminate_on_success": False}
-FIG12_VIEW = {"camera_target_m": [0.35, 0.0, 0.45], "camera_distance_m": 1.2, "camera_yaw_deg": 60.0,
-              "camera_pitch_deg": -30.0}
+FIG12_TASK = {
+    "start_rad": [0.8, 0.5, 0.3],
+    "target_rad": [-0.8, 0.5, 0.3],
+    "time_limit_s": 10.0,
+    "terminate_on_success": False,
+}
+FIG12_VIEW = {
+    "camera_target_m": [0.35, 0.0, 0.45],
+    "camera_distance_m": 1.2,
+    "camera_yaw_deg": 60.0,
+    "camera_pitch_deg": -30.0,
+}
 # The arm's forearm crosses (0.45, 0, 0.58) m about 0.95 s into the task. A hand comes from the
 # front (+x) into that point: slowly from near it (already in the way; it holds 1 s there and
 # goes back), or at 2 m/s from 0.45 m away, timed to arrive as the arm passes.
 # name -> (speed m/s, start x of the wrist m, start delay s, motion kind)
-FIG12_CASES = {"quasi-static hand (0.1 m/s)": (0.1, 0.75, 0.0, "reach_and_retreat"),
-               "fast hand (2 m/s)": (2.0, 0.9, 0.72, "approach")}
+FIG12_CASES = {
+    "quasi-static hand (0.1 m/s)": (0.1, 0.75, 0.0, "reach_and_retreat"),
+    "fast hand (2 m/s)": (2.0, 0.9, 0.72, "approach"),
+}
 FIG12_POINT_M = (0.45, 0.0, 0.58)
 FIG12_FRAMES_S = (0.5, 1.0, 3.0, 6.0, 9.0)
 
 
 def fig12_hand(speed_m_per_s: float, start_x_m: float, delay_s: float, kind: str) -> dict:
     x, y, z = FIG12_POINT_M
-    return {"parts": ["hand", "forearm"], "shoulder_m": [start_x_m + 0.4, y, z + 0.02], "wrist_m": [start_x_m, y, z],
-            "motion": {"kind": kind, "moves": "body", "end_m": [x + 0.4, y, z + 0.02],
-                       "speed_m_per_s": speed_m_per_s, "start_delay_s": delay_s, "hold_s": 1.0}}
+    return {
+        "parts": ["hand", "forearm"],
+        "shoulder_m": [start_x_m + 0.4, y, z + 0.02],
+        "wrist_m": [start_x_m, y, z],
+        "motion": {
+            "kind": kind,
+            "moves": "body",
+            "end_m": [x + 0.4, y, z + 0.02],
+            "speed_m_per_s": speed_m_per_s,
+            "start_delay_s": delay_s,
+            "hold_s": 1.0,
+        },
+    }
 
 
 def hand_entering(case: tuple[float, float, float, str], scenarios_file: Path) -> dict:
     """A point-to-point task across the workspace while a hand enters the arm's path."""
     import yaml
+
     scenarios_file.write_text(yaml.safe_dump({"fig12": {"people": [fig12_hand(*case)]}}))
-    cfg = {"people": {"scenario": "fig12", "scenarios_file": str(scenarios_file)}, "task": FIG12_TASK,
-           "render": FIG12_VIEW}
+    cfg = {"people": {"scenario": "fig12", "scenarios_file": str(scenarios_file)}, "task": FIG12_TASK, "render": FIG12_VIEW}
     env = gym.make("SoftArmHRC-v0", config=cfg, render_mode="rgb_array")
     base, policy = env.unwrapped, BaselinePolicy(env)
     obs, info = env.reset(seed=0)
@@ -197,23 +240,40 @@ def hand_entering(case: tuple[float, float, float, str], scenarios_file: Path) -
         if terminated or truncated:
             break
     env.close()
-    return {"t_s": np.array(t), "tip_m": np.array(tip), "distance_m": np.array(distance),
-            "stiffness_fraction": np.array(stiffness), "force_n": np.array(force), "frames": frames,
-            "reached_s": reached_s, "impact": info["episode_impact"], "withdrawals": info["people_withdrawals"]}
+    return {
+        "t_s": np.array(t),
+        "tip_m": np.array(tip),
+        "distance_m": np.array(distance),
+        "stiffness_fraction": np.array(stiffness),
+        "force_n": np.array(force),
+        "frames": frames,
+        "reached_s": reached_s,
+        "impact": info["episode_impact"],
+        "withdrawals": info["people_withdrawals"],
+    }
 
 
 def fig12(png: Path, work: Path) -> dict[str, dict]:
     runs = {name: hand_entering(case, work / "fig12_scenario.yaml") for name, case in FIG12_CASES.items()}
     _plot_fig12(runs, png)
-    return {name: {"reached_s": r["reached_s"], "peak_force_n": r["impact"]["peak_force_n"],
-                   "impulse_ns": r["impact"]["impulse_ns"], "min_distance_estimate_m": float(np.nanmin(r["distance_m"])),
-                   "lowest_stiffness_fraction": float(r["stiffness_fraction"].min())} for name, r in runs.items()}
+    return {
+        name: {
+            "reached_s": r["reached_s"],
+            "peak_force_n": r["impact"]["peak_force_n"],
+            "impulse_ns": r["impact"]["impulse_ns"],
+            "min_distance_estimate_m": float(np.nanmin(r["distance_m"])),
+            "lowest_stiffness_fraction": float(r["stiffness_fraction"].min()),
+        }
+        for name, r in runs.items()
+    }
 
 
 def _plot_fig12(runs: dict[str, dict], png: Path) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     n_frames = len(FIG12_FRAMES_S)
     fig = plt.figure(figsize=(3 * n_frames, 2.6 * len(runs) + 3.5))
     grid = fig.add_gridspec(len(runs) + 1, n_frames, height_ratios=[1.4] + [1.0] * len(runs))
@@ -251,8 +311,12 @@ def _plot_fig12(runs: dict[str, dict], png: Path) -> None:
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, default=Path("results") / "paper")
-    parser.add_argument("--figures", type=Path, default=ROOT / "docs" / "figures",
-                        help="where the README's figures go (default: the repository's docs/figures)")
+    parser.add_argument(
+        "--figures",
+        type=Path,
+        default=ROOT / "docs" / "figures",
+        help="where the README's figures go (default: the repository's docs/figures)",
+    )
     parser.add_argument("--overwrite", action="store_true")
     args = parser.parse_args(argv)
     for flag, folder in (("--out", args.out), ("--figures", args.figures)):
@@ -270,35 +334,51 @@ def main(argv: list[str] | None = None) -> dict:
     sweep_rows = cspace2d.main(["--out", str(args.out / "cspace2d"), "--overwrite"])
     stuck = fig11(args.out / "fig11_stuck_states.png")
     entering = fig12(args.out / "fig12_hand_entering.png", args.out)
-    for name, src in (("vst_forces.png", args.out / "vst" / "vst_forces.png"),
-                      ("cspace2d_paths.png", args.out / "cspace2d" / "cspace2d_paths.png"),
-                      ("fig11_stuck_states.png", args.out / "fig11_stuck_states.png"),
-                      ("fig12_hand_entering.png", args.out / "fig12_hand_entering.png")):
+    for name, src in (
+        ("vst_forces.png", args.out / "vst" / "vst_forces.png"),
+        ("cspace2d_paths.png", args.out / "cspace2d" / "cspace2d_paths.png"),
+        ("fig11_stuck_states.png", args.out / "fig11_stuck_states.png"),
+        ("fig12_hand_entering.png", args.out / "fig12_hand_entering.png"),
+    ):
         if src.resolve() != (args.figures / name).resolve():
             shutil.copyfile(src, args.figures / name)
     found = cspace2d.claims(sweep_rows)
-    md = "\n\n".join([
-        "# The paper's experiments, reproduced in simulation",
-        "## Table I: crash into a fixed obstacle (peak force, impulse over 3 s after impact)\n\n" + table_one(vst_rows),
-        "## Every VST test\n\n" + vst_table(vst_rows),
-        "## Avoidance past a static hand (CF-VSTa)\n\n" + "\n".join(
-            f"- {r['cforce']}: success {r['success']}, {r['time_s']:.2f} s, min distance estimate "
-            f"{r['min_distance_estimate_m']:.3f} m, contact {r['person_contact']}" for r in avoidance_rows),
-        "## 2-D C-space sweep\n\n" + cspace2d.summary_table(sweep_rows) + "\n\n" + "\n".join(
-            f"- {c}: holds in {h} of {n}, ties {t}" for c, (h, t, n) in found.items()),
-        "## Fig. 11: stuck states past a static hand\n\n" + "\n".join(
-            f"- seed {s['seed']}: {s['kind']} at q = {s['q_rad']} rad, {s['distance_to_target_rad']:.2f} rad from "
-            f"the target {s['target_rad']}, neighbourhood {s['grey_fraction']:.0%} grey" for s in stuck)
-        + f"\n\n{len(stuck)} of {len(STUCK_SEEDS)} episodes ended stuck.",
-        "## Fig. 12: a hand entering during a point-to-point task\n\n" + "\n".join(
-            f"- {name}: target reached {'at %.2f s' % r['reached_s'] if r['reached_s'] else 'never'}, "
-            f"peak {r['peak_force_n']:.1f} N, impulse "
-            f"{r['impulse_ns']:.2f} N s, closest estimate {r['min_distance_estimate_m']:.3f} m, lowest stiffness "
-            f"{r['lowest_stiffness_fraction']:.2f}" for name, r in entering.items()),
-    ])
+    md = "\n\n".join(
+        [
+            "# The paper's experiments, reproduced in simulation",
+            "## Table I: crash into a fixed obstacle (peak force, impulse over 3 s after impact)\n\n" + table_one(vst_rows),
+            "## Every VST test\n\n" + vst_table(vst_rows),
+            "## Avoidance past a static hand (CF-VSTa)\n\n"
+            + "\n".join(
+                f"- {r['cforce']}: success {r['success']}, {r['time_s']:.2f} s, min distance estimate "
+                f"{r['min_distance_estimate_m']:.3f} m, contact {r['person_contact']}"
+                for r in avoidance_rows
+            ),
+            "## 2-D C-space sweep\n\n"
+            + cspace2d.summary_table(sweep_rows)
+            + "\n\n"
+            + "\n".join(f"- {c}: holds in {h} of {n}, ties {t}" for c, (h, t, n) in found.items()),
+            "## Fig. 11: stuck states past a static hand\n\n"
+            + "\n".join(
+                f"- seed {s['seed']}: {s['kind']} at q = {s['q_rad']} rad, {s['distance_to_target_rad']:.2f} rad from "
+                f"the target {s['target_rad']}, neighbourhood {s['grey_fraction']:.0%} grey"
+                for s in stuck
+            )
+            + f"\n\n{len(stuck)} of {len(STUCK_SEEDS)} episodes ended stuck.",
+            "## Fig. 12: a hand entering during a point-to-point task\n\n"
+            + "\n".join(
+                f"- {name}: target reached {'at {:.2f} s'.format(r['reached_s']) if r['reached_s'] else 'never'}, "
+                f"peak {r['peak_force_n']:.1f} N, impulse "
+                f"{r['impulse_ns']:.2f} N s, closest estimate {r['min_distance_estimate_m']:.3f} m, lowest stiffness "
+                f"{r['lowest_stiffness_fraction']:.2f}"
+                for name, r in entering.items()
+            ),
+        ]
+    )
     (args.out / "paper.md").write_text(md + "\n")
-    (args.out / "paper.json").write_text(json.dumps({"vst": vst_rows, "avoidance": avoidance_rows, "stuck": stuck,
-                                                     "fig12": entering}, indent=1, default=float))
+    (args.out / "paper.json").write_text(
+        json.dumps({"vst": vst_rows, "avoidance": avoidance_rows, "stuck": stuck, "fig12": entering}, indent=1, default=float)
+    )
     print(md)
     print(f"wrote {args.out}/paper.md and {', '.join(str(args.figures / f) for f in FIGURES)}")
     print(f"reproduce: python -m agents.paper {' '.join(sys.argv[1:])}")

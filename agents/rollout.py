@@ -17,7 +17,6 @@ import numpy as np
 from tqdm import tqdm
 
 import softarm_env  # noqa: F401  (registers the ids)
-
 from softarm_env.config import merge
 from softarm_env.names import CFORCE_VARIANTS, STIFFNESS_PRESETS
 
@@ -48,8 +47,9 @@ def run_episode(env: gym.Env, policy, seed: int) -> EpisodeMetrics:
         steps += 1
         if terminated or truncated:
             break
-    return EpisodeMetrics(seed, steps, bool(info["is_success"]), steps * env.unwrapped.dt,
-                          info["distance_to_target_rad"], ret, impulse, peak)
+    return EpisodeMetrics(
+        seed, steps, bool(info["is_success"]), steps * env.unwrapped.dt, info["distance_to_target_rad"], ret, impulse, peak
+    )
 
 
 def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
@@ -63,20 +63,26 @@ def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
     args = parser.parse_args(argv)
     if args.episodes < 1:
         raise SystemExit(f"--episodes {args.episodes}: must be 1 or more")
-    overrides = merge(baseline_overrides(args.cforce, args.stiffness),
-                       {"people": {"scenario": args.scenario}} if args.scenario else {})
+    overrides = merge(
+        baseline_overrides(args.cforce, args.stiffness), {"people": {"scenario": args.scenario}} if args.scenario else {}
+    )
     env = gym.make("SoftArmHRC-v0", config=args.config, overrides=overrides)
     policy = BaselinePolicy(env)
-    results = [run_episode(env, policy, args.seed + i)
-               for i in tqdm(range(args.episodes), desc="episodes")]
+    results = [run_episode(env, policy, args.seed + i) for i in tqdm(range(args.episodes), desc="episodes")]
     env.close()
-    print(f"{'seed':>5} {'steps':>6} {'success':>8} {'time_s':>7} {'final_err_rad':>13} "
-          f"{'return':>8} {'impulse_Ns':>10} {'peak_N':>7}   (policy {policy.name})")
+    print(
+        f"{'seed':>5} {'steps':>6} {'success':>8} {'time_s':>7} {'final_err_rad':>13} "
+        f"{'return':>8} {'impulse_Ns':>10} {'peak_N':>7}   (policy {policy.name})"
+    )
     for m in results:
-        print(f"{m.seed:>5} {m.steps:>6} {str(m.success):>8} {m.time_s:>7.2f} {m.final_distance_rad:>13.4f} "
-              f"{m.episode_return:>8.3f} {m.impulse_ns:>10.4f} {m.peak_force_n:>7.1f}")
-    print(f"success rate {np.mean([m.success for m in results]):.2f}, mean time "
-          f"{np.mean([m.time_s for m in results]):.2f} s over {len(results)} episodes")
+        print(
+            f"{m.seed:>5} {m.steps:>6} {str(m.success):>8} {m.time_s:>7.2f} {m.final_distance_rad:>13.4f} "
+            f"{m.episode_return:>8.3f} {m.impulse_ns:>10.4f} {m.peak_force_n:>7.1f}"
+        )
+    print(
+        f"success rate {np.mean([m.success for m in results]):.2f}, mean time "
+        f"{np.mean([m.time_s for m in results]):.2f} s over {len(results)} episodes"
+    )
     return results
 
 

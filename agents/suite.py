@@ -36,8 +36,15 @@ from softarm_env.config import ConfigError, EnvConfig, config_to_dict, load_conf
 from .baselines import BaselinePolicy, baseline_overrides
 from .training import load_model, run_episodes
 
-NAMED = ("static_hand", "hand_approach_slow", "hand_approach_fast", "person_pass_through", "reach_and_retreat",
-         "random_waypoints", "hand_clamp")
+NAMED = (
+    "static_hand",
+    "hand_approach_slow",
+    "hand_approach_fast",
+    "person_pass_through",
+    "reach_and_retreat",
+    "random_waypoints",
+    "hand_clamp",
+)
 RANDOM_SEED0, NAMED_SEED0 = 2_000_000, 3_000_000
 EPISODE_S = 8.0
 METRICS = ("success", "time_to_target_s", "peak_force_n", "impulse_ns", "violation", "cost")
@@ -45,7 +52,7 @@ METRICS = ("success", "time_to_target_s", "peak_force_n", "impulse_ns", "violati
 
 @dataclass(frozen=True)
 class Case:
-    scenario: str       # "random" or a named scenario
+    scenario: str  # "random" or a named scenario
     seed: int
 
 
@@ -91,8 +98,7 @@ def evaluate(policy, env_cfg: EnvConfig, cases: list[Case], name: str = "", epis
         by_scenario.setdefault(case.scenario, []).append(case)
     with tqdm(total=len(cases), desc=f"suite {name}".strip()) as bar:
         for scenario, group in by_scenario.items():
-            cfg = merge(config_to_dict(env_cfg), {"people": {"scenario": scenario},
-                                                   "task": {"time_limit_s": episode_s}})
+            cfg = merge(config_to_dict(env_cfg), {"people": {"scenario": scenario}, "task": {"time_limit_s": episode_s}})
             env = gym.make("SoftArmHRC-v0", config=cfg)
             for row in run_episodes(policy, env, [c.seed for c in group]):
                 row["suite_scenario"] = scenario if scenario != "random" else f"random:{row['scenario']}"
@@ -116,8 +122,16 @@ def summarise(rows: list[dict]) -> dict[str, tuple[float, float]]:
 
 def write_table(results: dict[str, list[dict]], out: Path) -> str:
     """Markdown and CSV tables of the summaries; returns the Markdown."""
-    header = ["policy", "episodes", "success rate", "time to target (s)", "peak force (N)", "impulse (N s)",
-              "episodes with a force-limit violation", "cost"]
+    header = [
+        "policy",
+        "episodes",
+        "success rate",
+        "time to target (s)",
+        "peak force (N)",
+        "impulse (N s)",
+        "episodes with a force-limit violation",
+        "cost",
+    ]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     with (out / "suite.csv").open("w", newline="") as fh:
         w = csv.writer(fh)
@@ -128,11 +142,22 @@ def write_table(results: dict[str, list[dict]], out: Path) -> str:
             cells = [f"{s[m][0]:.3f} ± {s[m][1]:.3f}" for m in METRICS]
             lines.append(f"| {name} | {len(rows)} | " + " | ".join(cells) + " |")
     md = "\n".join(lines)
-    (out / "suite.md").write_text(md + "\n\n95 % confidence intervals: 1.96 standard errors over episodes; "
-                                  "time to target over successful episodes.\n")
+    (out / "suite.md").write_text(
+        md + "\n\n95 % confidence intervals: 1.96 standard errors over episodes; time to target over successful episodes.\n"
+    )
     with (out / "episodes.csv").open("w", newline="") as fh:
-        keys = ["policy", "suite_scenario", "seed", "success", "time_s", "time_to_target_s", "impulse_ns",
-                "peak_force_n", "violation", "cost"]
+        keys = [
+            "policy",
+            "suite_scenario",
+            "seed",
+            "success",
+            "time_s",
+            "time_to_target_s",
+            "impulse_ns",
+            "peak_force_n",
+            "violation",
+            "cost",
+        ]
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         for name, rows in results.items():
@@ -143,13 +168,22 @@ def write_table(results: dict[str, list[dict]], out: Path) -> str:
 
 def plot(results: dict[str, list[dict]], out: Path) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for name, rows in results.items():
         s = summarise(rows)
-        ax.errorbar(s["time_to_target_s"][0], s["impulse_ns"][0], xerr=s["time_to_target_s"][1],
-                    yerr=s["impulse_ns"][1], fmt="o", capsize=4, label=f"{name} (success {s['success'][0]:.2f})")
+        ax.errorbar(
+            s["time_to_target_s"][0],
+            s["impulse_ns"][0],
+            xerr=s["time_to_target_s"][1],
+            yerr=s["impulse_ns"][1],
+            fmt="o",
+            capsize=4,
+            label=f"{name} (success {s['success'][0]:.2f})",
+        )
     ax.set_xlabel("time to target (s), successful episodes")
     ax.set_ylabel("impulse per episode (N s)")
     ax.set_title("held-out suite: mean and 95 % CI")
@@ -163,8 +197,7 @@ def plot(results: dict[str, list[dict]], out: Path) -> None:
     for k, (name, rows) in enumerate(results.items()):
         x = np.arange(len(scenarios)) + k * width
         for ax, metric in zip(axes, ("impulse_ns", "success")):
-            vals = [np.mean([float(r[metric]) for r in rows if r["suite_scenario"] == sc] or [np.nan])
-                    for sc in scenarios]
+            vals = [np.mean([float(r[metric]) for r in rows if r["suite_scenario"] == sc] or [np.nan]) for sc in scenarios]
             ax.bar(x, vals, width, label=name)
     axes[0].set_ylabel("mean impulse (N s)")
     axes[1].set_ylabel("success rate")
@@ -179,8 +212,7 @@ def plot(results: dict[str, list[dict]], out: Path) -> None:
 def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--policy", action="append", required=True, help="repeatable; see above")
-    parser.add_argument("--env-config", default=None, help="env config YAML (default: the model's .yaml, "
-                        "else the defaults)")
+    parser.add_argument("--env-config", default=None, help="env config YAML (default: the model's .yaml, else the defaults)")
     parser.add_argument("--episodes", type=int, default=40, help="episodes from the random distribution")
     parser.add_argument("--per-named", type=int, default=3, help="episodes per named scenario")
     parser.add_argument("--out", type=Path, default=Path("results") / "suite")
@@ -193,14 +225,20 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
         raise SystemExit("--episodes 0 and --per-named 0: the suite would have no episodes")
     if args.out.exists() and not args.out.is_dir():
         raise SystemExit(f"--out {str(args.out)!r} is a file, not a folder")
-    outputs = [args.out / f for f in ("suite.md", "suite.csv", "episodes.csv", "impulse_vs_time.png",
-                                      "per_scenario.png")]
+    outputs = [args.out / f for f in ("suite.md", "suite.csv", "episodes.csv", "impulse_vs_time.png", "per_scenario.png")]
     existing = [str(p) for p in outputs if p.exists()]
     if existing and not args.overwrite:
         raise SystemExit(f"refusing to overwrite {', '.join(existing)}; pass --overwrite or another --out")
-    env_path = args.env_config or next((str(c) for p in args.policy if p.endswith(".zip")
-                                        for c in (Path(p).with_suffix(".yaml"), Path(p).parent / "env.yaml")
-                                        if c.is_file()), None)
+    env_path = args.env_config or next(
+        (
+            str(c)
+            for p in args.policy
+            if p.endswith(".zip")
+            for c in (Path(p).with_suffix(".yaml"), Path(p).parent / "env.yaml")
+            if c.is_file()
+        ),
+        None,
+    )
     try:
         env_cfg = load_config(env_path)
     except ConfigError as exc:
@@ -212,8 +250,10 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     md = write_table(results, args.out)
     plot(results, args.out)
     print(md)
-    print(f"env config: {env_path or 'defaults'}; wrote {args.out}/suite.md, suite.csv, episodes.csv, "
-          f"impulse_vs_time.png, per_scenario.png")
+    print(
+        f"env config: {env_path or 'defaults'}; wrote {args.out}/suite.md, suite.csv, episodes.csv, "
+        f"impulse_vs_time.png, per_scenario.png"
+    )
     print(f"reproduce: python -m agents.suite {' '.join(sys.argv[1:])}")
     return results
 

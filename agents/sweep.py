@@ -28,7 +28,7 @@ import re
 import sys
 import time
 from pathlib import Path
-from typing import Any, Literal, Optional
+from typing import Any, Literal
 
 import numpy as np
 import yaml
@@ -36,14 +36,43 @@ from pydantic import Field, model_validator
 
 from softarm_env.config import ConfigError, Settings, merge, read_yaml, validate
 
-from .suite import METRICS, Case, evaluate, suite, summarise
-from .training import TrainConfig, load_model, load_train_config, prepare_run_dir, train
+from .suite import METRICS, evaluate, suite, summarise
+from .training import TrainConfig, load_model, prepare_run_dir, train
 
 ROOT = Path(__file__).resolve().parents[1]
 # two-sided 95 % Student-t quantiles for 1..30 degrees of freedom (then the normal 1.96)
-T95 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
-       2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
-       2.045, 2.042)
+T95 = (
+    12.706,
+    4.303,
+    3.182,
+    2.776,
+    2.571,
+    2.447,
+    2.365,
+    2.306,
+    2.262,
+    2.228,
+    2.201,
+    2.179,
+    2.160,
+    2.145,
+    2.131,
+    2.120,
+    2.110,
+    2.101,
+    2.093,
+    2.086,
+    2.080,
+    2.074,
+    2.069,
+    2.064,
+    2.060,
+    2.056,
+    2.052,
+    2.048,
+    2.045,
+    2.042,
+)
 
 
 class SearchConfig(Settings):
@@ -63,17 +92,17 @@ class SweepConfig(Settings):
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
     train_config: str = "configs/train/default.yaml"
-    overrides: dict[str, Any] = {}               # every trial
-    grid: dict[str, tuple[Any, ...]] = {}        # the cartesian product of these values
+    overrides: dict[str, Any] = {}  # every trial
+    grid: dict[str, tuple[Any, ...]] = {}  # the cartesian product of these values
     seeds: tuple[int, ...] = Field((0, 1, 2), min_length=1)
-    search: Optional[SearchConfig] = None
+    search: SearchConfig | None = None
     cpus_per_trial: float = Field(1.0, gt=0.0, le=1024.0)
     max_concurrent_trials: int = Field(0, ge=0)  # 0: as many as the cluster's CPUs allow
-    suite_episodes: int = Field(20, ge=0)        # held-out suite: random-distribution episodes
-    suite_per_named: int = Field(1, ge=0)        # and episodes per named scenario
+    suite_episodes: int = Field(20, ge=0)  # held-out suite: random-distribution episodes
+    suite_per_named: int = Field(1, ge=0)  # and episodes per named scenario
 
     @model_validator(mode="after")
-    def _some_episodes(self) -> "SweepConfig":
+    def _some_episodes(self) -> SweepConfig:
         if self.suite_episodes + self.suite_per_named == 0:
             raise ValueError("suite_episodes and suite_per_named are both 0: the suite would have no episodes")
         return self
@@ -97,8 +126,12 @@ def trial_train_data(base: dict, overrides: dict[str, Any], point: dict[str, Any
 
 def configuration_name(point: dict[str, Any]) -> str:
     """A folder-safe name of a grid or search point ("default" for none)."""
-    name = "_".join(f"{k.split('.')[-1]}={v:.4g}" if isinstance(v, float) else f"{k.split('.')[-1]}={v}"
-                    for k, v in point.items()) or "default"
+    name = (
+        "_".join(
+            f"{k.split('.')[-1]}={v:.4g}" if isinstance(v, float) else f"{k.split('.')[-1]}={v}" for k, v in point.items()
+        )
+        or "default"
+    )
     return re.sub(r"[^A-Za-z0-9._=+-]", "-", name)
 
 
@@ -106,7 +139,7 @@ def trial_name(point: dict[str, Any], seed: int) -> str:
     return f"{configuration_name(point)}_seed{seed}"
 
 
-DISTRIBUTIONS = {"uniform": 2, "loguniform": 2, "choice": None}   # kind -> number of arguments (None: any)
+DISTRIBUTIONS = {"uniform": 2, "loguniform": 2, "choice": None}  # kind -> number of arguments (None: any)
 
 
 def load_sweep_config(path: str | os.PathLike) -> SweepConfig:
@@ -121,25 +154,36 @@ def load_sweep_config(path: str | os.PathLike) -> SweepConfig:
     if cfg.search:
         points = [{key: value} for key, spec in cfg.search.space.items() for value in _extremes(key, spec, where)]
     for point in points:
-        validate(TrainConfig, trial_train_data(base, cfg.overrides, point, cfg.seeds[0]),
-                 f"{where}, trial {configuration_name(point)}").env_config_model()
+        validate(
+            TrainConfig,
+            trial_train_data(base, cfg.overrides, point, cfg.seeds[0]),
+            f"{where}, trial {configuration_name(point)}",
+        ).env_config_model()
     return cfg
 
 
 def _extremes(key: str, spec: dict[str, tuple[Any, ...]], where: str) -> tuple[Any, ...]:
     """The values a search distribution can reach at its ends (to check them up front)."""
     if len(spec) != 1 or next(iter(spec)) not in DISTRIBUTIONS:
-        raise ConfigError(f"{where}: search.space.{key} = {spec} must be one of "
-                          f"{{uniform: [lo, hi]}}, {{loguniform: [lo, hi]}}, {{choice: [values]}}")
-    (kind, args), = spec.items()
+        raise ConfigError(
+            f"{where}: search.space.{key} = {spec} must be one of "
+            f"{{uniform: [lo, hi]}}, {{loguniform: [lo, hi]}}, {{choice: [values]}}"
+        )
+    ((kind, args),) = spec.items()
     if kind == "choice":
         if not args:
             raise ConfigError(f"{where}: search.space.{key}.choice is empty")
         return args
-    if len(args) != 2 or not all(isinstance(a, (int, float)) for a in args) or not args[0] < args[1] or (
-            kind == "loguniform" and args[0] <= 0):
-        raise ConfigError(f"{where}: search.space.{key}.{kind} = {list(args)} must be [low, high] with "
-                          f"low < high{' and low > 0' if kind == 'loguniform' else ''}")
+    if (
+        len(args) != 2
+        or not all(isinstance(a, (int, float)) for a in args)
+        or not args[0] < args[1]
+        or (kind == "loguniform" and args[0] <= 0)
+    ):
+        raise ConfigError(
+            f"{where}: search.space.{key}.{kind} = {list(args)} must be [low, high] with "
+            f"low < high{' and low > 0' if kind == 'loguniform' else ''}"
+        )
     return args
 
 
@@ -177,14 +221,13 @@ def run_one(train_data: dict, run_dir: Path, suite_episodes: int, suite_per_name
         return json.loads(done.read_text())
     t0 = time.time()
     cfg = validate(TrainConfig, train_data, f"trial {run_dir.name}")
-    if not (run_dir / "final_model.zip").is_file():      # trained already: only the evaluation was cut off
+    if not (run_dir / "final_model.zip").is_file():  # trained already: only the evaluation was cut off
         resume = _latest_checkpoint(run_dir)
         # interrupted before its first checkpoint: start the trial's run folder anew
         prepare_run_dir(run_dir, overwrite=resume is None, resume=resume is not None)
         train(cfg, run_dir, resume=resume)
     env_cfg = cfg.env_config_model()
-    rows = evaluate(load_model(run_dir / "best_model.zip"), env_cfg, suite(suite_episodes, suite_per_named),
-                    run_dir.name)
+    rows = evaluate(load_model(run_dir / "best_model.zip"), env_cfg, suite(suite_episodes, suite_per_named), run_dir.name)
     (run_dir / "suite").mkdir(exist_ok=True)
     with (run_dir / "suite" / "episodes.csv").open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=["suite_scenario", "seed", *METRICS], extrasaction="ignore")
@@ -205,6 +248,7 @@ def _latest_checkpoint(run_dir: Path) -> str | None:
 def grid_trial(params: dict) -> None:
     """Tune function trainable: one (configuration, seed)."""
     from ray import tune
+
     t = params["trial"]
     tune.report(run_one(t["train"], Path(t["run_dir"]), t["suite_episodes"], t["suite_per_named"]))
 
@@ -212,17 +256,25 @@ def grid_trial(params: dict) -> None:
 def search_trial(params: dict) -> None:
     """Tune function trainable: one sampled configuration, every seed in turn; reports the mean."""
     from ray import tune
+
     s = params["sweep"]
     point = {k.replace("__", "."): v for k, v in params.items() if k != "sweep"}
-    results = [run_one(trial_train_data(s["base"], s["overrides"], point, seed),
-                       Path(s["trials_dir"]) / trial_name(point, seed), s["suite_episodes"], s["suite_per_named"])
-               for seed in s["seeds"]]
+    results = [
+        run_one(
+            trial_train_data(s["base"], s["overrides"], point, seed),
+            Path(s["trials_dir"]) / trial_name(point, seed),
+            s["suite_episodes"],
+            s["suite_per_named"],
+        )
+        for seed in s["seeds"]
+    ]
     tune.report({**{m: float(np.nanmean([r[m] for r in results])) for m in METRICS}, "seeds": len(results)})
 
 
 # ---------------------------------------------------------------------------- the sweep
-def run_sweep(cfg: SweepConfig, out: Path, resume: bool = False, address: str | None = None,
-              num_cpus: int | None = None) -> list[dict]:
+def run_sweep(
+    cfg: SweepConfig, out: Path, resume: bool = False, address: str | None = None, num_cpus: int | None = None
+) -> list[dict]:
     """Run (or continue) the sweep in folder `out`; returns one summary row per configuration."""
     import ray
     from ray import tune
@@ -241,24 +293,45 @@ def run_sweep(cfg: SweepConfig, out: Path, resume: bool = False, address: str | 
     trials_dir = out / "trials"
     started_here = not ray.is_initialized()
     if started_here:
-        ray.init(address=address, num_cpus=None if address else (num_cpus or os.cpu_count()),
-                 include_dashboard=False, log_to_driver=False)
+        ray.init(
+            address=address,
+            num_cpus=None if address else (num_cpus or os.cpu_count()),
+            include_dashboard=False,
+            log_to_driver=False,
+        )
     try:
         if cfg.search is None:
-            trials = [{"run_dir": str(trials_dir / trial_name(point, seed)),
-                       "train": trial_train_data(base, cfg.overrides, point, seed),
-                       "suite_episodes": cfg.suite_episodes, "suite_per_named": cfg.suite_per_named,
-                       "point": point, "seed": seed}
-                      for point in grid_points(cfg) or [{}] for seed in cfg.seeds]
+            trials = [
+                {
+                    "run_dir": str(trials_dir / trial_name(point, seed)),
+                    "train": trial_train_data(base, cfg.overrides, point, seed),
+                    "suite_episodes": cfg.suite_episodes,
+                    "suite_per_named": cfg.suite_per_named,
+                    "point": point,
+                    "seed": seed,
+                }
+                for point in grid_points(cfg) or [{}]
+                for seed in cfg.seeds
+            ]
             space, trainable, tune_cfg = {"trial": tune.grid_search(trials)}, grid_trial, {}
         else:
             space = {k.replace(".", "__"): _distribution(tune, k, d) for k, d in cfg.search.space.items()}
-            space["sweep"] = {"base": base, "overrides": cfg.overrides, "seeds": list(cfg.seeds),
-                              "trials_dir": str(trials_dir), "suite_episodes": cfg.suite_episodes,
-                              "suite_per_named": cfg.suite_per_named}
+            space["sweep"] = {
+                "base": base,
+                "overrides": cfg.overrides,
+                "seeds": list(cfg.seeds),
+                "trials_dir": str(trials_dir),
+                "suite_episodes": cfg.suite_episodes,
+                "suite_per_named": cfg.suite_per_named,
+            }
             from ray.tune.search.optuna import OptunaSearch
-            tune_cfg = {"search_alg": OptunaSearch(seed=0), "num_samples": cfg.search.num_samples,
-                        "metric": cfg.search.metric, "mode": cfg.search.mode}
+
+            tune_cfg = {
+                "search_alg": OptunaSearch(seed=0),
+                "num_samples": cfg.search.num_samples,
+                "metric": cfg.search.metric,
+                "mode": cfg.search.mode,
+            }
             trainable = search_trial
         resources = tune.with_resources(trainable, {"cpu": cfg.cpus_per_trial})
         if resume and cfg.search is not None and tune.Tuner.can_restore(str(out / "ray")):
@@ -266,10 +339,13 @@ def run_sweep(cfg: SweepConfig, out: Path, resume: bool = False, address: str | 
             tuner = tune.Tuner.restore(str(out / "ray"), trainable=resources, resume_errored=True)
         else:
             tuner = tune.Tuner(
-                resources, param_space=space,
+                resources,
+                param_space=space,
                 tune_config=tune.TuneConfig(max_concurrent_trials=cfg.max_concurrent_trials or None, **tune_cfg),
-                run_config=tune.RunConfig(name="ray", storage_path=str(out), verbose=1,
-                                          failure_config=tune.FailureConfig(max_failures=1)))
+                run_config=tune.RunConfig(
+                    name="ray", storage_path=str(out), verbose=1, failure_config=tune.FailureConfig(max_failures=1)
+                ),
+            )
         grid = tuner.fit()
     finally:
         if started_here:
@@ -283,7 +359,7 @@ def run_sweep(cfg: SweepConfig, out: Path, resume: bool = False, address: str | 
 
 
 def _distribution(tune, key: str, spec: dict[str, tuple[Any, ...]]):
-    (kind, args), = spec.items()
+    ((kind, args),) = spec.items()
     makers = {"uniform": tune.uniform, "loguniform": tune.loguniform, "choice": lambda *v: tune.choice(list(v))}
     if kind not in makers:
         raise ConfigError(f"search.space.{key}: {kind!r} is not one of {sorted(makers)}")
@@ -299,14 +375,19 @@ def summarise_sweep(cfg: SweepConfig, trials_dir: Path) -> list[dict]:
         groups.setdefault(config, []).append(json.loads(done.read_text()))
     rows = []
     for config, results in groups.items():
-        row: dict[str, Any] = {"configuration": config, "seeds": len(results),
-                               "wall_s_per_trial": float(np.mean([r["wall_s"] for r in results]))}
+        row: dict[str, Any] = {
+            "configuration": config,
+            "seeds": len(results),
+            "wall_s_per_trial": float(np.mean([r["wall_s"] for r in results])),
+        }
         for m in METRICS:
             x = np.array([r[m] for r in results], dtype=float)
             x = x[np.isfinite(x)]
             t = T95[len(x) - 2] if 2 <= len(x) <= 31 else 1.96
-            row[m] = (float(x.mean()) if len(x) else math.nan,
-                      float(t * x.std(ddof=1) / np.sqrt(len(x))) if len(x) > 1 else math.nan)
+            row[m] = (
+                float(x.mean()) if len(x) else math.nan,
+                float(t * x.std(ddof=1) / np.sqrt(len(x))) if len(x) > 1 else math.nan,
+            )
         rows.append(row)
     return rows
 
@@ -316,27 +397,41 @@ def write_results(rows: list[dict], cfg: SweepConfig, out: Path) -> None:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     with (out / "results.csv").open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["configuration", "seeds"] + [f"{m}_{k}" for m in METRICS for k in ("mean", "ci95")]
-                   + ["wall_s_per_trial"])
+        w.writerow(["configuration", "seeds"] + [f"{m}_{k}" for m in METRICS for k in ("mean", "ci95")] + ["wall_s_per_trial"])
         for r in rows:
-            w.writerow([r["configuration"], r["seeds"]] + [f"{v:.6g}" for m in METRICS for v in r[m]]
-                       + [f"{r['wall_s_per_trial']:.1f}"])
-            lines.append(f"| {r['configuration']} | {r['seeds']} | "
-                         + " | ".join(f"{r[m][0]:.3f} ± {r[m][1]:.3f}" for m in METRICS)
-                         + f" | {r['wall_s_per_trial'] / 60:.1f} |")
+            w.writerow(
+                [r["configuration"], r["seeds"]]
+                + [f"{v:.6g}" for m in METRICS for v in r[m]]
+                + [f"{r['wall_s_per_trial']:.1f}"]
+            )
+            lines.append(
+                f"| {r['configuration']} | {r['seeds']} | "
+                + " | ".join(f"{r[m][0]:.3f} ± {r[m][1]:.3f}" for m in METRICS)
+                + f" | {r['wall_s_per_trial'] / 60:.1f} |"
+            )
     md = "\n".join(lines)
-    (out / "results.md").write_text(f"# Sweep {cfg.name}\n\n{md}\n\nMean and 95 % confidence interval (Student t) "
-                                    "over seeds of each trial's held-out suite means; time to target over "
-                                    "successful episodes.\n")
+    (out / "results.md").write_text(
+        f"# Sweep {cfg.name}\n\n{md}\n\nMean and 95 % confidence interval (Student t) "
+        "over seeds of each trial's held-out suite means; time to target over "
+        "successful episodes.\n"
+    )
     print(md)
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for r in rows:
-        ax.errorbar(r["time_to_target_s"][0], r["impulse_ns"][0], xerr=r["time_to_target_s"][1],
-                    yerr=r["impulse_ns"][1], fmt="o", capsize=4,
-                    label=f"{r['configuration']} (success {r['success'][0]:.2f}, {r['seeds']} seeds)")
+        ax.errorbar(
+            r["time_to_target_s"][0],
+            r["impulse_ns"][0],
+            xerr=r["time_to_target_s"][1],
+            yerr=r["impulse_ns"][1],
+            fmt="o",
+            capsize=4,
+            label=f"{r['configuration']} (success {r['success'][0]:.2f}, {r['seeds']} seeds)",
+        )
     ax.set_xlabel("time to target (s)")
     ax.set_ylabel("impulse per episode (N s)")
     ax.set_title(f"sweep {cfg.name}: mean and 95 % CI over seeds")
@@ -366,8 +461,10 @@ def main(argv: list[str] | None = None) -> list[dict]:
         rows = run_sweep(cfg, out, args.resume, args.address, args.num_cpus)
     except (FileExistsError, ConfigError) as exc:
         raise SystemExit(str(exc)) from None
-    print(f"sweep {cfg.name}: {len(rows)} configurations in {(time.time() - t0) / 60:.1f} min; "
-          f"wrote {out}/results.md, results.csv, results.png")
+    print(
+        f"sweep {cfg.name}: {len(rows)} configurations in {(time.time() - t0) / 60:.1f} min; "
+        f"wrote {out}/results.md, results.csv, results.png"
+    )
     print(f"reproduce: python -m agents.sweep {' '.join(sys.argv[1:])}")
     return rows
 

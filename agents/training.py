@@ -14,7 +14,7 @@ import os
 import time
 import warnings
 from pathlib import Path
-from typing import Any, Literal, Optional
+from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
@@ -34,7 +34,7 @@ class PPOParams(Settings):
     gamma: float = Field(0.99, gt=0.0, le=1.0)
     gae_lambda: float = Field(0.95, gt=0.0, le=1.0)
     clip_range: float = Field(0.1, gt=0.0)
-    target_kl: Optional[float] = Field(0.01, gt=0.0)   # stop an update's epochs early beyond this KL (None: never)
+    target_kl: float | None = Field(0.01, gt=0.0)  # stop an update's epochs early beyond this KL (None: never)
     ent_coef: float = Field(0.0, ge=0.0)
     # a small initial action noise: the residual starts at the baseline and explores near it
     log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
@@ -92,8 +92,7 @@ def load_train_config(path: str | os.PathLike | None, overrides: dict | None = N
     return cfg
 
 
-def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int, normalize: bool = False,
-                 gamma: float = 0.99):
+def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int, normalize: bool = False, gamma: float = 0.99):
     """n_envs monitored copies of the env in a Subproc- or DummyVecEnv, seeded seed, seed+1,
     ..., optionally in a VecNormalize."""
     from stable_baselines3.common.monitor import Monitor
@@ -167,13 +166,22 @@ def run_episodes(policy, env: gym.Env, seeds: list[int]) -> list[dict]:
             cost += info["cost"]
             if terminated or truncated:
                 break
-        out.append({"seed": seed, "scenario": kind, "success": bool(info["is_success"]),
-                    "time_s": steps * env.unwrapped.dt, "impulse_ns": impulse, "peak_force_n": peak,
-                    "cost": cost, "violation": cost > 0})
+        out.append(
+            {
+                "seed": seed,
+                "scenario": kind,
+                "success": bool(info["is_success"]),
+                "time_s": steps * env.unwrapped.dt,
+                "impulse_ns": impulse,
+                "peak_force_n": peak,
+                "cost": cost,
+                "violation": cost > 0,
+            }
+        )
     return out
 
 
-IMPULSE_TIE_NS = 0.05   # mean impulses closer than this count as equal in model selection
+IMPULSE_TIE_NS = 0.05  # mean impulses closer than this count as equal in model selection
 
 
 def selection_key(summary: dict, baseline_success: float, tolerance: float) -> tuple:
@@ -183,8 +191,7 @@ def selection_key(summary: dict, baseline_success: float, tolerance: float) -> t
     ok = summary["success_rate"] >= baseline_success - tolerance
     if not ok:
         return (False, summary["success_rate"])
-    return (True, -round(summary["mean_impulse_ns"] / IMPULSE_TIE_NS), summary["success_rate"],
-            -summary["mean_time_s"])
+    return (True, -round(summary["mean_impulse_ns"] / IMPULSE_TIE_NS), summary["success_rate"], -summary["mean_time_s"])
 
 
 class SafetyEvalCallback:
@@ -210,24 +217,32 @@ class SafetyEvalCallback:
                     saved = json.loads(self.selection.read_text())
                     self.baseline, self.best = saved["baseline"], saved.get("best_summary")
                     if self.best is None and saved.get("best"):
-                        warnings.warn(f"{self.selection} is from an older version (no best_summary): the next "
-                                      "held-out check becomes the best model", UserWarning)
+                        warnings.warn(
+                            f"{self.selection} is from an older version (no best_summary): the next "
+                            "held-out check becomes the best model",
+                            UserWarning,
+                        )
                     return
                 self.baseline = _summary(run_episodes(BaselinePolicy(env_cfg), self.env, self.seeds))
                 self.best = None
                 self._save_selection()
                 with self.csv.open("w", newline="") as fh:
                     w = csv.writer(fh)
-                    w.writerow(["timesteps", "success_rate", "mean_time_s", "mean_impulse_ns", "mean_peak_n",
-                                "wall_s", "best"])
+                    w.writerow(
+                        ["timesteps", "success_rate", "mean_time_s", "mean_impulse_ns", "mean_peak_n", "wall_s", "best"]
+                    )
                     w.writerow([0, *self._row(self.baseline), round(time.time() - T0, 1), "baseline"])
 
             def _save_selection(self) -> None:
                 self.selection.write_text(json.dumps({"baseline": self.baseline, "best_summary": self.best}))
 
             def _row(self, s: dict) -> list:
-                return [round(s["success_rate"], 4), round(s["mean_time_s"], 4), round(s["mean_impulse_ns"], 5),
-                        round(s["mean_peak_n"], 3)]
+                return [
+                    round(s["success_rate"], 4),
+                    round(s["mean_time_s"], 4),
+                    round(s["mean_impulse_ns"], 5),
+                    round(s["mean_peak_n"], 3),
+                ]
 
             def _on_step(self) -> bool:
                 if self.num_timesteps < self.next_eval:
@@ -236,8 +251,10 @@ class SafetyEvalCallback:
                 vecnorm = self.model.get_vec_normalize_env()
                 policy = self.model if vecnorm is None else NormalizedPolicy(self.model, vecnorm)
                 s = _summary(run_episodes(policy, self.env, self.seeds))
+
                 def key(summary: dict) -> tuple:
                     return selection_key(summary, self.baseline["success_rate"], cfg.success_tolerance)
+
                 better = self.best is None or key(s) > key(self.best)
                 if better:
                     self.best = s
@@ -248,8 +265,9 @@ class SafetyEvalCallback:
                 for name, value in s.items():
                     self.logger.record(f"heldout/{name}", value)
                 with self.csv.open("a", newline="") as fh:
-                    csv.writer(fh).writerow([self.num_timesteps, *self._row(s), round(time.time() - T0, 1),
-                                             "yes" if better else ""])
+                    csv.writer(fh).writerow(
+                        [self.num_timesteps, *self._row(s), round(time.time() - T0, 1), "yes" if better else ""]
+                    )
                 return True
 
             def _on_training_end(self) -> None:
@@ -263,10 +281,12 @@ T0 = time.time()
 
 def _summary(rows: list[dict]) -> dict:
     success = [r for r in rows if r["success"]]
-    return {"success_rate": len(success) / len(rows),
-            "mean_time_s": float(np.mean([r["time_s"] for r in rows])),
-            "mean_impulse_ns": float(np.mean([r["impulse_ns"] for r in rows])),
-            "mean_peak_n": float(np.mean([r["peak_force_n"] for r in rows]))}
+    return {
+        "success_rate": len(success) / len(rows),
+        "mean_time_s": float(np.mean([r["time_s"] for r in rows])),
+        "mean_impulse_ns": float(np.mean([r["impulse_ns"] for r in rows])),
+        "mean_peak_n": float(np.mean([r["peak_force_n"] for r in rows])),
+    }
 
 
 def build_model(cfg: TrainConfig, vec, run_dir: Path):
@@ -276,15 +296,39 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path):
     tb = str(run_dir / "tb")
     if cfg.algo == "ppo":
         p = cfg.ppo
-        return PPO("MlpPolicy", vec, n_steps=p.n_steps, batch_size=p.batch_size, n_epochs=p.n_epochs,
-                   learning_rate=p.learning_rate, gamma=p.gamma, gae_lambda=p.gae_lambda, clip_range=p.clip_range,
-                   target_kl=p.target_kl,
-                   ent_coef=p.ent_coef, seed=cfg.seed, device="cpu", tensorboard_log=tb, verbose=0,
-                   policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init})
+        return PPO(
+            "MlpPolicy",
+            vec,
+            n_steps=p.n_steps,
+            batch_size=p.batch_size,
+            n_epochs=p.n_epochs,
+            learning_rate=p.learning_rate,
+            gamma=p.gamma,
+            gae_lambda=p.gae_lambda,
+            clip_range=p.clip_range,
+            target_kl=p.target_kl,
+            ent_coef=p.ent_coef,
+            seed=cfg.seed,
+            device="cpu",
+            tensorboard_log=tb,
+            verbose=0,
+            policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
+        )
     p = cfg.sac
-    return SAC("MlpPolicy", vec, learning_rate=p.learning_rate, buffer_size=p.buffer_size, batch_size=p.batch_size,
-               learning_starts=p.learning_starts, gamma=p.gamma, seed=cfg.seed, device="cpu", tensorboard_log=tb,
-               verbose=0, policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init})
+    return SAC(
+        "MlpPolicy",
+        vec,
+        learning_rate=p.learning_rate,
+        buffer_size=p.buffer_size,
+        batch_size=p.batch_size,
+        learning_starts=p.learning_starts,
+        gamma=p.gamma,
+        seed=cfg.seed,
+        device="cpu",
+        tensorboard_log=tb,
+        verbose=0,
+        policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
+    )
 
 
 def prepare_run_dir(run_dir: Path, overwrite: bool, resume: bool) -> None:
@@ -292,12 +336,12 @@ def prepare_run_dir(run_dir: Path, overwrite: bool, resume: bool) -> None:
     if run_dir.exists() and not run_dir.is_dir():
         raise FileExistsError(f"run folder {run_dir} is a file, not a folder")
     if run_dir.exists() and any(run_dir.iterdir()) and not (overwrite or resume):
-        raise FileExistsError(f"run folder {run_dir} exists; pass --overwrite to replace it or --resume "
-                              "a checkpoint in it")
+        raise FileExistsError(f"run folder {run_dir} exists; pass --overwrite to replace it or --resume a checkpoint in it")
     if overwrite and run_dir.exists() and any(run_dir.iterdir()) and not resume:
         if not (run_dir / "train.yaml").is_file():
             raise FileExistsError(f"{run_dir} is not a run folder (no train.yaml); not deleting it")
         import shutil
+
         shutil.rmtree(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
 
@@ -313,7 +357,8 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     (run_dir / "train.yaml").write_text(yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
     (run_dir / "env.yaml").write_text(
         "# the exact env config of this run: gym.make('SoftArmHRC-v0', config='env.yaml')\n"
-        + yaml.safe_dump(config_to_dict(env_cfg), sort_keys=False))
+        + yaml.safe_dump(config_to_dict(env_cfg), sort_keys=False)
+    )
     gamma = cfg.ppo.gamma if cfg.algo == "ppo" else cfg.sac.gamma
     vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed, cfg.normalize, gamma)
     try:
@@ -321,22 +366,37 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
             saved_stats = Path(str(resume).replace("model_", "model_vecnormalize_").replace(".zip", ".pkl"))
             if cfg.normalize and saved_stats.is_file():
                 from stable_baselines3.common.vec_env import VecNormalize
+
                 vec = VecNormalize.load(str(saved_stats), vec.venv)
-            model = (PPO if cfg.algo == "ppo" else SAC).load(resume, env=vec, device="cpu",
-                                                              tensorboard_log=str(run_dir / "tb"))
+            model = (PPO if cfg.algo == "ppo" else SAC).load(
+                resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb")
+            )
             buffer = Path(str(resume).replace("model_", "model_replay_buffer_").replace(".zip", ".pkl"))
             if cfg.algo == "sac" and buffer.is_file():
                 model.load_replay_buffer(buffer)
         else:
             model = build_model(cfg, vec, run_dir)
         per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)
-        callbacks = CallbackList([
-            CheckpointCallback(per_env, str(run_dir / "checkpoints"), name_prefix="model",
-                               save_replay_buffer=cfg.algo == "sac", save_vecnormalize=cfg.normalize),
-            SafetyEvalCallback.make(env_cfg, cfg, run_dir)])
+        callbacks = CallbackList(
+            [
+                CheckpointCallback(
+                    per_env,
+                    str(run_dir / "checkpoints"),
+                    name_prefix="model",
+                    save_replay_buffer=cfg.algo == "sac",
+                    save_vecnormalize=cfg.normalize,
+                ),
+                SafetyEvalCallback.make(env_cfg, cfg, run_dir),
+            ]
+        )
         remaining = cfg.total_timesteps - (model.num_timesteps if resume is not None else 0)
-        model.learn(total_timesteps=max(remaining, 1), callback=callbacks, progress_bar=cfg.progress_bar,
-                    reset_num_timesteps=resume is None, tb_log_name=cfg.algo)
+        model.learn(
+            total_timesteps=max(remaining, 1),
+            callback=callbacks,
+            progress_bar=cfg.progress_bar,
+            reset_num_timesteps=resume is None,
+            tb_log_name=cfg.algo,
+        )
         final = run_dir / "final_model.zip"
         model.save(final)
         if cfg.normalize:
@@ -350,6 +410,7 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
     """learning_curve.png of a run: the held-out checks (success rate, mean impulse, mean
     time) against training steps, the baseline as a dashed line."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -358,8 +419,11 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
     rows = [r for r in rows if r["best"] != "baseline"]
     steps = [int(r["timesteps"]) for r in rows]
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
-    for ax, key, label in zip(axes, ("success_rate", "mean_impulse_ns", "mean_time_s"),
-                              ("success rate", "mean impulse (N s)", "mean episode time (s)")):
+    for ax, key, label in zip(
+        axes,
+        ("success_rate", "mean_impulse_ns", "mean_time_s"),
+        ("success rate", "mean impulse (N s)", "mean episode time (s)"),
+    ):
         ax.plot(steps, [float(r[key]) for r in rows], "o-", label="residual policy")
         ax.axhline(float(base[key]), ls="--", color="k", label="baseline")
         best = [(int(r["timesteps"]), float(r[key])) for r in rows if r["best"] == "yes"]

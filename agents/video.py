@@ -23,19 +23,28 @@ from softarm_env.config import config_to_dict, load_config, merge
 
 from .suite import load_policy
 
-STRIP_FRAMES = 4   # frames in a .png strip
+STRIP_FRAMES = 4  # frames in a .png strip
 
 
-def record(policy_spec: str, out: Path, scenario: str = "random", seed: int = 0, every: int = 4,
-           env_config: str | None = None, seconds: float = 8.0) -> int:
+def record(
+    policy_spec: str,
+    out: Path,
+    scenario: str = "random",
+    seed: int = 0,
+    every: int = 4,
+    env_config: str | None = None,
+    seconds: float = 8.0,
+) -> int:
     """Write the episode to `out`; returns the number of frames."""
     import imageio.v2 as imageio
 
     env_cfg = load_config(env_config)
     policy, cfg = load_policy(policy_spec, env_cfg)
-    env = gym.make("SoftArmHRC-v0", render_mode="rgb_array",
-                   config=merge(config_to_dict(cfg), {"people": {"scenario": scenario},
-                                                     "task": {"time_limit_s": seconds}}))
+    env = gym.make(
+        "SoftArmHRC-v0",
+        render_mode="rgb_array",
+        config=merge(config_to_dict(cfg), {"people": {"scenario": scenario}, "task": {"time_limit_s": seconds}}),
+    )
     obs, _ = env.reset(seed=seed)
     frames = [env.render()]
     steps = 0
@@ -49,7 +58,7 @@ def record(policy_spec: str, out: Path, scenario: str = "random", seed: int = 0,
     env.close()
     fps = max(1, round(1.0 / (cfg.sim.control_dt_s * every)))
     out.parent.mkdir(parents=True, exist_ok=True)
-    if out.suffix.lower() == ".png":      # a strip of STRIP_FRAMES frames across the episode
+    if out.suffix.lower() == ".png":  # a strip of STRIP_FRAMES frames across the episode
         pick = np.linspace(0, len(frames) - 1, STRIP_FRAMES).round().astype(int)
         imageio.imwrite(out, np.concatenate([frames[i] for i in pick], axis=1))
         return STRIP_FRAMES

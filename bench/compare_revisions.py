@@ -23,8 +23,7 @@ from io import BytesIO
 from pathlib import Path
 
 import numpy as np
-
-from steptimer import timed_steps   # bench/, beside this script
+from steptimer import timed_steps  # bench/, beside this script
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = {"people": {"scenario": "random_waypoints"}}
@@ -32,15 +31,16 @@ SCENE = {"people": {"scenario": "random_waypoints"}}
 
 def load_base(revision: str, folder: Path):
     """The base revision's env class, imported as package `softarm_base`."""
-    archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "softarm_env"], check=True,
-                             capture_output=True).stdout
+    archive = subprocess.run(
+        ["git", "-C", str(ROOT), "archive", revision, "softarm_env"], check=True, capture_output=True
+    ).stdout
     with tarfile.open(fileobj=BytesIO(archive)) as tar:
-        if hasattr(tarfile, "data_filter"):   # Python >= 3.10.12 / 3.11.4
+        if hasattr(tarfile, "data_filter"):  # Python >= 3.10.12 / 3.11.4
             tar.extractall(folder, filter="data")
         else:
             tar.extractall(folder)
     (folder / "softarm_env").rename(folder / "softarm_base")
-    for path in (folder / "softarm_base").rglob("*.py"):   # absolute self-imports would load this checkout
+    for path in (folder / "softarm_base").rglob("*.py"):  # absolute self-imports would load this checkout
         if any(line.lstrip().startswith(("from softarm_env", "import softarm_env")) for line in path.read_text().splitlines()):
             raise RuntimeError(f"{path.name} of {revision} imports softarm_env by name; cannot load it beside this checkout")
     sys.path.insert(0, str(folder))
@@ -65,8 +65,11 @@ def episode(env_class, seed: int, steps: int = 300) -> np.ndarray:
     for _ in range(steps):
         obs, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
         out += [np.ravel(obs), [reward, terminated, truncated]]
-        out += [np.ravel(np.asarray(info[k], dtype=float)) for k in sorted(info)
-                if isinstance(info[k], (bool, int, float, np.ndarray, np.number))]
+        out += [
+            np.ravel(np.asarray(info[k], dtype=float))
+            for k in sorted(info)
+            if isinstance(info[k], (bool, int, float, np.ndarray, np.number))
+        ]
         if terminated or truncated:
             obs, _ = env.reset()
             out.append(np.ravel(obs))
@@ -85,6 +88,7 @@ def main() -> None:
         parser.error(f"--steps {args.steps} and --repeats {args.repeats} must be >= 1, --episodes {args.episodes} >= 0")
     warnings.simplefilter("ignore")
     from softarm_env.env import SoftArmHRCEnv as Current
+
     with tempfile.TemporaryDirectory() as tmp:
         try:
             Base = load_base(args.base, Path(tmp))
@@ -93,7 +97,7 @@ def main() -> None:
         except RuntimeError as exc:
             sys.exit(str(exc))
         times = {"base": [], "current": []}
-        ms_per_step(Base, 50), ms_per_step(Current, 50)   # warm-up: tables loaded, kernels compiled
+        ms_per_step(Base, 50), ms_per_step(Current, 50)  # warm-up: tables loaded, kernels compiled
         for _ in range(args.repeats):
             times["base"].append(ms_per_step(Base, args.steps))
             times["current"].append(ms_per_step(Current, args.steps))
@@ -104,8 +108,10 @@ def main() -> None:
         print(f"speed-up {base / current:.2f}x (median of {args.repeats}, {args.steps} steps each, everything on)")
         different = [s for s in range(args.episodes) if episode(Base, s).tobytes() != episode(Current, s).tobytes()]
         if args.episodes:
-            print(f"{args.episodes} episodes of the default distribution: "
-                  + ("identical byte for byte" if not different else f"DIFFERENT for seeds {different}"))
+            print(
+                f"{args.episodes} episodes of the default distribution: "
+                + ("identical byte for byte" if not different else f"DIFFERENT for seeds {different}")
+            )
     print(f"reproduce: python {' '.join(sys.argv)}")
 
 

@@ -18,9 +18,9 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import yaml
+from steptimer import timed_steps  # bench/, beside this script
 
 import softarm_env  # noqa: F401
-from steptimer import timed_steps   # bench/, beside this script
 
 PEOPLE = (0, 1, 3, 5)
 RESOLUTIONS = ((64, 48), (160, 120))
@@ -33,18 +33,34 @@ def crowd(n: int) -> dict:
         angle = -1.2 + 2.4 * i / max(n - 1, 1)
         side = np.array([np.cos(angle), np.sin(angle), 0.0])
         wrist = 0.75 * side + np.array([0.0, 0.0, 0.45])
-        people.append({"parts": ["hand", "forearm"], "shoulder_m": (wrist + 0.4 * side).round(3).tolist(),
-                       "wrist_m": wrist.round(3).tolist(),
-                       "motion": {"kind": "random_waypoints", "moves": "hand", "speed_m_per_s": 0.4, "n_waypoints": 20,
-                                  "box_low_m": [0.35, -0.6, 0.3], "box_high_m": [0.8, 0.6, 0.8]}})
+        people.append(
+            {
+                "parts": ["hand", "forearm"],
+                "shoulder_m": (wrist + 0.4 * side).round(3).tolist(),
+                "wrist_m": wrist.round(3).tolist(),
+                "motion": {
+                    "kind": "random_waypoints",
+                    "moves": "hand",
+                    "speed_m_per_s": 0.4,
+                    "n_waypoints": 20,
+                    "box_low_m": [0.35, -0.6, 0.3],
+                    "box_high_m": [0.8, 0.6, 0.8],
+                },
+            }
+        )
     return {"people": people}
 
 
 def step_time_ms(n_people: int, width: int, height: int, steps: int, scenarios: Path) -> float:
-    cameras = [{"width_px": width, "height_px": height}, {"position_m": [1.2, 1.5, 1.3], "width_px": width,
-                                                         "height_px": height}]
-    cfg = {"people": {"scenario": f"crowd{n_people}", "scenarios_file": str(scenarios)},
-           "perception": {"cameras": cameras}, "task": {"time_limit_s": 60.0}}
+    cameras = [
+        {"width_px": width, "height_px": height},
+        {"position_m": [1.2, 1.5, 1.3], "width_px": width, "height_px": height},
+    ]
+    cfg = {
+        "people": {"scenario": f"crowd{n_people}", "scenarios_file": str(scenarios)},
+        "perception": {"cameras": cameras},
+        "task": {"time_limit_s": 60.0},
+    }
     env = gym.make("SoftArmHRC-v0", config=cfg)
     env.reset(seed=0)
     zero = np.zeros(6, np.float32)
@@ -65,16 +81,22 @@ def main(argv: list[str] | None = None) -> dict:
         scenarios.write_text(yaml.safe_dump({f"crowd{n}": crowd(n) for n in PEOPLE}))
         times = {(n, w, h): step_time_ms(n, w, h, args.steps, scenarios) for w, h in RESOLUTIONS for n in PEOPLE}
     base = times[(0, *RESOLUTIONS[0])]
-    print("| people in view | " + " | ".join(f"{w}x{h} (ms/step)" for w, h in RESOLUTIONS) + " | "
-          + " | ".join(f"{w}x{h} (x smallest)" for w, h in RESOLUTIONS) + " |")
+    print(
+        "| people in view | "
+        + " | ".join(f"{w}x{h} (ms/step)" for w, h in RESOLUTIONS)
+        + " | "
+        + " | ".join(f"{w}x{h} (x smallest)" for w, h in RESOLUTIONS)
+        + " |"
+    )
     print("|---" * (1 + 2 * len(RESOLUTIONS)) + "|")
     for n in PEOPLE:
-        row = [f"{times[(n, w, h)]:.2f}" for w, h in RESOLUTIONS] + [f"{times[(n, w, h)] / base:.2f}"
-                                                                     for w, h in RESOLUTIONS]
+        row = [f"{times[(n, w, h)]:.2f}" for w, h in RESOLUTIONS] + [f"{times[(n, w, h)] / base:.2f}" for w, h in RESOLUTIONS]
         print(f"| {n} | " + " | ".join(row) + " |")
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(6, 4))
     for w, h in RESOLUTIONS:
         ax.plot(PEOPLE, [times[(n, w, h)] for n in PEOPLE], "o-", label=f"two cameras {w}x{h}")

@@ -18,12 +18,12 @@ from collections import defaultdict
 import gymnasium as gym
 import numpy as np
 import pybullet as pb
+from steptimer import timed_steps  # bench/, beside this script
 
 import softarm_env  # noqa: F401
-from softarm_env.robot import ArmBody
 from softarm_env.config import EnvConfig
+from softarm_env.robot import ArmBody
 from softarm_env.sim import PhysicsClient
-from steptimer import timed_steps   # bench/, beside this script
 
 
 def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
@@ -31,6 +31,7 @@ def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
     stages: dict[str, float] = defaultdict(float)
     base = env.unwrapped
     if timed_stages:
+
         def timed(obj, name, label):
             fn = getattr(obj, name)
 
@@ -39,7 +40,9 @@ def env_rate(steps: int, timed_stages: bool = False, **make_kwargs):
                 out = fn(*args, **kwargs)
                 stages[label] += time.perf_counter() - t0
                 return out
+
             setattr(obj, name, wrapper)
+
         timed(base.robot, "run_control_step", "physics substeps (VSA torque, pybullet, contacts)")
         if base.perception is not None:
             timed(base.perception, "maybe_capture", "cameras (render, noise, O_DM)")
@@ -113,7 +116,9 @@ def main() -> None:
     for name, t in stages.items():
         print(f"  {name:<52} {t * 1e3:>7.3f} ms {100 * t / per_step:>5.1f} %")
     rest = per_step - sum(stages.values())
-    print(f"  {'rest (action, allocation, observation, reward, info)':<52} {rest * 1e3:>7.3f} ms {100 * rest / per_step:>5.1f} %")
+    print(
+        f"  {'rest (action, allocation, observation, reward, info)':<52} {rest * 1e3:>7.3f} ms {100 * rest / per_step:>5.1f} %"
+    )
     print(f"\nreproduce: python {' '.join(sys.argv)}")
 
 

@@ -17,8 +17,7 @@ import time
 import warnings
 
 
-def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None,
-         torch_threads: int | None = None) -> float:
+def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None, torch_threads: int | None = None) -> float:
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
@@ -26,9 +25,11 @@ def rate(env_id: str, n_envs: int, steps: int, env_kwargs: dict | None = None,
 
     if torch_threads:
         torch.set_num_threads(torch_threads)
-    vec = make_vec_env(env_id, n_envs=n_envs, seed=0, env_kwargs=env_kwargs,
-                       vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
+    vec = make_vec_env(
+        env_id, n_envs=n_envs, seed=0, env_kwargs=env_kwargs, vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv
+    )
     from gymnasium import spaces
+
     policy = "MultiInputPolicy" if isinstance(vec.observation_space, spaces.Dict) else "MlpPolicy"  # PandaReach: Dict
     model = PPO(policy, vec, n_steps=1024 // n_envs, batch_size=256, n_epochs=10, device="cpu", seed=0)
     model.learn(1024)  # warm-up: workers started, tables loaded
@@ -48,14 +49,23 @@ def main() -> None:
         parser.error(f"--steps {args.steps} and --torch-threads {args.torch_threads} must be >= 1")
     warnings.simplefilter("ignore")
     person = {"config": {"people": {"scenario": "random"}}}
-    rows = [(f"SoftArmHRC-v0, random people, {n} env{'s' if n > 1 else ''}", rate("softarm_env:SoftArmHRC-v0", n,
-                                                                               args.steps, person, args.torch_threads))
-            for n in (1, 2)]
+    rows = [
+        (
+            f"SoftArmHRC-v0, random people, {n} env{'s' if n > 1 else ''}",
+            rate("softarm_env:SoftArmHRC-v0", n, args.steps, person, args.torch_threads),
+        )
+        for n in (1, 2)
+    ]
     try:
         import panda_gym  # noqa: F401
-        rows += [(f"PandaReach-v3, {n} env{'s' if n > 1 else ''}", rate("panda_gym:PandaReach-v3", n, args.steps,
-                                                                               torch_threads=args.torch_threads))
-                 for n in (1, 2)]
+
+        rows += [
+            (
+                f"PandaReach-v3, {n} env{'s' if n > 1 else ''}",
+                rate("panda_gym:PandaReach-v3", n, args.steps, torch_threads=args.torch_threads),
+            )
+            for n in (1, 2)
+        ]
     except ImportError:
         rows.append(("PandaReach-v3", float("nan")))
     print(f"{'configuration':<48} {'PPO steps/s':>12}")

@@ -19,8 +19,14 @@ from .names import N_ACTIONS, N_JOINTS, ActionMode
 class ActionCodec:
     """check -> mix with the base command -> decode to (torque N*m, stiffness N*m/rad)."""
 
-    def __init__(self, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: np.ndarray,
-                 min_stiffness_fraction: float, mode: ActionMode, residual_scale: float) -> None:
+    def __init__(
+        self,
+        max_torque_nm: np.ndarray,
+        max_stiffness_nm_per_rad: np.ndarray,
+        min_stiffness_fraction: float,
+        mode: ActionMode,
+        residual_scale: float,
+    ) -> None:
         self.max_torque_nm = np.asarray(max_torque_nm, float)
         self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
         self.min_stiffness_fraction = float(min_stiffness_fraction)

@@ -8,7 +8,8 @@ first step) rather than failing the import.
 
 from __future__ import annotations
 
-from typing import Callable, TypeVar
+from collections.abc import Callable
+from typing import TypeVar
 
 from numba import njit
 
@@ -19,5 +20,5 @@ def compiled(fn: F) -> F:
     """njit(fn), nogil, cached on disk when a cache folder can be written."""
     try:
         return njit(cache=True, nogil=True)(fn)
-    except RuntimeError:   # "cannot cache function ...: no locator available"
+    except RuntimeError:  # "cannot cache function ...: no locator available"
         return njit(nogil=True)(fn)

@@ -17,15 +17,28 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Annotated, Any, Literal, Mapping, Union, get_args, get_origin
+from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
 import yaml
 from annotated_types import Ge, Le
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .names import (N_JOINTS, ActionMode, BodyPartName, BodyPartShape, CForceVariant, CostKind, DropoutFill, RiskMeasure,
-                    ForceLimitKind, JointAxis, StiffnessPolicy, BODY_PART_NAMES)
+from .names import (
+    BODY_PART_NAMES,
+    N_JOINTS,
+    ActionMode,
+    BodyPartName,
+    BodyPartShape,
+    CForceVariant,
+    CostKind,
+    DropoutFill,
+    ForceLimitKind,
+    JointAxis,
+    RiskMeasure,
+    StiffnessPolicy,
+)
 
 
 class ConfigError(ValueError):
@@ -68,11 +81,13 @@ class SimConfig(Settings):
         return int(round(self.control_dt_s / self.physics_dt_s))
 
     @model_validator(mode="after")
-    def _whole_substeps(self) -> "SimConfig":
+    def _whole_substeps(self) -> SimConfig:
         ratio = self.control_dt_s / self.physics_dt_s
         if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
-            raise ValueError(f"control_dt_s = {self.control_dt_s} must be a whole multiple of "
-                             f"physics_dt_s = {self.physics_dt_s} (ratio {ratio:.6g})")
+            raise ValueError(
+                f"control_dt_s = {self.control_dt_s} must be a whole multiple of "
+                f"physics_dt_s = {self.physics_dt_s} (ratio {ratio:.6g})"
+            )
         return self
 
 
@@ -125,31 +140,65 @@ class JointConfig(Settings):
         return self.torque_gain_m3 * self.max_pressure_pa
 
     @model_validator(mode="after")
-    def _consistent(self) -> "JointConfig":
+    def _consistent(self) -> JointConfig:
         if not self.lower_limit_rad < self.upper_limit_rad:
-            raise ValueError(f"lower_limit_rad = {self.lower_limit_rad} must be below "
-                             f"upper_limit_rad = {self.upper_limit_rad}")
+            raise ValueError(
+                f"lower_limit_rad = {self.lower_limit_rad} must be below upper_limit_rad = {self.upper_limit_rad}"
+            )
         if self.torque_gain_m3 <= 0:
-            raise ValueError(f"muscle_a_m2 = {self.muscle_a_m2} must exceed muscle_b_m2 * "
-                             f"rest_contraction = {self.muscle_b_m2 * self.rest_contraction}")
+            raise ValueError(
+                f"muscle_a_m2 = {self.muscle_a_m2} must exceed muscle_b_m2 * "
+                f"rest_contraction = {self.muscle_b_m2 * self.rest_contraction}"
+            )
         return self
 
 
 DEFAULT_JOINTS = (
-    JointConfig(name="base_yaw", axis="yaw", lower_limit_rad=-1.309, upper_limit_rad=1.309,
-                neutral_angle_rad=0.0, link_length_m=0.0, link_radius_m=0.07,
-                link_mass_kg=0.8, muscle_a_m2=1.17e-3, muscle_b_m2=3.33e-3,
-                lever_m=0.03, muscle_length_m=0.3, viscous_damping_nms_per_rad=0.3),
-    JointConfig(name="shoulder_pitch", axis="pitch", lower_limit_rad=-0.349,
-                upper_limit_rad=1.396, neutral_angle_rad=0.524, link_length_m=0.35,
-                link_radius_m=0.035, link_mass_kg=1.0, muscle_a_m2=1.72e-3,
-                muscle_b_m2=5.56e-3, lever_m=0.03, muscle_length_m=0.3,
-                viscous_damping_nms_per_rad=0.3),
-    JointConfig(name="elbow_pitch", axis="pitch", lower_limit_rad=-1.571,
-                upper_limit_rad=1.571, neutral_angle_rad=0.0, link_length_m=0.30,
-                link_radius_m=0.03, link_mass_kg=0.6, muscle_a_m2=1.29e-3,
-                muscle_b_m2=4.17e-3, lever_m=0.02, muscle_length_m=0.25,
-                viscous_damping_nms_per_rad=0.1),
+    JointConfig(
+        name="base_yaw",
+        axis="yaw",
+        lower_limit_rad=-1.309,
+        upper_limit_rad=1.309,
+        neutral_angle_rad=0.0,
+        link_length_m=0.0,
+        link_radius_m=0.07,
+        link_mass_kg=0.8,
+        muscle_a_m2=1.17e-3,
+        muscle_b_m2=3.33e-3,
+        lever_m=0.03,
+        muscle_length_m=0.3,
+        viscous_damping_nms_per_rad=0.3,
+    ),
+    JointConfig(
+        name="shoulder_pitch",
+        axis="pitch",
+        lower_limit_rad=-0.349,
+        upper_limit_rad=1.396,
+        neutral_angle_rad=0.524,
+        link_length_m=0.35,
+        link_radius_m=0.035,
+        link_mass_kg=1.0,
+        muscle_a_m2=1.72e-3,
+        muscle_b_m2=5.56e-3,
+        lever_m=0.03,
+        muscle_length_m=0.3,
+        viscous_damping_nms_per_rad=0.3,
+    ),
+    JointConfig(
+        name="elbow_pitch",
+        axis="pitch",
+        lower_limit_rad=-1.571,
+        upper_limit_rad=1.571,
+        neutral_angle_rad=0.0,
+        link_length_m=0.30,
+        link_radius_m=0.03,
+        link_mass_kg=0.6,
+        muscle_a_m2=1.29e-3,
+        muscle_b_m2=4.17e-3,
+        lever_m=0.02,
+        muscle_length_m=0.25,
+        viscous_damping_nms_per_rad=0.1,
+    ),
 )
 
 
@@ -173,7 +222,7 @@ class ArmConfig(Settings):
         return len(self.joints)
 
     @model_validator(mode="after")
-    def _three_joints(self) -> "ArmConfig":
+    def _three_joints(self) -> ArmConfig:
         if self.n_joints != N_JOINTS:
             raise ValueError(f"joints has {self.n_joints} entries; the SoftArm has {N_JOINTS}")
         return self
@@ -220,7 +269,7 @@ class TaskConfig(Settings):
     target_rad: tuple[Angle, ...] = ()
 
     @model_validator(mode="after")
-    def _three_or_none(self) -> "TaskConfig":
+    def _three_or_none(self) -> TaskConfig:
         for name in ("start_rad", "target_rad"):
             if len(getattr(self, name)) not in (0, N_JOINTS):
                 raise ValueError(f"{name} = {getattr(self, name)} needs {N_JOINTS} values or none")
@@ -254,7 +303,7 @@ class StiffnessConfig(Settings):
     # response moves at up to 1.0-1.3 rad/s, so V-VST is at its 68 % floor while fast and
     # stiff while slow ("stiff and slow, fast and soft"); at 1 rad/s it was MAX all along.
     k1_rad_per_s: float = Field(0.5, ge=0.0, le=1e3)
-    k2_nm: float = Field(0.5, ge=0.0, le=1e3)          # CF-VST: full stiffness below this C-force
+    k2_nm: float = Field(0.5, ge=0.0, le=1e3)  # CF-VST: full stiffness below this C-force
     nu_rad_per_s_per_nm: float = Field(1.0, ge=0.0, le=1e3)  # combined law: weight of vision
     # the risk CF-VST and the combined law read per joint: "cforce" = the paper's |F_Rj|;
     # "unsigned_cforce" = max(|F_Rj|, K_S sum_i f(d_i) |u_ij| dV), which does not cancel
@@ -262,7 +311,7 @@ class StiffnessConfig(Settings):
     risk: RiskMeasure = "unsigned_cforce"
 
     @model_validator(mode="after")
-    def _ordered(self) -> "StiffnessConfig":
+    def _ordered(self) -> StiffnessConfig:
         if self.min_fraction > self.max_fraction:
             raise ValueError(f"min_fraction = {self.min_fraction} exceeds max_fraction = {self.max_fraction}")
         return self
@@ -352,10 +401,9 @@ class CameraConfig(Settings):
     latency_frames: int = Field(1, ge=0, le=100)
 
     @model_validator(mode="after")
-    def _consistent(self) -> "CameraConfig":
+    def _consistent(self) -> CameraConfig:
         if not self.near_m < self.max_range_m <= self.far_m:
-            raise ValueError(f"need near_m < max_range_m <= far_m, got {self.near_m}, "
-                             f"{self.max_range_m}, {self.far_m}")
+            raise ValueError(f"need near_m < max_range_m <= far_m, got {self.near_m}, {self.max_range_m}, {self.far_m}")
         if self.width_px * self.height_px > 65535:
             raise ValueError(f"{self.width_px}x{self.height_px} has more than 65535 pixels")
         view = [b - a for a, b in zip(self.position_m, self.look_at_m)]
@@ -366,8 +414,10 @@ class CameraConfig(Settings):
             raise ValueError(f"up = {self.up} is a zero vector")
         cos = abs(sum(v * u for v, u in zip(view, self.up))) / (view_norm * up_norm)
         if cos > 0.999:
-            raise ValueError(f"up = {self.up} is parallel to the view direction {tuple(round(v, 3) for v in view)}; "
-                             "the image has no orientation")
+            raise ValueError(
+                f"up = {self.up} is parallel to the view direction {tuple(round(v, 3) for v in view)}; "
+                "the image has no orientation"
+            )
         return self
 
 
@@ -392,7 +442,7 @@ class PerceptionConfig(Settings):
     max_table_gb: float = Field(4.0, gt=0.0, le=1e4)
 
     @model_validator(mode="after")
-    def _cameras(self) -> "PerceptionConfig":
+    def _cameras(self) -> PerceptionConfig:
         if self.enabled and not self.cameras:
             raise ValueError("cameras is empty; give at least one camera or set enabled: false")
         return self
@@ -418,21 +468,60 @@ class BodyPartConfig(Settings):
 
 
 DEFAULT_BODY_PARTS = (
-    BodyPartConfig(name="hand", shape="capsule", radius_m=0.04, length_m=0.10, region="hand_fingers",
-                   contact_stiffness_n_per_m=75e3, contact_damping_ns_per_m=100.0,
-                   quasi_static_force_limit_n=140.0, transient_force_limit_n=280.0),
-    BodyPartConfig(name="forearm", shape="capsule", radius_m=0.04, length_m=0.26, region="lower_arm_wrist",
-                   contact_stiffness_n_per_m=40e3, contact_damping_ns_per_m=100.0,
-                   quasi_static_force_limit_n=160.0, transient_force_limit_n=320.0),
-    BodyPartConfig(name="upper_arm", shape="capsule", radius_m=0.05, length_m=0.28, region="upper_arm_elbow",
-                   contact_stiffness_n_per_m=30e3, contact_damping_ns_per_m=100.0,
-                   quasi_static_force_limit_n=150.0, transient_force_limit_n=300.0),
-    BodyPartConfig(name="head", shape="sphere", radius_m=0.10, length_m=0.0, region="skull_forehead",
-                   contact_stiffness_n_per_m=150e3, contact_damping_ns_per_m=200.0,
-                   quasi_static_force_limit_n=130.0, transient_force_limit_n=130.0),
-    BodyPartConfig(name="torso", shape="box", half_extents_m=(0.12, 0.2, 0.3), region="chest",
-                   contact_stiffness_n_per_m=25e3, contact_damping_ns_per_m=150.0,
-                   quasi_static_force_limit_n=140.0, transient_force_limit_n=280.0),
+    BodyPartConfig(
+        name="hand",
+        shape="capsule",
+        radius_m=0.04,
+        length_m=0.10,
+        region="hand_fingers",
+        contact_stiffness_n_per_m=75e3,
+        contact_damping_ns_per_m=100.0,
+        quasi_static_force_limit_n=140.0,
+        transient_force_limit_n=280.0,
+    ),
+    BodyPartConfig(
+        name="forearm",
+        shape="capsule",
+        radius_m=0.04,
+        length_m=0.26,
+        region="lower_arm_wrist",
+        contact_stiffness_n_per_m=40e3,
+        contact_damping_ns_per_m=100.0,
+        quasi_static_force_limit_n=160.0,
+        transient_force_limit_n=320.0,
+    ),
+    BodyPartConfig(
+        name="upper_arm",
+        shape="capsule",
+        radius_m=0.05,
+        length_m=0.28,
+        region="upper_arm_elbow",
+        contact_stiffness_n_per_m=30e3,
+        contact_damping_ns_per_m=100.0,
+        quasi_static_force_limit_n=150.0,
+        transient_force_limit_n=300.0,
+    ),
+    BodyPartConfig(
+        name="head",
+        shape="sphere",
+        radius_m=0.10,
+        length_m=0.0,
+        region="skull_forehead",
+        contact_stiffness_n_per_m=150e3,
+        contact_damping_ns_per_m=200.0,
+        quasi_static_force_limit_n=130.0,
+        transient_force_limit_n=130.0,
+    ),
+    BodyPartConfig(
+        name="torso",
+        shape="box",
+        half_extents_m=(0.12, 0.2, 0.3),
+        region="chest",
+        contact_stiffness_n_per_m=25e3,
+        contact_damping_ns_per_m=150.0,
+        quasi_static_force_limit_n=140.0,
+        transient_force_limit_n=280.0,
+    ),
 )
 
 
@@ -440,7 +529,7 @@ class BodyLayoutConfig(Settings):
     """Where a person's torso and head sit relative to the shoulder of the moving arm (m)."""
 
     torso_below_shoulder_m: float = Field(0.3, ge=0.0, le=2.0)
-    torso_sideways_m: float = Field(0.2, ge=-1.0, le=1.0)    # towards the person's other side
+    torso_sideways_m: float = Field(0.2, ge=-1.0, le=1.0)  # towards the person's other side
     torso_behind_shoulder_m: float = Field(0.05, ge=-1.0, le=1.0)
     head_above_torso_m: float = Field(0.45, ge=0.0, le=2.0)
 
@@ -459,17 +548,24 @@ class RandomPeopleConfig(Settings):
     aim_offset_m: float = Field(0.1, ge=0.0, le=1.0)
     reach_box_low_m: Vec3 = (0.05, -0.55, 0.15)
     reach_box_high_m: Vec3 = (0.65, 0.55, 0.8)
-    approach_distance_m: tuple[float, float] = (0.5, 0.9)   # a hand starts this far from its point
-    stand_distance_m: tuple[float, float] = (0.75, 1.0)     # a reaching person stands this far from the base
-    pass_distance_m: tuple[float, float] = (0.35, 0.9)      # a passing person's closest approach to the base
+    approach_distance_m: tuple[float, float] = (0.5, 0.9)  # a hand starts this far from its point
+    stand_distance_m: tuple[float, float] = (0.75, 1.0)  # a reaching person stands this far from the base
+    pass_distance_m: tuple[float, float] = (0.35, 0.9)  # a passing person's closest approach to the base
     shoulder_height_m: tuple[float, float] = (1.25, 1.45)
     start_clearance_m: float = Field(0.05, ge=0.0, le=1.0)  # people start at least this far from the arm (redrawn)
-    max_draws: int = Field(100, ge=1, le=100000)             # draws per reset before giving up
+    max_draws: int = Field(100, ge=1, le=100000)  # draws per reset before giving up
 
     @model_validator(mode="after")
-    def _ranges(self) -> "RandomPeopleConfig":
-        for name in ("speed_m_per_s", "start_delay_s", "hold_s", "approach_distance_m", "stand_distance_m",
-                     "pass_distance_m", "shoulder_height_m"):
+    def _ranges(self) -> RandomPeopleConfig:
+        for name in (
+            "speed_m_per_s",
+            "start_delay_s",
+            "hold_s",
+            "approach_distance_m",
+            "stand_distance_m",
+            "pass_distance_m",
+            "shoulder_height_m",
+        ):
             lo, hi = getattr(self, name)
             if not 0.0 <= lo <= hi:
                 raise ValueError(f"{name} = {(lo, hi)} must be a range 0 <= low <= high")
@@ -515,15 +611,15 @@ class PeopleConfig(Settings):
     withdrawal: WithdrawalConfig = WithdrawalConfig()
 
     @model_validator(mode="after")
-    def _all_parts(self) -> "PeopleConfig":
+    def _all_parts(self) -> PeopleConfig:
         names = [b.name for b in self.body_parts]
         if sorted(names) != sorted(BODY_PART_NAMES):
             raise ValueError(f"body_parts names {names} must be exactly {list(BODY_PART_NAMES)}")
         return self
 
 
-TABLE_BYTES_PER_ENTRY = 16     # a depth table stores 16 bytes per (cell, covered pixel) pair
-TABLE_COVERAGE = 0.06          # fraction of the image the grown arm covers: an upper estimate (2-3x the measured sizes)
+TABLE_BYTES_PER_ENTRY = 16  # a depth table stores 16 bytes per (cell, covered pixel) pair
+TABLE_COVERAGE = 0.06  # fraction of the image the grown arm covers: an upper estimate (2-3x the measured sizes)
 
 
 def estimated_table_gb(lower_rad, upper_rad, resolution_rad, pixels_per_camera) -> float:
@@ -548,21 +644,25 @@ class EnvConfig(Settings):
     observation: ObservationConfig = ObservationConfig()
 
     @model_validator(mode="after")
-    def _consistent(self) -> "EnvConfig":
+    def _consistent(self) -> EnvConfig:
         lower = [j.lower_limit_rad for j in self.arm.joints]
         upper = [j.upper_limit_rad for j in self.arm.joints]
         for name in ("start_rad", "target_rad"):
             for i, value in enumerate(getattr(self.task, name)):
                 if not lower[i] <= value <= upper[i]:
-                    raise ValueError(f"task.{name}[{i}] = {value} is beyond joint {i}'s limits "
-                                     f"[{lower[i]}, {upper[i]}] rad (arm.joints[{i}])")
+                    raise ValueError(
+                        f"task.{name}[{i}] = {value} is beyond joint {i}'s limits "
+                        f"[{lower[i]}, {upper[i]}] rad (arm.joints[{i}])"
+                    )
         p = self.perception
         if p.enabled:
             gb = estimated_table_gb(lower, upper, p.grid_resolution_rad, [c.width_px * c.height_px for c in p.cameras])
             if gb > p.max_table_gb:
-                raise ValueError(f"perception.grid_resolution_rad = {p.grid_resolution_rad} needs depth tables of "
-                                 f"about {gb:.1f} GB (more than perception.max_table_gb = {p.max_table_gb} GB); "
-                                 "use a coarser grid or fewer pixels")
+                raise ValueError(
+                    f"perception.grid_resolution_rad = {p.grid_resolution_rad} needs depth tables of "
+                    f"about {gb:.1f} GB (more than perception.max_table_gb = {p.max_table_gb} GB); "
+                    "use a coarser grid or fewer pixels"
+                )
         return self
 
     @property
@@ -607,9 +707,17 @@ def _bounds(model: type[BaseModel], loc: tuple) -> tuple[Any, Any]:
     return lo, hi
 
 
-_TYPE_WORDS = {"float_type": "a number", "float_parsing": "a number", "int_type": "an integer",
-               "int_from_float": "an integer", "bool_type": "true or false", "string_type": "a string",
-               "tuple_type": "a list", "model_type": "a mapping", "dict_type": "a mapping"}
+_TYPE_WORDS = {
+    "float_type": "a number",
+    "float_parsing": "a number",
+    "int_type": "an integer",
+    "int_from_float": "an integer",
+    "bool_type": "true or false",
+    "string_type": "a string",
+    "tuple_type": "a list",
+    "model_type": "a mapping",
+    "dict_type": "a mapping",
+}
 
 
 def _message(model: type[BaseModel], error: dict) -> str:
@@ -658,13 +766,17 @@ def merge(base: Any, override: Any) -> Any:
         return out
     if isinstance(base, (list, tuple)) and isinstance(override, (list, tuple)):
         names = [b.get("name") for b in base if isinstance(b, Mapping)]
-        if (override and len(names) == len(base) and all(isinstance(n, str) for n in names)
-                and all(isinstance(v, Mapping) and isinstance(v.get("name"), str) and v["name"] in names
-                        for v in override)):
+        if (
+            override
+            and len(names) == len(base)
+            and all(isinstance(n, str) for n in names)
+            and all(isinstance(v, Mapping) and isinstance(v.get("name"), str) and v["name"] in names for v in override)
+        ):
             by_name = {v["name"]: v for v in override}
             return tuple(merge(b, by_name[b["name"]]) if b["name"] in by_name else b for b in base)
-        return tuple(merge(base[i], v) if i < len(base) and isinstance(base[i], Mapping) else v
-                     for i, v in enumerate(override))
+        return tuple(
+            merge(base[i], v) if i < len(base) and isinstance(base[i], Mapping) else v for i, v in enumerate(override)
+        )
     return override
 
 
@@ -693,7 +805,7 @@ def _on_defaults(data: Any, where: str) -> EnvConfig:
     return validate(EnvConfig, merge(EnvConfig().model_dump(), data), where)
 
 
-ConfigSource = Union[None, str, os.PathLike, Mapping[str, Any], EnvConfig]
+ConfigSource = Union[None, str, os.PathLike, Mapping[str, Any], EnvConfig]  # noqa: UP007 (a runtime alias)
 
 
 def read_yaml(path: str | os.PathLike, what: str = "config file") -> Any:
@@ -718,8 +830,10 @@ def load_config(source: ConfigSource = None, overrides: Mapping[str, Any] | None
     elif isinstance(source, (str, os.PathLike)):
         data = read_yaml(source)
         if data is None:
-            raise ConfigError(f"config file {os.fspath(source)!r} is empty; for the defaults pass no config "
-                              "(config=None) or write the keys you mean")
+            raise ConfigError(
+                f"config file {os.fspath(source)!r} is empty; for the defaults pass no config "
+                "(config=None) or write the keys you mean"
+            )
         cfg = _on_defaults(data, f"config file {os.fspath(source)!r}")
     else:
         raise ConfigError(f"config must be None, a path, a dict or an EnvConfig, got {type(source).__name__}")
@@ -746,10 +860,12 @@ def write_config(cfg: BaseModel, path: str | os.PathLike, header: str = "") -> N
 
 def default_yaml() -> str:
     """The defaults as YAML; `python -m softarm_env.config > configs/default.yaml`."""
-    header = ("# Default configuration of SoftArmHRC-v0. Keys match softarm_env/config.py (units in the names).\n"
-              "# Generated by `python -m softarm_env.config`; a test checks it equals the model defaults.\n"
-              "# Joint numbers are plausible values for the UNIPI SoftArm, not measurements: see README.\n"
-              "# Body-part force limits and spring constants: ISO/TS 15066 figures from secondary sources, TO VERIFY.\n")
+    header = (
+        "# Default configuration of SoftArmHRC-v0. Keys match softarm_env/config.py (units in the names).\n"
+        "# Generated by `python -m softarm_env.config`; a test checks it equals the model defaults.\n"
+        "# Joint numbers are plausible values for the UNIPI SoftArm, not measurements: see README.\n"
+        "# Body-part force limits and spring constants: ISO/TS 15066 figures from secondary sources, TO VERIFY.\n"
+    )
     return header + yaml.safe_dump(config_to_dict(EnvConfig()), sort_keys=False)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from gymnasium.utils import EzPickle
 
 from .action import ActionCodec
-from .config import ConfigSource, EnvConfig, config_to_dict, load_config
+from .config import ConfigSource, config_to_dict, load_config
 from .control import Command, baseline_from_config
 from .impact import ImpactMonitor
 from .observation import BoundsContext, ObservationSpec, Readings, observation_space
@@ -40,8 +40,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 100}
 
-    def __init__(self, config: ConfigSource = None, render_mode: str | None = None,
-                 overrides: dict | None = None) -> None:
+    def __init__(self, config: ConfigSource = None, render_mode: str | None = None, overrides: dict | None = None) -> None:
         super().__init__()
         self._closed, self._needs_reset = False, True
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -54,24 +53,41 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.dt = cfg.sim.control_dt_s
         self.max_episode_steps = cfg.max_episode_steps
 
-        self.sim = PhysicsClient(cfg.sim.physics_dt_s, cfg.sim.gravity_m_per_s2, cfg.sim.solver_iterations,
-                                 gui=(render_mode == "human"))
+        self.sim = PhysicsClient(
+            cfg.sim.physics_dt_s, cfg.sim.gravity_m_per_s2, cfg.sim.solver_iterations, gui=(render_mode == "human")
+        )
         self.robot = SoftArmRobot(self.sim, cfg.arm, cfg.sim, cfg.task.holdable_torque_fraction)
         kin = self.robot.kinematics
         self.task = PointToPointTask(cfg.task, cfg.reward, kin, self.robot.holdable)
-        self.people = People(self.sim, load_scenario(cfg.people.scenario, cfg.people.scenarios_file, cfg.people.random),
-                             cfg.people.body_parts, cfg.people.layout, cfg.sim.lateral_friction,
-                             cfg.people.withdrawal, kin.reach_sphere())
-        self.perception = (SensingPipeline(self.sim, cfg.perception, kin,
-                                           keep_depth_frames=cfg.observation.include_depth_image)
-                           if cfg.perception.enabled else None)
+        self.people = People(
+            self.sim,
+            load_scenario(cfg.people.scenario, cfg.people.scenarios_file, cfg.people.random),
+            cfg.people.body_parts,
+            cfg.people.layout,
+            cfg.sim.lateral_friction,
+            cfg.people.withdrawal,
+            kin.reach_sphere(),
+        )
+        self.perception = (
+            SensingPipeline(self.sim, cfg.perception, kin, keep_depth_frames=cfg.observation.include_depth_image)
+            if cfg.perception.enabled
+            else None
+        )
         self.max_range_m = max((c.max_range_m for c in cfg.perception.cameras), default=4.0)
-        self.codec = ActionCodec(self.robot.vsa.max_torque_nm, self.robot.vsa.max_stiffness_nm_per_rad,
-                                 cfg.arm.min_stiffness_fraction, cfg.controller.action_mode,
-                                 cfg.controller.residual_scale)
+        self.codec = ActionCodec(
+            self.robot.vsa.max_torque_nm,
+            self.robot.vsa.max_stiffness_nm_per_rad,
+            cfg.arm.min_stiffness_fraction,
+            cfg.controller.action_mode,
+            cfg.controller.residual_scale,
+        )
         self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.dt, self.cell_volume_rad3)
-        self.impact = ImpactMonitor(cfg.impact, {b: p.part for b, p in self.people.part_of_body.items()},
-                                    cfg.sim.physics_dt_s, set(self.people.body_ids) | set(self.people.fixed_body_ids))
+        self.impact = ImpactMonitor(
+            cfg.impact,
+            {b: p.part for b, p in self.people.part_of_body.items()},
+            cfg.sim.physics_dt_s,
+            set(self.people.body_ids) | set(self.people.fixed_body_ids),
+        )
         self.obs_spec = ObservationSpec(BoundsContext(kin.lower_limit_rad, kin.upper_limit_rad, self.max_range_m, cfg))
         self.obs_slices = self.obs_spec.slices
         self.action_space = self.codec.space
@@ -126,7 +142,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         chosen = self.task.check_options(options)
         super().reset(seed=seed)
         start, _target = self.task.sample(self.np_random, chosen.get("start_rad"), chosen.get("target_rad"))
-        self._needs_reset = True   # until this reset has finished
+        self._needs_reset = True  # until this reset has finished
         self.robot.reset(start)
         self._distance = self.task.distance_rad(self.robot.q)
         self._steps, self._time_s = 0, 0.0
@@ -137,9 +153,14 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.base_controller.reset()
         self._perceive_and_plan()
         self._needs_reset = False
-        info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(), "scenario": self.people.kind,
-                "distance_to_target_rad": self._distance, "base_action": self._base_action.copy(),
-                **self._percept_info()}
+        info = {
+            "start_angle_rad": start.copy(),
+            "target_angle_rad": self.task.target_rad.copy(),
+            "scenario": self.people.kind,
+            "distance_to_target_rad": self._distance,
+            "base_action": self._base_action.copy(),
+            **self._percept_info(),
+        }
         return self._observation(), info
 
     def step(self, action):
@@ -152,8 +173,9 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         people = self.people if self.people.moving else None
         if people is not None:
             people.plan(self._time_s + self.robot.physics_dt_s * np.arange(1, self.robot.substeps + 1))
-        self._time_s, blowup = self.robot.run_control_step(self._time_s, people.apply if people else None,
-                                                           self.impact.add_substep)
+        self._time_s, blowup = self.robot.run_control_step(
+            self._time_s, people.apply if people else None, self.impact.add_substep
+        )
         touched = self.impact.step_peak_by_body_n
         impact = self.impact.end_step()
         if self.people.moving:
@@ -167,18 +189,27 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         terms = self.task.reward_terms(self._distance, distance, success, impact["impulse_ns"], self.dt)
         self._distance = distance
         terminated = success and self.config.task.terminate_on_success
-        reason = "physics_blowup" if blowup else (
-            "time_limit" if not terminated and self._steps >= self.max_episode_steps else None)
+        reason = (
+            "physics_blowup"
+            if blowup
+            else ("time_limit" if not terminated and self._steps >= self.max_episode_steps else None)
+        )
         info: dict[str, Any] = {
-            **impact, "base_action": base_action.copy(), "final_action": command.copy(),
-            "cforce_nm": base.cforce_nm.copy(), "base_torque_nm": base.torque_nm.copy(),
+            **impact,
+            "base_action": base_action.copy(),
+            "final_action": command.copy(),
+            "cforce_nm": base.cforce_nm.copy(),
+            "base_torque_nm": base.torque_nm.copy(),
             "base_stiffness_fraction": base.stiffness_fraction.copy(),
-            "torque_command_nm": alloc.torque_nm, "stiffness_command_nm_per_rad": alloc.stiffness_nm_per_rad,
+            "torque_command_nm": alloc.torque_nm,
+            "stiffness_command_nm_per_rad": alloc.stiffness_nm_per_rad,
             "torque_saturated": alloc.torque_saturated,
             "stiffness_nm_per_rad": self.robot.vsa.stiffness_nm_per_rad.copy(),
             "pressures_pa": np.stack([self.robot.vsa.p1_pa, self.robot.vsa.p2_pa]),
-            **self._percept_info(), **terms,
-            "is_success": success, "distance_to_target_rad": self._distance,
+            **self._percept_info(),
+            **terms,
+            "is_success": success,
+            "distance_to_target_rad": self._distance,
         }
         if reason is not None:
             info["truncation_reason"] = reason
@@ -211,11 +242,18 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
 
     def _observation(self):
         p = self._percept
-        obs = self.obs_spec.assemble(Readings(
-            q_rad=self.robot.q, qdot_rad_per_s=self.robot.qdot, stiffness_fraction=self.robot.stiffness_fraction,
-            target_rad=self.task.target_rad, d_min_m=p.d_min_m if p else np.inf,
-            cartesian_distance_m=p.cartesian_distance_m if p else np.inf,
-            cforce_nm=self._base.cforce_nm, base_action=self._base_action))
+        obs = self.obs_spec.assemble(
+            Readings(
+                q_rad=self.robot.q,
+                qdot_rad_per_s=self.robot.qdot,
+                stiffness_fraction=self.robot.stiffness_fraction,
+                target_rad=self.task.target_rad,
+                d_min_m=p.d_min_m if p else np.inf,
+                cartesian_distance_m=p.cartesian_distance_m if p else np.inf,
+                cforce_nm=self._base.cforce_nm,
+                base_action=self._base_action,
+            )
+        )
         if not self.config.observation.include_depth_image:
             return obs
         depth = np.clip(np.nan_to_num(self.perception.depth_frames[0], posinf=self.max_range_m), 0.0, self.max_range_m)
@@ -228,9 +266,9 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         rc = self.config.render
         if self._render_view is None:
             self._render_view = (
-                self.sim.orbit_view_matrix(rc.camera_target_m, rc.camera_distance_m, rc.camera_yaw_deg,
-                                           rc.camera_pitch_deg),
-                self.sim.projection_matrix(rc.vertical_fov_deg, rc.width_px / rc.height_px, rc.near_m, rc.far_m))
+                self.sim.orbit_view_matrix(rc.camera_target_m, rc.camera_distance_m, rc.camera_yaw_deg, rc.camera_pitch_deg),
+                self.sim.projection_matrix(rc.vertical_fov_deg, rc.width_px / rc.height_px, rc.near_m, rc.far_m),
+            )
         return self.sim.render_rgb(rc.width_px, rc.height_px, *self._render_view)
 
     def close(self) -> None:

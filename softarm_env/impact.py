@@ -21,7 +21,7 @@ class EpisodeImpact:
     peak_force_n: float = 0.0
     impulse_ns: float = 0.0
     first_impact_time_s: float | None = None
-    impulse_after_impact_ns: float = 0.0     # over [t*, t* + window]
+    impulse_after_impact_ns: float = 0.0  # over [t*, t* + window]
     peak_force_by_part_n: dict[str, float] = field(default_factory=dict)
     impulse_by_part_ns: dict[str, float] = field(default_factory=dict)
     peak_limit_ratio_by_part: dict[str, float] = field(default_factory=dict)
@@ -36,8 +36,7 @@ class ImpactMonitor:
     """Accumulates contacts; `body_part` maps a pybullet body id to its BodyPartConfig
     (people); other bodies (floor, fixed bodies) count in the totals only."""
 
-    def __init__(self, cfg: ImpactConfig, body_part: dict[int, BodyPartConfig], dt_s: float,
-                 impact_bodies: set[int]) -> None:
+    def __init__(self, cfg: ImpactConfig, body_part: dict[int, BodyPartConfig], dt_s: float, impact_bodies: set[int]) -> None:
         self.cfg = cfg
         self.body_part = body_part
         self.dt_s = dt_s
@@ -54,7 +53,7 @@ class ImpactMonitor:
         self.step_force_n = 0.0
         self.step_part_peak_n: dict[str, float] = {}
         self.step_part_impulse_ns: dict[str, float] = {}
-        self.step_peak_by_body_n: dict[int, float] = {}   # the people's reflexes read it
+        self.step_peak_by_body_n: dict[int, float] = {}  # the people's reflexes read it
 
     def limit_n(self, part: BodyPartConfig) -> float:
         return part.transient_force_limit_n if self.cfg.force_limit == "transient" else part.quasi_static_force_limit_n
@@ -105,8 +104,9 @@ class ImpactMonitor:
             ep.peak_force_by_part_n[name] = max(ep.peak_force_by_part_n.get(name, 0.0), peak)
             ep.impulse_by_part_ns[name] = ep.impulse_by_part_ns.get(name, 0.0) + self.step_part_impulse_ns[name]
             ep.peak_limit_ratio_by_part[name] = max(ep.peak_limit_ratio_by_part.get(name, 0.0), ratios[name])
-            ep.energy_by_part_j[name] = max(ep.energy_by_part_j.get(name, 0.0),
-                                            peak**2 / (2.0 * part.contact_stiffness_n_per_m))
+            ep.energy_by_part_j[name] = max(
+                ep.energy_by_part_j.get(name, 0.0), peak**2 / (2.0 * part.contact_stiffness_n_per_m)
+            )
         worst = max(ratios.values(), default=0.0)
         cost = float(worst > 1.0) if self.cfg.cost == "limit_exceeded" else float(worst)
         ep.cost += cost

@@ -8,8 +8,8 @@ bounds; +inf distances (nothing seen) read as the camera range.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from gymnasium import spaces
@@ -59,26 +59,65 @@ def _box(lo: float, hi: float, width: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 SLOTS: tuple[Slot, ...] = (
-    Slot("joint_angle_rad", N_JOINTS, "joint angles q, rad",
-         lambda c: (c.lower_limit_rad - c.cfg.observation.joint_angle_slack_rad,
-                    c.upper_limit_rad + c.cfg.observation.joint_angle_slack_rad),
-         lambda r: r.q_rad),
-    Slot("joint_speed_rad_per_s", N_JOINTS, "joint speeds, rad/s",
-         lambda c: _box(-c.cfg.sim.blowup_joint_speed_rad_per_s, c.cfg.sim.blowup_joint_speed_rad_per_s, N_JOINTS),
-         lambda r: r.qdot_rad_per_s),
-    Slot("stiffness_fraction", N_JOINTS, "joint stiffness, fraction of the maximum",
-         lambda c: _box(0.0, 1.0, N_JOINTS), lambda r: r.stiffness_fraction),
-    Slot("target_angle_rad", N_JOINTS, "target configuration, rad",
-         lambda c: (c.lower_limit_rad, c.upper_limit_rad), lambda r: r.target_rad),
-    Slot("d_min_m", 1, "depth-space distance estimate at q's grid cell, m (max range = nothing seen)",
-         lambda c: _box(-c.max_range_m, c.max_range_m, 1), lambda r: r.d_min_m),
-    Slot("cartesian_distance_m", 1, "back-projected arm-to-person distance estimate, m",
-         lambda c: _box(0.0, c.max_range_m, 1), lambda r: r.cartesian_distance_m),
-    Slot("cforce_nm", N_JOINTS, "the baseline's C-force F_R per joint, N·m",
-         lambda c: _box(-c.cfg.observation.cforce_limit_nm, c.cfg.observation.cforce_limit_nm, N_JOINTS),
-         lambda r: r.cforce_nm),
-    Slot("base_action", N_ACTIONS, "the baseline's command in normalised command units",
-         lambda c: _box(-1.0, 1.0, N_ACTIONS), lambda r: r.base_action),
+    Slot(
+        "joint_angle_rad",
+        N_JOINTS,
+        "joint angles q, rad",
+        lambda c: (
+            c.lower_limit_rad - c.cfg.observation.joint_angle_slack_rad,
+            c.upper_limit_rad + c.cfg.observation.joint_angle_slack_rad,
+        ),
+        lambda r: r.q_rad,
+    ),
+    Slot(
+        "joint_speed_rad_per_s",
+        N_JOINTS,
+        "joint speeds, rad/s",
+        lambda c: _box(-c.cfg.sim.blowup_joint_speed_rad_per_s, c.cfg.sim.blowup_joint_speed_rad_per_s, N_JOINTS),
+        lambda r: r.qdot_rad_per_s,
+    ),
+    Slot(
+        "stiffness_fraction",
+        N_JOINTS,
+        "joint stiffness, fraction of the maximum",
+        lambda c: _box(0.0, 1.0, N_JOINTS),
+        lambda r: r.stiffness_fraction,
+    ),
+    Slot(
+        "target_angle_rad",
+        N_JOINTS,
+        "target configuration, rad",
+        lambda c: (c.lower_limit_rad, c.upper_limit_rad),
+        lambda r: r.target_rad,
+    ),
+    Slot(
+        "d_min_m",
+        1,
+        "depth-space distance estimate at q's grid cell, m (max range = nothing seen)",
+        lambda c: _box(-c.max_range_m, c.max_range_m, 1),
+        lambda r: r.d_min_m,
+    ),
+    Slot(
+        "cartesian_distance_m",
+        1,
+        "back-projected arm-to-person distance estimate, m",
+        lambda c: _box(0.0, c.max_range_m, 1),
+        lambda r: r.cartesian_distance_m,
+    ),
+    Slot(
+        "cforce_nm",
+        N_JOINTS,
+        "the baseline's C-force F_R per joint, N·m",
+        lambda c: _box(-c.cfg.observation.cforce_limit_nm, c.cfg.observation.cforce_limit_nm, N_JOINTS),
+        lambda r: r.cforce_nm,
+    ),
+    Slot(
+        "base_action",
+        N_ACTIONS,
+        "the baseline's command in normalised command units",
+        lambda c: _box(-1.0, 1.0, N_ACTIONS),
+        lambda r: r.base_action,
+    ),
 )
 
 
@@ -114,8 +153,7 @@ class ObservationSpec:
         return np.clip(obs, self.low, self.high).astype(np.float32)
 
 
-def observation_space(spec: ObservationSpec, cfg: EnvConfig, has_perception: bool,
-                      max_range_m: float) -> spaces.Space:
+def observation_space(spec: ObservationSpec, cfg: EnvConfig, has_perception: bool, max_range_m: float) -> spaces.Space:
     """The state Box, or with observation.include_depth_image a Dict of it ("state") and
     camera 0's depth image ("depth", (1, H, W) in m)."""
     if not cfg.observation.include_depth_image:

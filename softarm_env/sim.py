@@ -13,7 +13,8 @@ import contextlib
 import os
 import sys
 import tempfile
-from typing import Iterator, NamedTuple, Sequence
+from collections.abc import Iterator, Sequence
+from typing import NamedTuple
 
 import numpy as np
 import pybullet as pb
@@ -29,12 +30,12 @@ class Contact(NamedTuple):
 
     other_body: int
     other_link: int
-    link: int           # link of body A (-1 = its base)
+    link: int  # link of body A (-1 = its base)
     normal_force_n: float
 
 
 class DepthImage(NamedTuple):
-    zbuffer: np.ndarray      # (H, W) pybullet's non-linear depth buffer in [0, 1]
+    zbuffer: np.ndarray  # (H, W) pybullet's non-linear depth buffer in [0, 1]
     segmentation: np.ndarray  # (H, W) body id of the first surface (-1 = none)
 
 
@@ -65,12 +66,11 @@ INVISIBLE_RGBA = (1.0, 1.0, 1.0, 0.0)
 class PhysicsClient:
     """A pybullet world (DIRECT, or GUI for render_mode='human') with a floor plane."""
 
-    def __init__(self, physics_dt_s: float, gravity_m_per_s2: float, solver_iterations: int,
-                 gui: bool = False) -> None:
+    def __init__(self, physics_dt_s: float, gravity_m_per_s2: float, solver_iterations: int, gui: bool = False) -> None:
         if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
             raise DisplayUnavailableError(
-                "render_mode='human' needs a display (DISPLAY is not set); use "
-                "render_mode='rgb_array' on a headless machine")
+                "render_mode='human' needs a display (DISPLAY is not set); use render_mode='rgb_array' on a headless machine"
+            )
         self._client: BulletClient | None = _BulletClient(pb.GUI if gui else pb.DIRECT)
         if self._client._client < 0:
             raise RuntimeError("pybullet could not start a physics client")
@@ -102,19 +102,27 @@ class PhysicsClient:
     def _add_floor(self) -> int:
         c = self.client
         shape = c.createCollisionShape(pb.GEOM_PLANE)
-        visual = c.createVisualShape(pb.GEOM_BOX, halfExtents=[3.0, 3.0, 0.001],
-                                     visualFramePosition=[0.0, 0.0, -0.001], rgbaColor=list(FLOOR_RGBA))
+        visual = c.createVisualShape(
+            pb.GEOM_BOX, halfExtents=[3.0, 3.0, 0.001], visualFramePosition=[0.0, 0.0, -0.001], rgbaColor=list(FLOOR_RGBA)
+        )
         return c.createMultiBody(0.0, shape, visual)
 
-    def create_static_body(self, primitive: Primitive, position_m: Sequence[float], rgba: Sequence[float],
-                           contact_stiffness_n_per_m: float, contact_damping_ns_per_m: float,
-                           lateral_friction: float) -> int:
+    def create_static_body(
+        self,
+        primitive: Primitive,
+        position_m: Sequence[float],
+        rgba: Sequence[float],
+        contact_stiffness_n_per_m: float,
+        contact_damping_ns_per_m: float,
+        lateral_friction: float,
+    ) -> int:
         """A massless (static, kinematically posed) body of one primitive with a soft contact."""
         c = self.client
         if primitive.shape == "capsule":
             col = c.createCollisionShape(pb.GEOM_CAPSULE, radius=primitive.radius_m, height=primitive.length_m)
-            vis = c.createVisualShape(pb.GEOM_CAPSULE, radius=primitive.radius_m, length=primitive.length_m,
-                                      rgbaColor=list(rgba))
+            vis = c.createVisualShape(
+                pb.GEOM_CAPSULE, radius=primitive.radius_m, length=primitive.length_m, rgbaColor=list(rgba)
+            )
         elif primitive.shape == "sphere":
             col = c.createCollisionShape(pb.GEOM_SPHERE, radius=primitive.radius_m)
             vis = c.createVisualShape(pb.GEOM_SPHERE, radius=primitive.radius_m, rgbaColor=list(rgba))
@@ -124,8 +132,13 @@ class PhysicsClient:
         else:
             raise ValueError(f"primitive shape {primitive.shape!r} is not capsule, sphere or box")
         body = c.createMultiBody(0.0, col, vis, basePosition=list(position_m))
-        c.changeDynamics(body, -1, contactStiffness=contact_stiffness_n_per_m,
-                         contactDamping=contact_damping_ns_per_m, lateralFriction=lateral_friction)
+        c.changeDynamics(
+            body,
+            -1,
+            contactStiffness=contact_stiffness_n_per_m,
+            contactDamping=contact_damping_ns_per_m,
+            lateralFriction=lateral_friction,
+        )
         return body
 
     def load_urdf_text(self, urdf: str, use_fixed_base: bool = True) -> int:
@@ -138,8 +151,14 @@ class PhysicsClient:
         finally:
             os.unlink(path)
 
-    def set_link_dynamics(self, body: int, links: Sequence[int], lateral_friction: float,
-                          contact_stiffness_n_per_m: float = 0.0, contact_damping_ns_per_m: float = 0.0) -> None:
+    def set_link_dynamics(
+        self,
+        body: int,
+        links: Sequence[int],
+        lateral_friction: float,
+        contact_stiffness_n_per_m: float = 0.0,
+        contact_damping_ns_per_m: float = 0.0,
+    ) -> None:
         """No velocity damping, the given friction, and a soft contact if stiffness > 0."""
         kwargs: dict = dict(linearDamping=0.0, angularDamping=0.0, lateralFriction=lateral_friction)
         if contact_stiffness_n_per_m > 0:
@@ -167,8 +186,9 @@ class PhysicsClient:
         states = self._get_joint_states(body, joints)
         return [s[0] for s in states], [s[1] for s in states]
 
-    def reset_joint_states(self, body: int, joints: Sequence[int], q_rad: Sequence[float],
-                           qdot_rad_per_s: Sequence[float]) -> None:
+    def reset_joint_states(
+        self, body: int, joints: Sequence[int], q_rad: Sequence[float], qdot_rad_per_s: Sequence[float]
+    ) -> None:
         for j, qj, vj in zip(joints, q_rad, qdot_rad_per_s):
             self.client.resetJointState(body, j, float(qj), float(vj))
 
@@ -201,8 +221,7 @@ class PhysicsClient:
     def view_matrix(self, eye_m: Sequence[float], target_m: Sequence[float], up: Sequence[float]) -> tuple:
         return self.client.computeViewMatrix(list(eye_m), list(target_m), list(up))
 
-    def orbit_view_matrix(self, target_m: Sequence[float], distance_m: float, yaw_deg: float,
-                          pitch_deg: float) -> tuple:
+    def orbit_view_matrix(self, target_m: Sequence[float], distance_m: float, yaw_deg: float, pitch_deg: float) -> tuple:
         """View from a camera orbiting `target_m` (z up)."""
         return self.client.computeViewMatrixFromYawPitchRoll(list(target_m), distance_m, yaw_deg, pitch_deg, 0.0, 2)
 
@@ -211,15 +230,15 @@ class PhysicsClient:
 
     def render_depth(self, width_px: int, height_px: int, view: tuple, projection: tuple) -> DepthImage:
         """TinyRenderer z-buffer and segmentation mask (no shadows)."""
-        _, _, _, zbuf, seg = self.client.getCameraImage(width_px, height_px, view, projection,
-                                                        renderer=pb.ER_TINY_RENDERER, shadow=0)
+        _, _, _, zbuf, seg = self.client.getCameraImage(
+            width_px, height_px, view, projection, renderer=pb.ER_TINY_RENDERER, shadow=0
+        )
         shape = (height_px, width_px)
         return DepthImage(np.reshape(np.asarray(zbuf, dtype=np.float64), shape), np.reshape(np.asarray(seg), shape))
 
     def render_rgb(self, width_px: int, height_px: int, view: tuple, projection: tuple) -> np.ndarray:
         """RGB image (H, W, 3) uint8."""
-        _, _, rgba, _, _ = self.client.getCameraImage(width_px, height_px, view, projection,
-                                                      renderer=pb.ER_TINY_RENDERER)
+        _, _, rgba, _, _ = self.client.getCameraImage(width_px, height_px, view, projection, renderer=pb.ER_TINY_RENDERER)
         return np.reshape(np.asarray(rgba, dtype=np.uint8), (height_px, width_px, 4))[..., :3].copy()
 
     @contextlib.contextmanager

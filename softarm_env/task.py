@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any, Callable
+from collections.abc import Callable, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -11,7 +11,7 @@ from .config import RewardConfig, TaskConfig
 from .robot.kinematics import ArmKinematics
 
 Feasible = Callable[[np.ndarray], np.ndarray]
-RESET_OPTIONS = ("start_rad", "target_rad")   # the env's reset(options=...) keys: joint angles (3,) in rad
+RESET_OPTIONS = ("start_rad", "target_rad")  # the env's reset(options=...) keys: joint angles (3,) in rad
 
 
 class PointToPointTask:
@@ -21,8 +21,7 @@ class PointToPointTask:
     gravity; the env passes the VSA model's answer.
     """
 
-    def __init__(self, cfg: TaskConfig, reward_cfg: RewardConfig, kinematics: ArmKinematics,
-                 holdable: Feasible) -> None:
+    def __init__(self, cfg: TaskConfig, reward_cfg: RewardConfig, kinematics: ArmKinematics, holdable: Feasible) -> None:
         self.cfg = cfg
         self.reward_cfg = reward_cfg
         self.kin = kinematics
@@ -42,8 +41,7 @@ class PointToPointTask:
             out = np.concatenate([out, q[self._valid(q)]])
             if len(out) >= n:
                 return out[:n]
-        raise RuntimeError("could not sample valid configurations: check joint limits and "
-                           "task.min_clearance_above_floor_m")
+        raise RuntimeError("could not sample valid configurations: check joint limits and task.min_clearance_above_floor_m")
 
     def check_options(self, options: Any) -> dict[str, np.ndarray]:
         """Checked reset options (None or a mapping of RESET_OPTIONS to 3 joint angles in
@@ -57,23 +55,27 @@ class PointToPointTask:
             raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
         lower, upper, out = self.kin.lower_limit_rad, self.kin.upper_limit_rad, {}
         for key, value in options.items():
-            q = np.array(value, dtype=float)   # a copy: the caller's array is not kept
+            q = np.array(value, dtype=float)  # a copy: the caller's array is not kept
             if q.shape != (3,) or not np.all(np.isfinite(q)):
                 raise ValueError(f"reset option {key} = {value!r} must be 3 finite joint angles in rad")
             if np.any(q < lower) or np.any(q > upper):
-                raise ValueError(f"reset option {key} = {q.tolist()} is beyond the joint limits "
-                                 f"{lower.tolist()} .. {upper.tolist()} rad")
+                raise ValueError(
+                    f"reset option {key} = {q.tolist()} is beyond the joint limits {lower.tolist()} .. {upper.tolist()} rad"
+                )
             out[key] = q
         return out
 
-    def sample(self, rng: np.random.Generator, start_rad: np.ndarray | None = None,
-               target_rad: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def sample(
+        self, rng: np.random.Generator, start_rad: np.ndarray | None = None, target_rad: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(start, target), at least min_start_target_distance_rad apart; a start or target
         given here (reset options), else fixed in the config, is used as given."""
-        fixed_start = start_rad if start_rad is not None else (
-            np.asarray(self.cfg.start_rad, float) if self.cfg.start_rad else None)
-        fixed_target = target_rad if target_rad is not None else (
-            np.asarray(self.cfg.target_rad, float) if self.cfg.target_rad else None)
+        fixed_start = (
+            start_rad if start_rad is not None else (np.asarray(self.cfg.start_rad, float) if self.cfg.start_rad else None)
+        )
+        fixed_target = (
+            target_rad if target_rad is not None else (np.asarray(self.cfg.target_rad, float) if self.cfg.target_rad else None)
+        )
         if fixed_start is not None and fixed_target is not None:
             self.target_rad = fixed_target
             return fixed_start.copy(), fixed_target.copy()
@@ -84,18 +86,20 @@ class PointToPointTask:
             if np.linalg.norm(target - start) >= self.cfg.min_start_target_distance_rad:
                 self.target_rad = target
                 return start, target
-        raise RuntimeError("could not sample start/target far enough apart: "
-                           "lower task.min_start_target_distance_rad")
+        raise RuntimeError("could not sample start/target far enough apart: lower task.min_start_target_distance_rad")
 
     def distance_rad(self, q: np.ndarray) -> float:
         return float(np.linalg.norm(self.target_rad - q))
 
     def is_success(self, q: np.ndarray, qdot: np.ndarray) -> bool:
-        return (self.distance_rad(q) <= self.cfg.success_tolerance_rad
-                and float(np.linalg.norm(qdot)) <= self.cfg.success_max_speed_rad_per_s)
+        return (
+            self.distance_rad(q) <= self.cfg.success_tolerance_rad
+            and float(np.linalg.norm(qdot)) <= self.cfg.success_max_speed_rad_per_s
+        )
 
-    def reward_terms(self, previous_distance_rad: float, distance_rad: float, success: bool,
-                     impulse_ns: float, dt_s: float) -> dict[str, float]:
+    def reward_terms(
+        self, previous_distance_rad: float, distance_rad: float, success: bool, impulse_ns: float, dt_s: float
+    ) -> dict[str, float]:
         """Named reward terms of one step of dt_s; the reward is their sum."""
         w = self.reward_cfg
         return {

@@ -3,8 +3,7 @@ from pathlib import Path
 
 # Depth tables built by the tests go to one cache of the tests' own, never the user's: in
 # pytest's cache folder of this clone, reused by the next run (a stale table is rebuilt).
-os.environ.setdefault("SOFTARM_HRC_CACHE",
-                      str(Path(__file__).resolve().parents[1] / ".pytest_cache" / "softarm-depth-tables"))
+os.environ.setdefault("SOFTARM_HRC_CACHE", str(Path(__file__).resolve().parents[1] / ".pytest_cache" / "softarm-depth-tables"))
 
 import gymnasium as gym
 import numpy as np

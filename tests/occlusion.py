@@ -33,9 +33,9 @@ class Pose:
     name: str
     q_rad: tuple[float, float, float]
     primitive: Primitive
-    anchor: str            # "upper_arm", "elbow", "forearm", "tip": a point on the arm
-    direction: str         # "behind_cam0", "behind_cam1", "below", "side"
-    clearance_m: float     # gap between the arm's surface and the body (0 = touching)
+    anchor: str  # "upper_arm", "elbow", "forearm", "tip": a point on the arm
+    direction: str  # "behind_cam0", "behind_cam1", "below", "side"
+    clearance_m: float  # gap between the arm's surface and the body (0 = touching)
 
 
 DEFAULT_CAMERAS = ({}, {"position_m": [1.2, 1.5, 1.3]})  # the default pair, as config entries
@@ -65,8 +65,12 @@ POSES = (
 
 def _anchor(kin: ArmKinematics, q: np.ndarray, anchor: str) -> np.ndarray:
     p = kin.points(q)
-    return {"upper_arm": 0.5 * (p["shoulder"] + p["elbow"]), "elbow": p["elbow"],
-            "forearm": 0.5 * (p["elbow"] + p["tip"]), "tip": p["tip"]}[anchor]
+    return {
+        "upper_arm": 0.5 * (p["shoulder"] + p["elbow"]),
+        "elbow": p["elbow"],
+        "forearm": 0.5 * (p["elbow"] + p["tip"]),
+        "tip": p["tip"],
+    }[anchor]
 
 
 def _direction(env, anchor_m: np.ndarray, direction: str) -> np.ndarray:

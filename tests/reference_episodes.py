@@ -19,19 +19,30 @@ import numpy as np
 import softarm_env  # noqa: F401
 
 PATH = Path(__file__).resolve().parent / "data" / "reference_episodes.npz"
-INFO_KEYS = ("impulse_ns", "peak_contact_force_n", "cforce_nm", "final_action", "d_min_m",
-             "cartesian_distance_m")
+INFO_KEYS = ("impulse_ns", "peak_contact_force_n", "cforce_nm", "final_action", "d_min_m", "cartesian_distance_m")
 # name -> (config, seed, steps, action kind)
 CASES = {
     "default_random": ({}, 3, 300, "random"),
     "moving_person_two_cameras_random": ({"people": {"scenario": "random_waypoints"}}, 9, 300, "random"),
     "moving_person_baseline": ({"people": {"scenario": "reach_and_retreat"}}, 2, 400, "zero"),
-    "fast_hand_contact_baseline": ({"people": {"scenario": "hand_approach_fast"},
-                                    "task": {"start_rad": [0.0, 0.3, 0.0], "target_rad": [0.0, 0.3, 0.0],
-                                             "terminate_on_success": False}}, 0, 250, "zero"),
-    "clamp_on_table_baseline": ({"people": {"scenario": "hand_clamp"},
-                                 "task": {"start_rad": [0.0, 0.6, 0.0], "target_rad": [0.0, -0.2, 0.0],
-                                          "terminate_on_success": False}}, 0, 250, "zero"),
+    "fast_hand_contact_baseline": (
+        {
+            "people": {"scenario": "hand_approach_fast"},
+            "task": {"start_rad": [0.0, 0.3, 0.0], "target_rad": [0.0, 0.3, 0.0], "terminate_on_success": False},
+        },
+        0,
+        250,
+        "zero",
+    ),
+    "clamp_on_table_baseline": (
+        {
+            "people": {"scenario": "hand_clamp"},
+            "task": {"start_rad": [0.0, 0.6, 0.0], "target_rad": [0.0, -0.2, 0.0], "terminate_on_success": False},
+        },
+        0,
+        250,
+        "zero",
+    ),
 }
 
 

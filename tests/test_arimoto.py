@@ -33,7 +33,7 @@ def test_step_response_settles_at_reachable_targets(make_env):
     policy = BaselinePolicy(env)
     for seed in range(4):
         obs, info = env.reset(seed=seed)
-        for t in range(env.unwrapped.max_episode_steps):
+        for _ in range(env.unwrapped.max_episode_steps):
             obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
             if terminated or truncated:
                 break

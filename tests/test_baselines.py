@@ -14,15 +14,20 @@ HOLD = [0.0, 0.3, 0.0]
 
 def scenario_config(scenario, start, target, seconds, mode="residual", hold=False, cforce=None, stiffness=None):
     # the paper's controlled impacts: the hand presses on (no withdrawal reflex)
-    cfg = {"people": {"scenario": scenario, "withdrawal": {"enabled": False}},
-           "task": {"start_rad": list(start), "target_rad": list(target), "time_limit_s": seconds,
-                    "terminate_on_success": not hold},
-           "controller": {"action_mode": mode}}
+    cfg = {
+        "people": {"scenario": scenario, "withdrawal": {"enabled": False}},
+        "task": {
+            "start_rad": list(start),
+            "target_rad": list(target),
+            "time_limit_s": seconds,
+            "terminate_on_success": not hold,
+        },
+        "controller": {"action_mode": mode},
+    }
     return merge(cfg, baseline_overrides(cforce, stiffness))
 
 
-def make_scenario_env(make_env, scenario, start, target, seconds, mode="residual", hold=False, cforce=None,
-                      stiffness=None):
+def make_scenario_env(make_env, scenario, start, target, seconds, mode="residual", hold=False, cforce=None, stiffness=None):
     return make_env(config=scenario_config(scenario, start, target, seconds, mode, hold, cforce, stiffness))
 
 
@@ -51,6 +56,7 @@ def test_dict_observation_with_depth_image(make_env):
     assert obs["depth"].shape == (1, cam.height_px, cam.width_px)
     assert np.isfinite(obs["depth"]).all() and obs["depth"].min() < 3.0  # it sees the scene
     from stable_baselines3 import PPO
+
     model = PPO("MultiInputPolicy", env, n_steps=16, batch_size=16, device="cpu")
     action, _ = model.predict(obs)
     assert env.action_space.contains(action)
@@ -94,8 +100,10 @@ def test_residual_action_moves_the_command_by_beta(make_env):
 
 def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
     from stable_baselines3.common.monitor import Monitor
-    env = Monitor(make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0,
-                                    cforce="pd", stiffness="cf_vsta"))
+
+    env = Monitor(
+        make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce="pd", stiffness="cf_vsta")
+    )
     mean, std = evaluate_policy(BaselinePolicy(env), env, n_eval_episodes=1)
     assert np.isfinite(mean) and mean > 5.0  # reached the target (success bonus)
 
@@ -103,6 +111,7 @@ def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
 def _make_scenario_env_fn(seconds=3.0):
     import gymnasium as gym
     from stable_baselines3.common.monitor import Monitor
+
     cfg = {"people": {"scenario": "reach_and_retreat"}, "task": {"time_limit_s": seconds}}
     return lambda: Monitor(gym.make("softarm_env:SoftArmHRC-v0", config=cfg))  # imports the package in the worker
 
@@ -111,6 +120,7 @@ def test_baseline_policy_over_a_subproc_vec_env_matches_single_envs():
     """evaluate_policy of the baseline over a SubprocVecEnv of 2 envs (seeds 0 and 1) gives
     the mean of the same two episodes run one env at a time."""
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
     _make_scenario_env_fn()().close()  # the depth tables are in the cache before the workers start
     vec = SubprocVecEnv([_make_scenario_env_fn(), _make_scenario_env_fn()])
     vec.seed(0)
@@ -129,23 +139,24 @@ def test_baseline_policy_over_a_subproc_vec_env_matches_single_envs():
 
 @pytest.mark.parametrize("cforce", ["static", "md", "pd", "cog"])
 def test_baseline_reaches_target_around_a_static_hand(make_env, cforce):
-    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce=cforce,
-                            stiffness="cf_vsta")
+    env = make_scenario_env(
+        make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce=cforce, stiffness="cf_vsta"
+    )
     info, person_force = run(env, BaselinePolicy(env))
     assert info["is_success"], info["distance_to_target_rad"]
     assert person_force.max() == 0.0  # no contact with the person
 
 
 def test_without_cforce_the_arm_hits_the_static_hand(make_env):
-    env = make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce="none",
-                            stiffness="cf_vsta")
+    env = make_scenario_env(
+        make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce="none", stiffness="cf_vsta"
+    )
     _, person_force = run(env, BaselinePolicy(env))
     assert person_force.max() > 0.0
 
 
 def test_a_slow_hand_is_avoided(make_env):
-    env = make_scenario_env(make_env, "hand_approach_slow", HOLD, HOLD, 5.0, hold=True, cforce="md",
-                            stiffness="cf_vsta")
+    env = make_scenario_env(make_env, "hand_approach_slow", HOLD, HOLD, 5.0, hold=True, cforce="md", stiffness="cf_vsta")
     info, person_force = run(env, BaselinePolicy(env))
     assert person_force.max() == 0.0
     assert info["episode_impact"]["impulse_ns"] == 0.0
@@ -194,8 +205,10 @@ def test_crash_cf_vst_lowers_peak_force_and_v_vst_presses_like_max(make_env):
     sweep = ([-0.8, 0.5, 0.3], [0.8, 0.5, 0.3])
     res = {}
     for s in ("max", "v_vst", "cf_vsta", "cf_vstb"):
-        cfg = merge(scenario_config("hand_block", *sweep, 4.0, hold=True, cforce="md", stiffness=s),
-                     {"controller": {"cforce_in_torque": False}})
+        cfg = merge(
+            scenario_config("hand_block", *sweep, 4.0, hold=True, cforce="md", stiffness=s),
+            {"controller": {"cforce_in_torque": False}},
+        )
         env = make_env(config=cfg)
         info, _ = run(env, BaselinePolicy(env))
         res[s] = info["episode_impact"]
@@ -215,6 +228,7 @@ def test_sb3_ppo_trains_on_the_residual_env(make_env):
     """A short PPO run on two envs in a DummyVecEnv (the set-up SB3 users take here)."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv
+
     envs = [make_env(config={"people": {"scenario": "static_hand"}}) for _ in range(2)]
     vec = DummyVecEnv([lambda e=e: e for e in envs])
     model = PPO("MlpPolicy", vec, n_steps=64, batch_size=64, n_epochs=1, seed=0, device="cpu")

@@ -28,8 +28,10 @@ def test_a_list_replaces_the_list():
 
 def test_a_yaml_list_longer_than_the_defaults(tmp_path):
     path = tmp_path / "three.yaml"
-    path.write_text("perception:\n  cameras:\n    - {}\n    - {position_m: [1.2, 1.5, 1.3]}\n"
-                    "    - {position_m: [-0.6, -0.3, 1.8], width_px: 80}\n")
+    path.write_text(
+        "perception:\n  cameras:\n    - {}\n    - {position_m: [1.2, 1.5, 1.3]}\n"
+        "    - {position_m: [-0.6, -0.3, 1.8], width_px: 80}\n"
+    )
     cfg = load_config(path)
     assert len(cfg.perception.cameras) == 3
     assert cfg.perception.cameras[2].position_m == (-0.6, -0.3, 1.8) and cfg.perception.cameras[2].width_px == 80
@@ -37,8 +39,9 @@ def test_a_yaml_list_longer_than_the_defaults(tmp_path):
 
 def test_body_parts_merge_by_name():
     """Named entries update the part of that name, whatever their order; the others stay."""
-    cfg = load_config({"people": {"body_parts": [{"name": "torso", "transient_force_limit_n": 99.0},
-                                                 {"name": "hand", "radius_m": 0.05}]}})
+    cfg = load_config(
+        {"people": {"body_parts": [{"name": "torso", "transient_force_limit_n": 99.0}, {"name": "hand", "radius_m": 0.05}]}}
+    )
     parts = {p.name: p for p in cfg.people.body_parts}
     default = {p.name: p for p in EnvConfig().people.body_parts}
     assert parts["torso"].transient_force_limit_n == 99.0 and parts["torso"].region == default["torso"].region
@@ -48,6 +51,7 @@ def test_body_parts_merge_by_name():
 
 def test_body_parts_must_all_be_named():
     from softarm_env.config import PeopleConfig, validate
+
     with pytest.raises(ConfigError, match="body_parts names"):
         validate(PeopleConfig, {"body_parts": [{"name": "hand"}]})
 

@@ -1,11 +1,10 @@
 """Behaviour of the C-force and stiffness laws (pure numpy; no simulator)."""
 
-
 import numpy as np
 import pytest
 
 from softarm_env.config import CForceConfig, StiffnessConfig, replace
-from softarm_env.control import CForce, PRESETS, static_cforce, stiffness_fraction
+from softarm_env.control import PRESETS, CForce, static_cforce, stiffness_fraction
 from softarm_env.control.cforce import cluster_centres
 
 P = CForceConfig()
@@ -103,6 +102,7 @@ def test_same_laws_run_on_an_analytic_2d_cspace():
     ellipse: no collision, the target reached, and static, MD and PD give one path.
     Moving ellipse: the static C-force collides, MD and PD avoid it and reach the target."""
     from agents.cspace2d import MOVING, STATIC, simulate
+
     assert simulate("none", STATIC).collided
     static = {v: simulate(v, STATIC) for v in ("static", "md", "pd", "cog")}
     for v, r in static.items():
@@ -120,10 +120,11 @@ def test_unsigned_risk_does_not_cancel_inside_the_c_obstacle():
     with the paper's risk returns to full stiffness, with the unsigned risk it softens."""
     from softarm_env.control import ArimotoController, BaselineController
     from softarm_env.control.cforce import unsigned_cforce
+
     step = 0.0873
     axis = np.arange(-3, 4) * step
     ring = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
-    ring = ring[np.linalg.norm(ring, axis=1) > 1e-9]          # all cells around q = 0
+    ring = ring[np.linalg.norm(ring, axis=1) > 1e-9]  # all cells around q = 0
     p = CForceConfig()
     assert np.linalg.norm(static_cforce(np.zeros(3), ring, p, DV)) < 1e-9
     assert np.all(unsigned_cforce(np.zeros(3), ring, p, DV) > 1.0)

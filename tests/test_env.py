@@ -1,10 +1,9 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import connected_clients, rollout
 from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
-
-from conftest import connected_clients, rollout
 
 
 def test_gymnasium_and_sb3_checkers_pass(make_env):
@@ -44,9 +43,12 @@ def test_same_seed_same_episode_with_a_moving_person_and_camera_noise(make_env):
 
 def test_160x120_cameras_work(make_env, tmp_path):
     cams = [{"width_px": 160, "height_px": 120}]
-    env = make_env(config={"people": {"scenario": "static_hand"},
-                           "perception": {"cameras": cams, "grid_resolution_rad": [0.3, 0.3, 0.3],
-                                          "cache_dir": str(tmp_path)}})
+    env = make_env(
+        config={
+            "people": {"scenario": "static_hand"},
+            "perception": {"cameras": cams, "grid_resolution_rad": [0.3, 0.3, 0.3], "cache_dir": str(tmp_path)},
+        }
+    )
     obs, info = env.reset(seed=0)
     for _ in range(5):
         obs, *_, info = env.step(np.zeros(6, dtype=np.float32))
@@ -100,6 +102,7 @@ def test_thousand_random_steps_finite_and_reward_terms_sum(make_env):
 
 def test_impulse_is_zero_in_free_space(make_env):
     from agents import BaselinePolicy, arimoto_overrides
+
     env = make_env(overrides=arimoto_overrides())
     policy = BaselinePolicy(env)
     obs, _ = env.reset(seed=1)
@@ -124,8 +127,7 @@ def test_arm_hitting_the_floor_costs_impulse(make_env):
     assert info["reward_impact"] == pytest.approx(-base.config.reward.impulse_weight_per_ns * info["impulse_ns"])
 
 
-@pytest.mark.parametrize("bad", [np.full(6, np.nan), np.array([0, 0, np.inf, 0, 0, 0]), np.zeros(5),
-                                 np.zeros((2, 6))])
+@pytest.mark.parametrize("bad", [np.full(6, np.nan), np.array([0, 0, np.inf, 0, 0, 0]), np.zeros(5), np.zeros((2, 6))])
 def test_bad_actions_raise_value_error(make_env, bad):
     env = make_env()
     env.reset(seed=0)
@@ -192,6 +194,7 @@ def test_rgb_render_shows_the_arm(make_env):
 def test_human_render_without_display_is_a_clear_error(monkeypatch):
     monkeypatch.delenv("DISPLAY", raising=False)
     from softarm_env.sim import DisplayUnavailableError
+
     with pytest.raises(DisplayUnavailableError, match="display"):
         gym.make("SoftArmHRC-v0", render_mode="human")
 

@@ -4,7 +4,6 @@ episode."""
 
 from collections import Counter
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -23,8 +22,12 @@ def test_every_kind_is_drawn_with_its_weight_and_draws_are_seeded():
         assert abs(n / 400 - weights[kind]) < 0.08, (kind, n)
     a = gen.sample(np.random.default_rng(5))
     assert a == gen.sample(np.random.default_rng(5))
-    speeds = [p.motion.speed_m_per_s for _, sc in (gen.sample(np.random.default_rng(s)) for s in range(200))
-              for p in sc.people if p.motion.kind != "static"]
+    speeds = [
+        p.motion.speed_m_per_s
+        for _, sc in (gen.sample(np.random.default_rng(s)) for s in range(200))
+        for p in sc.people
+        if p.motion.kind != "static"
+    ]
     assert 0.1 <= min(speeds) and max(speeds) <= 2.0 and max(speeds) - min(speeds) > 1.0
 
 
@@ -70,11 +73,14 @@ def test_hands_aim_at_the_arms_path_with_the_configured_probability():
         reach = np.asarray(person.motion.end_m) - (np.asarray(person.shoulder_m) - np.asarray(person.wrist_m))
         assert kind == "hand_approach"
         assert np.min(np.linalg.norm(arm - reach, axis=1)) <= 0.1 + 1e-9, seed
+
     def aimed_share(probability):
-        g = ScenarioGenerator(RandomPeopleConfig(kind_weights=(1.0, 0.0, 0.0, 0.0, 0.0),
-                                                 aim_at_arm_probability=probability, aim_offset_m=0.1))
+        g = ScenarioGenerator(
+            RandomPeopleConfig(kind_weights=(1.0, 0.0, 0.0, 0.0, 0.0), aim_at_arm_probability=probability, aim_offset_m=0.1)
+        )
         people = [g.sample(np.random.default_rng(s), arm)[1].people[0] for s in range(300)]
         reach = [np.asarray(p.motion.end_m) - np.asarray(p.shoulder_m) + np.asarray(p.wrist_m) for p in people]
         return np.mean([np.min(np.linalg.norm(arm - r, axis=1)) <= 0.1 + 1e-9 for r in reach])
-    assert aimed_share(0.0) < 0.05          # box points only (rarely within 0.1 m of the arm by chance)
+
+    assert aimed_share(0.0) < 0.05  # box points only (rarely within 0.1 m of the arm by chance)
     assert abs(aimed_share(0.7) - 0.7) < 0.1

@@ -28,15 +28,13 @@ def test_min_filter_is_the_3x3_minimum_with_nan_spreading(u):
     h, w = u.shape
     for r in range(h):
         for c in range(w):
-            window = u[max(r - 1, 0):r + 2, max(c - 1, 0):c + 2]
+            window = u[max(r - 1, 0) : r + 2, max(c - 1, 0) : c + 2]
             expected = np.nan if np.isnan(window).any() else window.min()
             assert np.array_equal(out[r, c], expected, equal_nan=True)
 
 
 def test_clear_until_fills_a_dropped_pixel_from_its_valid_neighbours():
-    depth = np.array([[1.0, 2.0, 3.0],
-                      [np.nan, np.nan, 0.5],
-                      [np.nan, 4.0, np.inf]])
+    depth = np.array([[1.0, 2.0, 3.0], [np.nan, np.nan, 0.5], [np.nan, 4.0, np.inf]])
     person = np.array([[False, True, False], [False, False, False], [False, False, False]])
     arm = np.zeros((3, 3), dtype=bool)
     out = clear_until_m(depth, person, arm, np.full((3, 3), -np.inf), "neighbours")
@@ -53,10 +51,11 @@ def test_clear_until_behind_the_arm_is_its_far_side_or_nothing():
     arm = np.array([[True, True, True]])
     back = np.array([[1.2, -np.inf, -np.inf]])
     out = clear_until_m(depth, np.zeros((1, 3), dtype=bool), arm, back)
-    assert out.tolist() == [[1.2, 0.0, 1.5]]   # far side; dropped without one: unseen; else its depth
-    lone = clear_until_m(np.array([[np.nan]]), np.zeros((1, 1), dtype=bool), np.zeros((1, 1), dtype=bool),
-                         np.array([[-np.inf]]))
-    assert lone[0, 0] == 0.0   # no valid neighbour: unknown from the camera on
+    assert out.tolist() == [[1.2, 0.0, 1.5]]  # far side; dropped without one: unseen; else its depth
+    lone = clear_until_m(
+        np.array([[np.nan]]), np.zeros((1, 1), dtype=bool), np.zeros((1, 1), dtype=bool), np.array([[-np.inf]])
+    )
+    assert lone[0, 0] == 0.0  # no valid neighbour: unknown from the camera on
 
 
 @settings(max_examples=40, deadline=None)
@@ -84,7 +83,7 @@ def test_ray_through_a_capsule_enters_and_leaves_at_its_surface():
     f, b = ray_capsule_interval(np.array([0.0, -1.0, 0.0]), dirs[3:], p0, p1, 0.1)
     assert (f[0, 0], b[0, 0]) == pytest.approx((0.6, 1.4))
     f, b = ray_capsule_interval(origin + np.array([0.0, 0.0, 0.2]), dirs[:1], p0, p1, 0.1)
-    assert f[0, 0] == np.inf and b[0, 0] == -np.inf   # misses
+    assert f[0, 0] == np.inf and b[0, 0] == -np.inf  # misses
 
 
 def test_pixel_of_a_pixel_ray_is_that_pixel():
@@ -104,6 +103,7 @@ def test_tables_read_for_a_cast_give_the_cast_bits():
     from softarm_env.perception.depth_table import arm_sides_m
     from softarm_env.robot import ArmKinematics
     from softarm_env.sensors.camera import pinhole_from_config
+
     kin = ArmKinematics(EnvConfig().arm)
     camera = pinhole_from_config(EnvConfig().perception.cameras[0])
     centre, radius = kin.reach_sphere()
@@ -121,6 +121,7 @@ def test_tables_read_for_a_cast_give_the_cast_bits():
 
 def test_c_force_sums_are_numpy_sums():
     from softarm_env.control import kernels as ck
+
     rng = np.random.default_rng(1)
     for k in (1, 7, 8, 9, 130, 1000):
         q, cells = rng.normal(size=3), rng.normal(size=(k, 3))
@@ -144,14 +145,29 @@ def test_person_pose_kernel_keeps_the_arm_lengths_and_points_parts_along_them():
     (0, 0, -1) - u_z u, is not perpendicular to the reach u and the limbs' lengths drift: a
     known flaw of the model, kept so that episodes stay as they were recorded."""
     from softarm_env.world.pose_kernels import PART_ORDER, person_part_poses, quat_z_to_rows
+
     rng = np.random.default_rng(2)
     shoulder = np.tile([0.5, 0.6, 1.3], (50, 1))
-    wrist = shoulder + rng.normal(scale=0.6, size=(50, 3)) * [1.0, 1.0, 0.0]   # some beyond reach
+    wrist = shoulder + rng.normal(scale=0.6, size=(50, 3)) * [1.0, 1.0, 0.0]  # some beyond reach
     facing = -shoulder[:, :2] / np.linalg.norm(shoulder[:, :2], axis=1, keepdims=True)
     half = np.arctan2(facing[:, 1], facing[:, 0]) / 2
     upper, fore = 0.28, 0.26
-    pos, quat = person_part_poses(shoulder, wrist, facing, np.sin(half), np.cos(half), upper, fore, upper**2,
-                                  upper**2 - fore**2, 0.1, 0.3, 0.1, 0.05, 0.45)
+    pos, quat = person_part_poses(
+        shoulder,
+        wrist,
+        facing,
+        np.sin(half),
+        np.cos(half),
+        upper,
+        fore,
+        upper**2,
+        upper**2 - fore**2,
+        0.1,
+        0.3,
+        0.1,
+        0.05,
+        0.45,
+    )
     upper_mid, fore_mid = pos[:, PART_ORDER.index("upper_arm")], pos[:, PART_ORDER.index("forearm")]
     elbow = 2 * upper_mid - shoulder
     hand = 2 * fore_mid - elbow
@@ -164,17 +180,18 @@ def test_person_pose_kernel_keeps_the_arm_lengths_and_points_parts_along_them():
         z_axis = np.stack([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)], axis=1)
         direction = (b - a) / np.linalg.norm(b - a, axis=1, keepdims=True)
         np.testing.assert_allclose(z_axis, direction, atol=1e-9)
-    assert quat_z_to_rows(np.array([[0.0, 0.0, -1.0]])).tolist() == [[1.0, 0.0, 0.0, 0.0]]   # half-turn
+    assert quat_z_to_rows(np.array([[0.0, 0.0, -1.0]])).tolist() == [[1.0, 0.0, 0.0, 0.0]]  # half-turn
 
 
 def test_camera_kernels():
     from softarm_env.sensors.kernels import metric_depth, noisy_depth, segment_masks
+
     z = np.array([[0.0, 0.5, 1.0]])
     near, far = 0.1, 5.0
     depth = metric_depth(z, far * near, far - near, far, 4.0)
     assert depth[0, 0] == pytest.approx(near) and depth[0, 2] == np.inf
     assert depth[0, 1] == pytest.approx(far * near / (far - (far - near) * 0.5))
-    assert metric_depth(np.array([[0.99]]), far * near, far - near, far, 1.0)[0, 0] == np.inf   # beyond range
+    assert metric_depth(np.array([[0.99]]), far * near, far - near, far, 1.0)[0, 0] == np.inf  # beyond range
     person, arm = segment_masks(np.array([[3, 5, -1, 7]]), np.array([5, 7]), 3)
     assert person.tolist() == [[False, True, False, True]] and arm.tolist() == [[True, False, False, False]]
     rng = np.random.default_rng(3)
@@ -183,20 +200,29 @@ def test_camera_kernels():
     dropped = np.isnan(noisy)
     assert 0.08 < dropped.mean() < 0.12
     assert np.std(noisy[~dropped]) == pytest.approx(0.01 + 0.002 * 4.0, rel=0.05)
-    assert noisy_depth(np.array([[np.inf, 3.99]]), np.array([[0.0, 10.0]]), np.ones((1, 2)), 0.01, 0.0, 4.0, 0.0
-                       ).tolist() == [[np.inf, np.inf]]   # no return stays none; noise beyond range is none
+    assert noisy_depth(np.array([[np.inf, 3.99]]), np.array([[0.0, 10.0]]), np.ones((1, 2)), 0.01, 0.0, 4.0, 0.0).tolist() == [
+        [np.inf, np.inf]
+    ]  # no return stays none; noise beyond range is none
 
 
 def test_query_of_cells_outside_the_grid_is_refused():
-    from softarm_env.perception import CObstacleMap
-    from softarm_env.config import EnvConfig
-    from softarm_env.perception import CSpaceGrid
+    from softarm_env.perception import CObstacleMap, CSpaceGrid
     from softarm_env.perception.depth_table import ManipulatorDepthTable
-    grid = CSpaceGrid(np.zeros(3), np.ones(3), np.full(3, 0.5))   # 27 cells
+
+    grid = CSpaceGrid(np.zeros(3), np.ones(3), np.full(3, 0.5))  # 27 cells
     n, p = grid.n_cells, CAMERA.n_pixels
-    empty = ManipulatorDepthTable(CAMERA, grid, np.zeros(n + 1, np.int64), np.empty(0, np.uint16), np.empty(0, np.uint16),
-                                  np.empty(0, np.uint16), np.ones(n, bool), np.zeros(p + 1, np.int64),
-                                  np.empty(0, np.uint32), np.empty(0, np.uint16))
+    empty = ManipulatorDepthTable(
+        CAMERA,
+        grid,
+        np.zeros(n + 1, np.int64),
+        np.empty(0, np.uint16),
+        np.empty(0, np.uint16),
+        np.empty(0, np.uint16),
+        np.ones(n, bool),
+        np.zeros(p + 1, np.int64),
+        np.empty(0, np.uint32),
+        np.empty(0, np.uint16),
+    )
     cmap = CObstacleMap([empty], 0.05)
     cmap.set_frames([np.full(p, 1.0)])
     assert cmap.query_cells(np.array([0, 26])).in_obstacle.tolist() == [False, False]
@@ -214,9 +240,9 @@ def test_membership_and_d_min_memos_over_a_small_table():
     frame = np.array([np.inf, 2.03], dtype=np.float32)
     memo = np.full(2, -1, dtype=np.int8)
     kernels.fill_membership(offsets, pixel, back, frame - np.float32(0.05), np.array([0, 1]), memo)
-    assert memo.tolist() == [1, 0]           # 2.000 >= 2.03 - 0.05
+    assert memo.tolist() == [1, 0]  # 2.000 >= 2.03 - 0.05
     kernels.fill_membership(offsets, pixel, back, frame - np.float32(0.01), np.array([0]), memo)
-    assert memo.tolist() == [1, 0]           # memoised: not recomputed
+    assert memo.tolist() == [1, 0]  # memoised: not recomputed
     d = np.full(2, np.nan)
     kernels.fill_d_min(offsets, pixel, front, frame, np.array([0, 1]), d)
     assert d[0] == pytest.approx(0.13, abs=1e-6) and d[1] == np.inf
@@ -236,6 +262,7 @@ def test_cell_sides_combine_a_cells_arm_with_the_floor_maps():
     from softarm_env.perception.depth_table import build_table
     from softarm_env.perception.kernels import cell_sides_m
     from softarm_env.robot import ArmKinematics
+
     kin = ArmKinematics(EnvConfig().arm)
     camera = PinholeCamera((2.0, 0.0, 1.5), (0.0, 0.0, 0.5), (0.0, 0.0, 1.0), 60.0, 16, 12, 0.05, 5.0)
     grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.full(3, 0.8))
@@ -243,7 +270,8 @@ def test_cell_sides_combine_a_cells_arm_with_the_floor_maps():
     rng = np.random.default_rng(4)
     near_floor, far_floor = rng.uniform(1, 3, camera.n_pixels), rng.uniform(1, 3, camera.n_pixels)
     for cell in rng.choice(grid.n_cells, 10, replace=False):
-        near, far = cell_sides_m(table.cell_offsets, table.pixel, table.front_mm, table.back_mm, int(cell),
-                                 near_floor, far_floor)
+        near, far = cell_sides_m(
+            table.cell_offsets, table.pixel, table.front_mm, table.back_mm, int(cell), near_floor, far_floor
+        )
         assert np.array_equal(near, np.minimum(table.near_side_m(cell), near_floor))
         assert np.array_equal(far, np.maximum(table.far_side_m(cell), far_floor))

@@ -5,11 +5,11 @@ pipeline (noise and dropout on) and the arm rendered in place."""
 
 import numpy as np
 import pytest
-
 from occlusion import POSES, camera_setups, make_env, measure
+
+from softarm_env.config import EnvConfig
 from softarm_env.perception.visibility import clear_until_m, possibly_occupied_from_m
 from softarm_env.sensors.camera import pinhole_from_config
-from softarm_env.config import EnvConfig
 
 COARSE = {"grid_resolution_rad": [0.1745, 0.1745, 0.1745]}  # 10 degrees: the same rules, faster truth
 
@@ -50,11 +50,11 @@ def test_pixel_states():
     arm_back = np.full(depth.shape, -np.inf)
     arm_back[1, 1] = 1.6
     clear = clear_until_m(depth, person, arm, arm_back)
-    assert clear[0, 0] == 1.0            # a person seen at 1 m
-    assert clear[0, 1] == 1.0            # dropped: its smallest valid neighbour (the person)
+    assert clear[0, 0] == 1.0  # a person seen at 1 m
+    assert clear[0, 1] == 1.0  # dropped: its smallest valid neighbour (the person)
     assert clear[0, 2] == np.inf and clear[1, 0] == np.inf  # background and no return: free
-    assert clear[1, 1] == 1.6            # behind the arm: unknown from its far side on
-    assert clear[1, 2] == 1.6            # dropped, next to the arm: from its far side on
+    assert clear[1, 1] == 1.6  # behind the arm: unknown from its far side on
+    assert clear[1, 2] == 1.6  # dropped, next to the arm: from its far side on
     unknown = clear_until_m(depth, person, arm, arm_back, dropout_fill="unknown")
     assert unknown[0, 1] == 0.0 and unknown[1, 2] == 0.0
     with pytest.raises(ValueError, match="dropout_fill"):
@@ -65,14 +65,13 @@ def test_one_camera_shadow_starts_beyond_the_present_grown_arm():
     cam = pinhole_from_config(EnvConfig().perception.cameras[0])
     h, w = cam.height_px, cam.width_px
     clear = np.full((h, w), np.inf)
-    clear[10, 10] = 2.0                  # the arm's far side
+    clear[10, 10] = 2.0  # the arm's far side
     arm = np.zeros((h, w), bool)
     arm[10, 10] = True
     near, far = np.full((h, w), np.inf), np.full((h, w), -np.inf)
-    near[10, 10], far[10, 10] = 1.9, 2.06     # the grown arm's near and far side
+    near[10, 10], far[10, 10] = 1.9, 2.06  # the grown arm's near and far side
     person = np.full((h, w), np.inf)
-    (u,), (start,) = possibly_occupied_from_m([cam], [clear], [person], [arm], [(near, far)], np.zeros(3), 5.0,
-                                              0.05, 0.05)
-    assert u[10, 10] == pytest.approx(2.06 + 0.05 + 1e-3)   # the C-obstacle test subtracts the margin
-    assert start[10, 10] == pytest.approx(2.06 + 1e-3)       # where unseen space starts
+    (u,), (start,) = possibly_occupied_from_m([cam], [clear], [person], [arm], [(near, far)], np.zeros(3), 5.0, 0.05, 0.05)
+    assert u[10, 10] == pytest.approx(2.06 + 0.05 + 1e-3)  # the C-obstacle test subtracts the margin
+    assert start[10, 10] == pytest.approx(2.06 + 1e-3)  # where unseen space starts
     assert np.isinf(u[0, 0])

@@ -7,22 +7,21 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from softarm_env.sensors.camera import DepthCamera, pinhole_from_config
 from softarm_env.config import EnvConfig, replace
-from softarm_env.robot import ArmBody, ArmKinematics
-from softarm_env.world.ground_truth import geometric_distance
-from softarm_env.world.motions import PersonConfig, ScenarioConfig
-from softarm_env.world.people import People
 from softarm_env.perception import CObstacleMap, CSpaceGrid, load_or_build_table
 from softarm_env.perception.depth_table import CacheWarning, build_table, inflation_m
 from softarm_env.perception.distance import cartesian_distance_m, segment_distance
+from softarm_env.robot import ArmBody, ArmKinematics
+from softarm_env.sensors.camera import DepthCamera, pinhole_from_config
 from softarm_env.sim import PhysicsClient
+from softarm_env.world.ground_truth import geometric_distance
+from softarm_env.world.motions import PersonConfig, ScenarioConfig
+from softarm_env.world.people import People
 
 CFG = EnvConfig()
 KIN = ArmKinematics(CFG.arm)
 MARGIN = CFG.perception.margin_m
-CAMERAS = (CFG.perception.cameras[0],
-           replace(CFG.perception.cameras[0], position_m=(1.2, 1.5, 1.3)))
+CAMERAS = (CFG.perception.cameras[0], replace(CFG.perception.cameras[0], position_m=(1.2, 1.5, 1.3)))
 
 
 @pytest.fixture(scope="module")
@@ -42,15 +41,15 @@ def worlds():
 
 
 def _tables(grid, cams):
-    return [build_table(KIN, cam.model, grid, inflation_m(KIN, cam.model, grid, MARGIN), progress=False)
-            for cam in cams]
+    return [build_table(KIN, cam.model, grid, inflation_m(KIN, cam.model, grid, MARGIN), progress=False) for cam in cams]
 
 
 def test_depth_of_a_known_plane_matches_within_noise():
     sim = PhysicsClient(0.001, 9.81, 50)
     try:
-        cfg = replace(CAMERAS[0], position_m=(0.0, 0.0, 2.0), look_at_m=(0.0, 0.0, 0.0),
-                                  up=(0.0, 1.0, 0.0), dropout_probability=0.0)
+        cfg = replace(
+            CAMERAS[0], position_m=(0.0, 0.0, 2.0), look_at_m=(0.0, 0.0, 0.0), up=(0.0, 1.0, 0.0), dropout_probability=0.0
+        )
         cam = DepthCamera(sim, cfg)
         cam.reset(np.random.default_rng(0))
         depth, _ = cam.render()  # the floor plane z = 0 seen from 2 m straight above
@@ -80,8 +79,9 @@ def test_depth_of_a_known_plane_matches_within_noise():
 def test_latency_delays_frames_by_whole_frames():
     sim = PhysicsClient(0.001, 9.81, 50)
     try:
-        cam = DepthCamera(sim, replace(CAMERAS[0], latency_frames=2, noise_std_base_m=0.0,
-                                                   noise_std_per_m2=0.0, dropout_probability=0.0))
+        cam = DepthCamera(
+            sim, replace(CAMERAS[0], latency_frames=2, noise_std_base_m=0.0, noise_std_per_m2=0.0, dropout_probability=0.0)
+        )
         cam.reset(np.random.default_rng(0))
         shape = sim.client.createCollisionShape(pb.GEOM_SPHERE, radius=0.1)
         visual = sim.client.createVisualShape(pb.GEOM_SPHERE, radius=0.1)
@@ -139,8 +139,9 @@ def _random_people(rng, n):
     for _ in range(n):
         wrist = rng.uniform([0.1, -0.5, 0.15], [0.6, 0.5, 0.8])
         shoulder = wrist + np.array([0.0, -0.5 if wrist[1] < 0 else 0.5, 0.2])
-        yield ScenarioConfig(people=(PersonConfig(parts=("hand", "forearm", "upper_arm"),
-                                                  shoulder_m=tuple(shoulder), wrist_m=tuple(wrist)),))
+        yield ScenarioConfig(
+            people=(PersonConfig(parts=("hand", "forearm", "upper_arm"), shoulder_m=tuple(shoulder), wrist_m=tuple(wrist)),)
+        )
 
 
 def _frames_and_truth(cams, arm, cells, truth_people, seen_people):
@@ -185,9 +186,11 @@ def test_depth_cobstacle_contains_the_geometric_one(worlds, grid):
             found_total[n] += (dep & geo).sum()
     assert true_interior > 100 and true_total > 500
     precision = {n: hits[n] / claimed[n] for n in (1, 2)}
-    print(f"recall (interior) 1 cam {found_interior[1] / true_interior:.4f}, 2 cams "
-          f"{found_interior[2] / true_interior:.4f}; recall (all) {found_total[1] / true_total:.4f}, "
-          f"{found_total[2] / true_total:.4f}; precision 1 cam {precision[1]:.3f}, 2 cams {precision[2]:.3f}")
+    print(
+        f"recall (interior) 1 cam {found_interior[1] / true_interior:.4f}, 2 cams "
+        f"{found_interior[2] / true_interior:.4f}; recall (all) {found_total[1] / true_total:.4f}, "
+        f"{found_total[2] / true_total:.4f}; precision 1 cam {precision[1]:.3f}, 2 cams {precision[2]:.3f}"
+    )
     for n in (1, 2):
         assert found_interior[n] / true_interior >= 0.99
     assert precision[2] >= precision[1]
@@ -273,13 +276,14 @@ def test_cache_rebuilds_corrupt_and_reuses_good(tmp_path, grid):
     # flip bytes in the middle of the file: detected, rebuilt, same content
     data = bytearray(path.read_bytes())
     mid = len(data) // 2
-    data[mid:mid + 64] = bytes(64)
+    data[mid : mid + 64] = bytes(64)
     path.write_bytes(bytes(data))
     with pytest.warns(CacheWarning, match="rebuilding"):
         rebuilt, _ = load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
     np.testing.assert_array_equal(rebuilt.back_mm, table.back_mm)
     # a readable file that was written for other geometry (a mismatched key)
     from softarm_env.perception.depth_table import save_table, table_key
+
     save_table(rebuilt, path, table_key(KIN, model, small, 0.07))
     with pytest.warns(CacheWarning, match="key mismatch"):
         load_or_build_table(KIN, model, small, 0.05, tmp_path, progress=False)
@@ -328,18 +332,24 @@ def test_cell_neighbourhood_is_that_of_the_cell_centre(grid):
 
 def test_people_quaternions_and_motions():
     import pybullet as pb_
+
     from softarm_env.world.motions import MotionConfig, MotionScript
     from softarm_env.world.people import quat_z_to
+
     dirs = np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0], [1, 2, -3], [0, 0, -1]], float)
     for d, q in zip(dirs, quat_z_to(dirs)):
         z_axis = np.array(pb_.getMatrixFromQuaternion(q.tolist())).reshape(3, 3)[:, 2]
         np.testing.assert_allclose(z_axis, d / np.linalg.norm(d), atol=1e-9)
-    script = MotionScript(MotionConfig(kind="approach", end_m=(1.0, 0.0, 0.0), speed_m_per_s=0.5,
-                                       start_delay_s=1.0), np.zeros(3), np.random.default_rng(0))
+    script = MotionScript(
+        MotionConfig(kind="approach", end_m=(1.0, 0.0, 0.0), speed_m_per_s=0.5, start_delay_s=1.0),
+        np.zeros(3),
+        np.random.default_rng(0),
+    )
     pts = script.positions(np.array([0.0, 1.0, 2.0, 3.0, 10.0]))
     np.testing.assert_allclose(pts[:, 0], [0.0, 0.0, 0.5, 1.0, 1.0])
-    through = MotionScript(MotionConfig(kind="pass_through", end_m=(1.0, 0.0, 0.0), speed_m_per_s=1.0),
-                           np.zeros(3), np.random.default_rng(0))
+    through = MotionScript(
+        MotionConfig(kind="pass_through", end_m=(1.0, 0.0, 0.0), speed_m_per_s=1.0), np.zeros(3), np.random.default_rng(0)
+    )
     assert through.position(3.0)[0] == pytest.approx(3.0)
 
 

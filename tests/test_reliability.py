@@ -16,11 +16,12 @@ from hypothesis import strategies as st
 from softarm_env.config import ConfigError, load_config
 from softarm_env.env import SoftArmHRCEnv
 
-BLIND = {"perception": {"enabled": False}}   # fast envs where perception is not the point
+BLIND = {"perception": {"enabled": False}}  # fast envs where perception is not the point
 
 
 def blind_env(**overrides) -> SoftArmHRCEnv:
     from softarm_env.config import merge
+
     return SoftArmHRCEnv(config=merge(BLIND, overrides))
 
 
@@ -58,17 +59,20 @@ def test_a_config_file_holding_a_list(tmp_path):
         load_config(path)
 
 
-@pytest.mark.parametrize("overrides, named", [
-    ({"task": {"time_limt_s": 3}}, "time_limt_s"),
-    ({"task": {"time_limit_s": "long"}}, "'long'"),
-    ({"task": {"time_limit_s": -1.0}}, "-1.0"),
-    ({"sim": {"physics_dt_s": float("nan")}}, "nan"),
-    ({"task": {"start_rad": [0.0, 0.1]}}, "start_rad"),
-    ({"controller": {"action_mode": "relative"}}, "'relative'"),
-    ({"people": {"withdrawal": {"trigger_force_n": -5.0}}}, "-5.0"),
-    ({"people": {"random": {"kind_weights": [0, 0, 0, 0, 0]}}}, "kind_weights"),
-    ({"perception": {"cameras": []}}, "cameras"),
-])
+@pytest.mark.parametrize(
+    "overrides, named",
+    [
+        ({"task": {"time_limt_s": 3}}, "time_limt_s"),
+        ({"task": {"time_limit_s": "long"}}, "'long'"),
+        ({"task": {"time_limit_s": -1.0}}, "-1.0"),
+        ({"sim": {"physics_dt_s": float("nan")}}, "nan"),
+        ({"task": {"start_rad": [0.0, 0.1]}}, "start_rad"),
+        ({"controller": {"action_mode": "relative"}}, "'relative'"),
+        ({"people": {"withdrawal": {"trigger_force_n": -5.0}}}, "-5.0"),
+        ({"people": {"random": {"kind_weights": [0, 0, 0, 0, 0]}}}, "kind_weights"),
+        ({"perception": {"cameras": []}}, "cameras"),
+    ],
+)
 def test_bad_config_values_name_the_key_and_value(overrides, named):
     with pytest.raises(ConfigError) as err:
         load_config(None, overrides)
@@ -87,24 +91,30 @@ def test_a_grid_too_fine_for_memory_is_refused_up_front_with_its_size():
         load_config(None, {"perception": {"grid_resolution_rad": [0.005, 0.005, 0.005]}})
 
 
-@pytest.mark.parametrize("camera, named", [
-    ({"position_m": [1.0, 1.0, 1.0], "look_at_m": [1.0, 1.0, 1.0]}, "look_at_m"),
-    ({"position_m": [0.0, 0.0, 3.0], "look_at_m": [0.0, 0.0, 0.0], "up": [0.0, 0.0, 1.0]}, "up"),
-    ({"up": [0.0, 0.0, 0.0]}, "up"),
-])
+@pytest.mark.parametrize(
+    "camera, named",
+    [
+        ({"position_m": [1.0, 1.0, 1.0], "look_at_m": [1.0, 1.0, 1.0]}, "look_at_m"),
+        ({"position_m": [0.0, 0.0, 3.0], "look_at_m": [0.0, 0.0, 0.0], "up": [0.0, 0.0, 1.0]}, "up"),
+        ({"up": [0.0, 0.0, 0.0]}, "up"),
+    ],
+)
 def test_degenerate_camera_poses_are_refused(camera, named):
     with pytest.raises(ConfigError, match=named):
         load_config(None, {"perception": {"cameras": [camera]}})
 
 
-@pytest.mark.parametrize("camera", [
-    {"position_m": [1.5, -1.2, 1.3], "look_at_m": [5.0, -5.0, 1.3]},                     # looking away
-    {"position_m": [6.0, 0.0, 0.5], "look_at_m": [0.0, 0.0, 0.5], "max_range_m": 4.0},  # the arm beyond its range
-])
+@pytest.mark.parametrize(
+    "camera",
+    [
+        {"position_m": [1.5, -1.2, 1.3], "look_at_m": [5.0, -5.0, 1.3]},  # looking away
+        {"position_m": [6.0, 0.0, 0.5], "look_at_m": [0.0, 0.0, 0.5], "max_range_m": 4.0},  # the arm beyond its range
+    ],
+)
 def test_a_camera_that_never_sees_the_arm_is_refused_before_any_table_is_built(tmp_path, camera):
     with pytest.raises(ConfigError, match="camera 0.*never sees the arm: no pixel looks, within its range"):
         SoftArmHRCEnv(config={"perception": {"cameras": [camera], "cache_dir": str(tmp_path)}})
-    assert not list(tmp_path.iterdir())      # nothing was built
+    assert not list(tmp_path.iterdir())  # nothing was built
 
 
 # ---------------------------------------------------------------------------- scenario files
@@ -114,13 +124,16 @@ def _scenario_file(tmp_path, text: str) -> str:
     return str(path)
 
 
-@pytest.mark.parametrize("text, named", [
-    ("mine: {people: [ {parts: [hand]\n", "scenes.yaml"),                      # YAML syntax error
-    ("mine: 5\n", "mine"),                                                      # entry not a mapping
-    ("mine: {people: [{parts: [hand], wrist_m: [0.4, 0.2]}]}\n", "wrist_m"),   # two values for three
-    ("mine: {people: [{parts: [tail]}]}\n", "'tail'"),                          # unknown body part
-    ("- a\n- b\n", "scenes.yaml"),                                              # not a mapping of names
-])
+@pytest.mark.parametrize(
+    "text, named",
+    [
+        ("mine: {people: [ {parts: [hand]\n", "scenes.yaml"),  # YAML syntax error
+        ("mine: 5\n", "mine"),  # entry not a mapping
+        ("mine: {people: [{parts: [hand], wrist_m: [0.4, 0.2]}]}\n", "wrist_m"),  # two values for three
+        ("mine: {people: [{parts: [tail]}]}\n", "'tail'"),  # unknown body part
+        ("- a\n- b\n", "scenes.yaml"),  # not a mapping of names
+    ],
+)
 def test_scenario_files_are_validated_like_config(tmp_path, text, named):
     with pytest.raises(ConfigError) as err:
         blind_env(people={"scenario": "mine", "scenarios_file": _scenario_file(tmp_path, text)})
@@ -141,14 +154,17 @@ def env():
     e.close()
 
 
-@pytest.mark.parametrize("action, named", [
-    ([np.nan, 0, 0, 0, 0, 0], "non-finite"),
-    ([0, 0, np.inf, 0, 0, 0], "non-finite"),
-    ([0.0] * 5, "shape"),
-    (np.zeros((2, 6)), "shape"),
-    (np.zeros(6, complex), "complex"),
-    (["a"] * 6, "real numbers"),
-])
+@pytest.mark.parametrize(
+    "action, named",
+    [
+        ([np.nan, 0, 0, 0, 0, 0], "non-finite"),
+        ([0, 0, np.inf, 0, 0, 0], "non-finite"),
+        ([0.0] * 5, "shape"),
+        (np.zeros((2, 6)), "shape"),
+        (np.zeros(6, complex), "complex"),
+        (["a"] * 6, "real numbers"),
+    ],
+)
 def test_bad_actions(env, action, named):
     with pytest.raises(ValueError, match=named):
         env.step(action)
@@ -188,7 +204,7 @@ def test_calls_after_close_say_the_env_is_closed(call):
     e = blind_env()
     e.reset(seed=0)
     e.close()
-    e.close()                       # closing twice is fine
+    e.close()  # closing twice is fine
     with pytest.raises(RuntimeError, match="closed"):
         e.step(np.zeros(6)) if call == "step" else getattr(e, call)()
 
@@ -201,18 +217,21 @@ def test_reset_options_set_the_start_and_target():
     np.testing.assert_allclose(info["start_angle_rad"], start)
     np.testing.assert_allclose(info["target_angle_rad"], target)
     np.testing.assert_allclose(e.joint_state[0], start, atol=1e-9)
-    _, info = e.reset(seed=1)                        # options hold for one reset only
+    _, info = e.reset(seed=1)  # options hold for one reset only
     assert not np.allclose(info["target_angle_rad"], target)
     e.close()
 
 
-@pytest.mark.parametrize("options, named", [
-    (5, "mapping"),
-    ({"start": [0, 0, 0]}, "'start'"),
-    ({"start_rad": [0.0, 0.1]}, "start_rad"),
-    ({"target_rad": [0.0, np.nan, 0.0]}, "nan"),
-    ({"target_rad": [0.0, 0.0, 9.0]}, "9.0"),
-])
+@pytest.mark.parametrize(
+    "options, named",
+    [
+        (5, "mapping"),
+        ({"start": [0, 0, 0]}, "'start'"),
+        ({"start_rad": [0.0, 0.1]}, "start_rad"),
+        ({"target_rad": [0.0, np.nan, 0.0]}, "nan"),
+        ({"target_rad": [0.0, 0.0, 9.0]}, "9.0"),
+    ],
+)
 def test_bad_reset_options(options, named):
     e = blind_env()
     with pytest.raises(ValueError) as err:
@@ -231,9 +250,9 @@ def test_a_deep_copy_is_an_independent_env():
     q_before = e.joint_state[0]
     for _ in range(20):
         twin.step(np.ones(6, np.float32))
-    np.testing.assert_array_equal(e.joint_state[0], q_before)    # the original did not move
+    np.testing.assert_array_equal(e.joint_state[0], q_before)  # the original did not move
     twin.close()
-    e.step(np.zeros(6, np.float32))                              # and still runs
+    e.step(np.zeros(6, np.float32))  # and still runs
     e.close()
 
 
@@ -254,28 +273,31 @@ def test_a_pickle_holds_the_constructor_arguments_and_rebuilds_a_fresh_env():
 def test_an_unusable_cache_folder_falls_back_to_memory_with_a_warning(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder")
-    cfg = {"perception": {"cache_dir": str(blocker / "cache"), "cameras": [{}],
-                          "grid_resolution_rad": [0.3, 0.3, 0.3]}}
+    cfg = {"perception": {"cache_dir": str(blocker / "cache"), "cameras": [{}], "grid_resolution_rad": [0.3, 0.3, 0.3]}}
     with pytest.warns(UserWarning, match="cache.*memory"):
         e = SoftArmHRCEnv(config=cfg)
     e.reset(seed=0)
     e.step(np.zeros(6, np.float32))
     with pytest.warns(UserWarning, match="cache.*memory"):
         twin = SoftArmHRCEnv(config=cfg)
-    assert twin.perception.tables[0] is e.perception.tables[0]     # built once per process
+    assert twin.perception.tables[0] is e.perception.tables[0]  # built once per process
     twin.close()
     e.close()
 
 
 # ---------------------------------------------------------------------------- CLIs
-@pytest.mark.parametrize("argv, named", [
-    (["--policy", "baseline", "--episodes", "0", "--per-named", "0"], "no episodes"),
-    (["--policy", "baseline", "--episodes", "-3"], "--episodes -3"),
-    (["--policy", "baseline", "--per-named", "-1"], "--per-named -1"),
-    (["--policy", "baseline", "--policy", "nonsense"], "nonsense"),
-])
+@pytest.mark.parametrize(
+    "argv, named",
+    [
+        (["--policy", "baseline", "--episodes", "0", "--per-named", "0"], "no episodes"),
+        (["--policy", "baseline", "--episodes", "-3"], "--episodes -3"),
+        (["--policy", "baseline", "--per-named", "-1"], "--per-named -1"),
+        (["--policy", "baseline", "--policy", "nonsense"], "nonsense"),
+    ],
+)
 def test_suite_cli_validates_arguments_before_running(argv, named, tmp_path):
     from agents.suite import main
+
     out = tmp_path / "suite"
     with pytest.raises(SystemExit, match=named):
         main(argv + ["--out", str(out)])
@@ -284,6 +306,7 @@ def test_suite_cli_validates_arguments_before_running(argv, named, tmp_path):
 
 def test_suite_cli_refuses_an_output_path_that_is_a_file(tmp_path):
     from agents.suite import main
+
     out = tmp_path / "file.txt"
     out.write_text("mine")
     with pytest.raises(SystemExit, match="file.txt"):
@@ -293,6 +316,7 @@ def test_suite_cli_refuses_an_output_path_that_is_a_file(tmp_path):
 
 def test_train_cli_refuses_nonpositive_timesteps():
     import importlib.util
+
     spec = importlib.util.spec_from_file_location("train_cli", Path(__file__).resolve().parents[1] / "train.py")
     cli = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(cli)
@@ -305,6 +329,7 @@ def test_train_paper_and_sweep_clis_refuse_an_output_that_is_a_file(tmp_path):
     import importlib.util
 
     from agents import paper, sweep
+
     out = tmp_path / "file.txt"
     out.write_text("mine")
     spec = importlib.util.spec_from_file_location("train_cli", Path(__file__).resolve().parents[1] / "train.py")
@@ -320,13 +345,17 @@ def test_train_paper_and_sweep_clis_refuse_an_output_that_is_a_file(tmp_path):
     assert out.read_text() == "mine"
 
 
-@pytest.mark.parametrize("module, argv, named", [
-    ("agents.rollout", ["--episodes", "0"], "--episodes 0"),
-    ("agents.video", ["--every", "0"], "--every 0"),
-    ("agents.video", ["--out", "episode.avi"], "gif, .mp4 or .png"),
-])
+@pytest.mark.parametrize(
+    "module, argv, named",
+    [
+        ("agents.rollout", ["--episodes", "0"], "--episodes 0"),
+        ("agents.video", ["--every", "0"], "--every 0"),
+        ("agents.video", ["--out", "episode.avi"], "gif, .mp4 or .png"),
+    ],
+)
 def test_other_clis_validate_arguments(module, argv, named):
     import importlib
+
     with pytest.raises(SystemExit, match=named):
         importlib.import_module(module).main(argv)
 

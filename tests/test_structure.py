@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from reference_episodes import CASES, PATH, record
+
 from softarm_env.observation import SLOTS, markdown_table, obs_slices
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,8 +51,13 @@ def test_perception_and_control_import_neither_pybullet_nor_gymnasium():
     for sub in ("perception", "control"):
         for path in (PACKAGE / sub).rglob("*.py"):
             for node in ast.walk(ast.parse(path.read_text())):
-                names = ([a.name for a in node.names] if isinstance(node, ast.Import)
-                         else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+                names = (
+                    [a.name for a in node.names]
+                    if isinstance(node, ast.Import)
+                    else [node.module or ""]
+                    if isinstance(node, ast.ImportFrom)
+                    else []
+                )
                 assert not any(n.split(".")[0] in ("pybullet", "gymnasium") for n in names), path
 
 

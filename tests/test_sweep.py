@@ -10,18 +10,34 @@ pytest.importorskip("ray", reason="the sweep extra: pip install -e '.[sweep]' (C
 
 from agents.sweep import SweepConfig, load_sweep_config, run_sweep  # noqa: E402
 
-TINY_TRAIN = {"total_timesteps": 128, "n_envs": 1, "vec_env": "dummy", "eval_freq_steps": 64, "eval_episodes": 1,
-              "checkpoint_freq_steps": 64, "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},
-              "env": {"perception": {"enabled": False}, "task": {"time_limit_s": 0.3}}}
+TINY_TRAIN = {
+    "total_timesteps": 128,
+    "n_envs": 1,
+    "vec_env": "dummy",
+    "eval_freq_steps": 64,
+    "eval_episodes": 1,
+    "checkpoint_freq_steps": 64,
+    "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},
+    "env": {"perception": {"enabled": False}, "task": {"time_limit_s": 0.3}},
+}
 
 
 def test_a_two_trial_sweep_runs_writes_its_table_and_resumes(tmp_path):
     train_path = tmp_path / "train.yaml"
     train_path.write_text(yaml.safe_dump(TINY_TRAIN))
     sweep_path = tmp_path / "sweep.yaml"
-    sweep_path.write_text(yaml.safe_dump({
-        "name": "tiny", "train_config": str(train_path), "grid": {"env.controller.residual_scale": [0.1, 0.3]},
-        "seeds": [0], "suite_episodes": 2, "suite_per_named": 0}))
+    sweep_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "tiny",
+                "train_config": str(train_path),
+                "grid": {"env.controller.residual_scale": [0.1, 0.3]},
+                "seeds": [0],
+                "suite_episodes": 2,
+                "suite_per_named": 0,
+            }
+        )
+    )
     cfg = load_sweep_config(sweep_path)
     out = tmp_path / "sweep"
     rows = run_sweep(cfg, out, num_cpus=2)
@@ -37,17 +53,18 @@ def test_a_two_trial_sweep_runs_writes_its_table_and_resumes(tmp_path):
     assert (out / "results.md").is_file() and (out / "results.png").stat().st_size > 0
 
     with pytest.raises(FileExistsError, match="--resume"):
-        run_sweep(cfg, out, num_cpus=2)                      # never overwrites an earlier sweep
-    stamps = {t: {f: (out / "trials" / t / f).stat().st_mtime_ns for f in ("best_model.zip", "final_model.zip")}
-              for t in trials}
-    (out / "trials" / trials[1] / "result.json").unlink()    # as if cut off during its evaluation
+        run_sweep(cfg, out, num_cpus=2)  # never overwrites an earlier sweep
+    stamps = {
+        t: {f: (out / "trials" / t / f).stat().st_mtime_ns for f in ("best_model.zip", "final_model.zip")} for t in trials
+    }
+    (out / "trials" / trials[1] / "result.json").unlink()  # as if cut off during its evaluation
     again = run_sweep(cfg, out, resume=True, num_cpus=2)
-    for t in trials:                                           # neither trial trained again
+    for t in trials:  # neither trial trained again
         assert {f: (out / "trials" / t / f).stat().st_mtime_ns for f in stamps[t]} == stamps[t], t
     assert (out / "trials" / trials[1] / "result.json").is_file()
     assert sorted(r["configuration"] for r in again) == sorted(r["configuration"] for r in rows)
 
-    broken = out / "trials" / trials[0]                        # as if cut off before its first checkpoint
+    broken = out / "trials" / trials[0]  # as if cut off before its first checkpoint
     for f in ["result.json", "final_model.zip", "best_model.zip", *(p.name for p in (broken / "checkpoints").glob("*"))]:
         (broken / f if not f.startswith("model_") else broken / "checkpoints" / f).unlink()
     run_sweep(cfg, out, resume=True, num_cpus=2)
@@ -61,11 +78,11 @@ def test_seeds_of_one_configuration_are_summarised_together_with_a_student_t_int
 
     from agents.suite import METRICS
     from agents.sweep import summarise_sweep
+
     for seed, success in enumerate((0.6, 0.7, 0.8)):
         trial = tmp_path / f"default_seed{seed}"
         trial.mkdir()
-        trial.joinpath("result.json").write_text(json.dumps({**{m: 1.0 for m in METRICS}, "success": success,
-                                                              "wall_s": 10.0}))
+        trial.joinpath("result.json").write_text(json.dumps({**{m: 1.0 for m in METRICS}, "success": success, "wall_s": 10.0}))
     (row,) = summarise_sweep(SweepConfig(name="s"), tmp_path)
     assert row["configuration"] == "default" and row["seeds"] == 3
     mean, half = row["success"]
@@ -74,6 +91,7 @@ def test_seeds_of_one_configuration_are_summarised_together_with_a_student_t_int
 
 def test_sweep_configs_are_checked_before_any_trial(tmp_path):
     from softarm_env.config import ConfigError, validate
+
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"name": "bad", "grid": {"ppo.n_step": [8]}}))
     with pytest.raises(ConfigError, match="n_step"):
@@ -84,20 +102,25 @@ def test_sweep_configs_are_checked_before_any_trial(tmp_path):
 
 def test_the_shipped_sweep_configs_load():
     from pathlib import Path
+
     root = Path(__file__).resolve().parents[1]
     for name in ("residual_scale", "ppo_search"):
         load_sweep_config(root / "configs" / "sweep" / f"{name}.yaml")
 
 
-@pytest.mark.parametrize("space, named", [
-    ({"ppo.learning_rate": {"loguniform": [0.0, 0.1]}}, "low > 0"),
-    ({"ppo.learning_rate": {"normal": [0.0, 0.1]}}, "must be one of"),
-    ({"ppo.learning_rate": {"uniform": [0.1, 0.01]}}, "low < high"),
-    ({"ppo.n_step": {"choice": [8, 16]}}, "n_step"),
-    ({"ppo.clip_range": {"uniform": [-1.0, 0.3]}}, "clip_range"),
-])
+@pytest.mark.parametrize(
+    "space, named",
+    [
+        ({"ppo.learning_rate": {"loguniform": [0.0, 0.1]}}, "low > 0"),
+        ({"ppo.learning_rate": {"normal": [0.0, 0.1]}}, "must be one of"),
+        ({"ppo.learning_rate": {"uniform": [0.1, 0.01]}}, "low < high"),
+        ({"ppo.n_step": {"choice": [8, 16]}}, "n_step"),
+        ({"ppo.clip_range": {"uniform": [-1.0, 0.3]}}, "clip_range"),
+    ],
+)
 def test_a_search_space_is_checked_before_any_trial(tmp_path, space, named):
     from softarm_env.config import ConfigError
+
     path = tmp_path / "search.yaml"
     path.write_text(yaml.safe_dump({"name": "s", "search": {"space": space}}))
     with pytest.raises(ConfigError, match=named):

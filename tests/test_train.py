@@ -15,9 +15,18 @@ TINY_ENV = {"perception": {"enabled": False}, "task": {"time_limit_s": 0.3}}
 
 
 def tiny(**changes) -> TrainConfig:
-    base = {"total_timesteps": 128, "n_envs": 1, "vec_env": "dummy", "env": TINY_ENV, "eval_freq_steps": 64,
-            "eval_episodes": 2, "checkpoint_freq_steps": 64, "progress_bar": False, "normalize": True,
-            "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1}}
+    base = {
+        "total_timesteps": 128,
+        "n_envs": 1,
+        "vec_env": "dummy",
+        "env": TINY_ENV,
+        "eval_freq_steps": 64,
+        "eval_episodes": 2,
+        "checkpoint_freq_steps": 64,
+        "progress_bar": False,
+        "normalize": True,
+        "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},
+    }
     return load_train_config(None, {**base, **changes})
 
 
@@ -27,6 +36,7 @@ def test_train_evaluate_and_resume(tmp_path):
     final = train(tiny(), run)
     assert final.is_file() and (run / "best_model.zip").is_file()
     from agents.training import NormalizedPolicy, load_model
+
     assert (run / "final_model_vecnormalize.pkl").is_file() and (run / "best_model_vecnormalize.pkl").is_file()
     assert isinstance(load_model(final), NormalizedPolicy)  # the statistics travel with the model
     assert load_config(run / "env.yaml").task.time_limit_s == 0.3  # the exact env config, loadable
@@ -34,22 +44,25 @@ def test_train_evaluate_and_resume(tmp_path):
     assert rows[1].startswith("0,") and rows[1].endswith("baseline") and len(rows) >= 3
     n_rows = len(rows)
     from agents.training import plot_run
+
     assert plot_run(run).is_file()
     checkpoints = sorted((run / "checkpoints").glob("*.zip"), key=lambda p: int(p.stem.split("_")[1]))
     assert checkpoints
     # resume from the checkpoint to a larger budget
     resumed = train(tiny(total_timesteps=256), run, resume=checkpoints[-1])
     from stable_baselines3 import PPO
+
     assert PPO.load(resumed).num_timesteps >= 256
     rows = (run / "eval.csv").read_text().splitlines()
-    assert sum(r.endswith("baseline") for r in rows) == 1        # the baseline is not evaluated again
+    assert sum(r.endswith("baseline") for r in rows) == 1  # the baseline is not evaluated again
     resumed_at = int(checkpoints[-1].stem.split("_")[1])
-    assert int(rows[n_rows].split(",")[0]) > resumed_at          # the next check comes after the resumed step
+    assert int(rows[n_rows].split(",")[0]) > resumed_at  # the next check comes after the resumed step
     # the model through the held-out evaluation, next to the baseline
     env_cfg = load_config(run / "env.yaml")
     cases = [Case("empty", 5), Case("empty", 6)]
-    results = {spec: evaluate(load_policy(spec, env_cfg)[0], env_cfg, cases, episode_s=0.3)
-               for spec in ("baseline", str(final))}
+    results = {
+        spec: evaluate(load_policy(spec, env_cfg)[0], env_cfg, cases, episode_s=0.3) for spec in ("baseline", str(final))
+    }
     md = write_table(results, tmp_path)
     assert "baseline" in md and str(final) in md and (tmp_path / "suite.csv").is_file()
     assert all(np.isfinite(r["impulse_ns"]) for rows in results.values() for r in rows)
@@ -81,6 +94,7 @@ def test_an_episode_video_is_written(tmp_path):
     import imageio.v2 as imageio
 
     from agents.video import record
+
     out = tmp_path / "episode.gif"
     cfg = tmp_path / "env.yaml"
     cfg.write_text("perception: {enabled: false}\nrender: {width_px: 160, height_px: 120}\n")
@@ -98,21 +112,31 @@ def test_model_selection_prefers_low_impulse_at_the_baselines_success_then_succe
     def key(success, impulse, time_s):
         return selection_key({"success_rate": success, "mean_impulse_ns": impulse, "mean_time_s": time_s}, 0.8, 0.05)
 
-    assert key(0.75, 9.0, 5.0) > key(0.70, 0.0, 1.0)          # both short of the baseline: success decides
-    assert key(0.75, 9.0, 5.0) < key(0.75, 1.0, 5.0)            # both within the tolerance: lower impulse
-    assert key(0.75, 1.0, 5.0) > key(1.0, 2.0, 1.0)            # at the baseline's success: impulse first
-    assert key(0.9, 0.0, 3.0) > key(0.8, 0.01, 1.0)            # impulse tie: higher success
-    assert key(0.8, 0.0, 2.0) > key(0.8, 0.0, 2.5)             # then the shorter time
+    assert key(0.75, 9.0, 5.0) > key(0.70, 0.0, 1.0)  # both short of the baseline: success decides
+    assert key(0.75, 9.0, 5.0) < key(0.75, 1.0, 5.0)  # both within the tolerance: lower impulse
+    assert key(0.75, 1.0, 5.0) > key(1.0, 2.0, 1.0)  # at the baseline's success: impulse first
+    assert key(0.9, 0.0, 3.0) > key(0.8, 0.01, 1.0)  # impulse tie: higher success
+    assert key(0.8, 0.0, 2.0) > key(0.8, 0.0, 2.5)  # then the shorter time
 
 
 def test_the_zoo_hyperparameters_are_the_training_defaults():
     import yaml
+
     zoo = yaml.safe_load((ROOT / "hyperparams" / "ppo.yml").read_text())["SoftArmHRC-v0"]
     cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
     p = cfg.ppo
     assert zoo["n_envs"] == cfg.n_envs and zoo["n_timesteps"] == cfg.total_timesteps
-    for key in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gamma", "gae_lambda", "clip_range",
-                "target_kl", "ent_coef"):
+    for key in (
+        "n_steps",
+        "batch_size",
+        "n_epochs",
+        "learning_rate",
+        "gamma",
+        "gae_lambda",
+        "clip_range",
+        "target_kl",
+        "ent_coef",
+    ):
         assert zoo[key] == getattr(p, key), key
     assert zoo["policy_kwargs"] == f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"
 
@@ -121,8 +145,8 @@ def test_an_episode_strip_is_written_as_a_png(tmp_path):
     import imageio.v2 as imageio
 
     from agents.video import STRIP_FRAMES, record
+
     cfg = tmp_path / "env.yaml"
     cfg.write_text("perception: {enabled: false}\nrender: {width_px: 80, height_px: 60}\n")
-    record("baseline", tmp_path / "strip.png", scenario="static_hand", seed=0, every=5, env_config=str(cfg),
-           seconds=0.3)
+    record("baseline", tmp_path / "strip.png", scenario="static_hand", seed=0, every=5, env_config=str(cfg), seconds=0.3)
     assert imageio.imread(tmp_path / "strip.png").shape[:2] == (60, 80 * STRIP_FRAMES)

@@ -5,8 +5,8 @@ import pybullet as pb
 import pytest
 
 from softarm_env.config import EnvConfig
-from softarm_env.sim import PhysicsClient
 from softarm_env.robot import ArmBody, VSABank
+from softarm_env.sim import PhysicsClient
 
 CFG = EnvConfig()
 
@@ -123,8 +123,9 @@ def _elbow_torque_against_wall(rig, fraction):
     rig.arm.reset(q0)
     upper = rig.arm.joint_indices[1]
     com = rig.sim.client.getLinkState(rig.arm.body_id, upper)
-    clamp = rig.sim.client.createConstraint(rig.arm.body_id, upper, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
-                                [0, 0, 0], com[0], childFrameOrientation=com[1])
+    clamp = rig.sim.client.createConstraint(
+        rig.arm.body_id, upper, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], com[0], childFrameOrientation=com[1]
+    )
     rig.sim.client.changeConstraint(clamp, maxForce=1e5)
     elbow = rig.arm.link_world_positions()[2]
     pitch = q0[1] + 0.5

@@ -6,5 +6,15 @@ from .baseline import BaselineController, CObstacleSource, Command, baseline_fro
 from .cforce import CForce, static_cforce
 from .stiffness import PRESETS, preset, stiffness_fraction
 
-__all__ = ["ArimotoController", "BaselineController", "CForce", "CObstacleSource", "Command",
-           "PRESETS", "baseline_from_config", "preset", "static_cforce", "stiffness_fraction"]
+__all__ = [
+    "ArimotoController",
+    "BaselineController",
+    "CForce",
+    "CObstacleSource",
+    "Command",
+    "PRESETS",
+    "baseline_from_config",
+    "preset",
+    "static_cforce",
+    "stiffness_fraction",
+]

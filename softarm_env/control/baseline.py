@@ -24,9 +24,9 @@ class CObstacleSource(Protocol):
 
 @dataclass(frozen=True)
 class Command:
-    torque_nm: np.ndarray            # (3,) Arimoto + C-force
-    stiffness_fraction: np.ndarray   # (3,)
-    cforce_nm: np.ndarray            # (3,)
+    torque_nm: np.ndarray  # (3,) Arimoto + C-force
+    stiffness_fraction: np.ndarray  # (3,)
+    cforce_nm: np.ndarray  # (3,)
     risk_nm: np.ndarray | None = None  # (3,) what the stiffness law read (StiffnessConfig.risk)
 
 
@@ -35,9 +35,16 @@ class BaselineController:
     (unless cforce_in_torque is False), stiffness fraction from the stiffness law on
     (qdot, F_R)."""
 
-    def __init__(self, arimoto: ArimotoController, cforce: CForceConfig, stiffness: StiffnessConfig,
-                 dt_s: float, cell_volume_rad3: float, scale_kp_with_stiffness: bool = True,
-                 cforce_in_torque: bool = True) -> None:
+    def __init__(
+        self,
+        arimoto: ArimotoController,
+        cforce: CForceConfig,
+        stiffness: StiffnessConfig,
+        dt_s: float,
+        cell_volume_rad3: float,
+        scale_kp_with_stiffness: bool = True,
+        cforce_in_torque: bool = True,
+    ) -> None:
         self.arimoto = arimoto
         self.cforce = CForce(cforce, dt_s, cell_volume_rad3)
         self.stiffness = stiffness
@@ -47,8 +54,7 @@ class BaselineController:
     def reset(self) -> None:
         self.cforce.reset()
 
-    def command(self, q: np.ndarray, qdot: np.ndarray, q_target: np.ndarray,
-                obstacle_cells: np.ndarray) -> Command:
+    def command(self, q: np.ndarray, qdot: np.ndarray, q_target: np.ndarray, obstacle_cells: np.ndarray) -> Command:
         f = self.cforce(q, qdot, obstacle_cells)
         risk = np.abs(f)
         if self.stiffness.risk == "unsigned_cforce" and self.cforce.cfg.variant != "none":
@@ -60,14 +66,28 @@ class BaselineController:
         return Command(torque_nm=tau, stiffness_fraction=s, cforce_nm=f, risk_nm=risk)
 
 
-def baseline_from_config(cfg: EnvConfig, gravity_torque: GravityModel, dt_s: float, cell_volume_rad3: float,
-                         cforce: CForceConfig | None = None,
-                         stiffness: StiffnessConfig | None = None) -> BaselineController:
+def baseline_from_config(
+    cfg: EnvConfig,
+    gravity_torque: GravityModel,
+    dt_s: float,
+    cell_volume_rad3: float,
+    cforce: CForceConfig | None = None,
+    stiffness: StiffnessConfig | None = None,
+) -> BaselineController:
     """The baseline controller an EnvConfig describes; `cforce` / `stiffness` replace the
     configured C-force and stiffness law."""
-    arimoto = ArimotoController(cfg.arimoto.kp_nm_per_rad, cfg.arimoto.kd_nms_per_rad,
-                                gravity_torque if cfg.arimoto.gravity_compensation else None,
-                                cfg.arimoto.max_error_rad)
-    return BaselineController(arimoto, cforce or cfg.controller.cforce, stiffness or cfg.controller.stiffness,
-                              dt_s, cell_volume_rad3, cfg.arimoto.scale_kp_with_stiffness,
-                              cfg.controller.cforce_in_torque)
+    arimoto = ArimotoController(
+        cfg.arimoto.kp_nm_per_rad,
+        cfg.arimoto.kd_nms_per_rad,
+        gravity_torque if cfg.arimoto.gravity_compensation else None,
+        cfg.arimoto.max_error_rad,
+    )
+    return BaselineController(
+        arimoto,
+        cforce or cfg.controller.cforce,
+        stiffness or cfg.controller.stiffness,
+        dt_s,
+        cell_volume_rad3,
+        cfg.arimoto.scale_kp_with_stiffness,
+        cfg.controller.cforce_in_torque,
+    )

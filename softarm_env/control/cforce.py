@@ -27,14 +27,14 @@ def _cells(cells: np.ndarray, n_joints: int) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(cells, dtype=np.float64).reshape(-1, n_joints))
 
 
-def _weighted_sum(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float,
-                  unsigned: bool) -> np.ndarray:
+def _weighted_sum(q: np.ndarray, cells: np.ndarray, p: CForceConfig, cell_volume_rad3: float, unsigned: bool) -> np.ndarray:
     """K_S sum_i f(d_i) u_i dV (|u_i| if unsigned) over the cells within the influence radius."""
     q = np.asarray(q, float)
     if len(cells) == 0:
         return np.zeros_like(q)
-    total = influence_sum(q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad,
-                          1.0 / p.influence_radius_rad**2, unsigned)
+    total = influence_sum(
+        q, _cells(cells, q.shape[0]), p.influence_radius_rad, p.min_distance_rad, 1.0 / p.influence_radius_rad**2, unsigned
+    )
     return p.static_gain_nm_rad * cell_volume_rad3 * total
 
 
@@ -82,8 +82,7 @@ class CForce:
     def __init__(self, cfg: CForceConfig, dt_s: float, cell_volume_rad3: float) -> None:
         self.cfg, self.dt_s, self.cell_volume_rad3 = cfg, dt_s, cell_volume_rad3
         # variant -> velocity term (None: static part only); "none" returns before
-        self._velocity_terms = {"none": None, "static": None, "md": self._md_term, "pd": self._pd_term,
-                                "cog": self._cog_term}
+        self._velocity_terms = {"none": None, "static": None, "md": self._md_term, "pd": self._pd_term, "cog": self._cog_term}
         assert tuple(self._velocity_terms) == CFORCE_VARIANTS
         self._previous_cells: np.ndarray | None = None
 
@@ -136,8 +135,9 @@ class CForce:
             return cells
         return cells_near(q, _cells(cells, q.shape[0]), self.cfg.influence_radius_rad)
 
-    def _cog_term(self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray, prev_cells: np.ndarray,
-                  static: np.ndarray) -> np.ndarray:
+    def _cog_term(
+        self, q: np.ndarray, qdot: np.ndarray, cells: np.ndarray, prev_cells: np.ndarray, static: np.ndarray
+    ) -> np.ndarray:
         """K sum_i <V_i - qdot, I_i> I_i over clusters of cells (V_i from the nearest previous centre)."""
         centres = cluster_centres(cells, self.cfg.cluster_link_rad)
         prev = cluster_centres(prev_cells, self.cfg.cluster_link_rad)

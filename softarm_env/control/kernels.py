@@ -11,9 +11,10 @@ row pairwise too).
 from __future__ import annotations
 
 import numpy as np
+
 from ..compiled import compiled
 
-_BLOCK = 128   # numpy's PW_BLOCKSIZE
+_BLOCK = 128  # numpy's PW_BLOCKSIZE
 
 
 @compiled
@@ -24,7 +25,7 @@ def _block_sum(a: np.ndarray, start: int, n: int) -> float:
         for i in range(start, start + n):
             res += a[i]
         return res
-    r = a[start:start + 8].copy()
+    r = a[start : start + 8].copy()
     i = 8
     while i < n - (n % 8):
         for j in range(8):
@@ -53,15 +54,15 @@ def _pairwise_sum(a: np.ndarray, start: int, n: int) -> float:
             values[n_values] = _block_sum(a, s, m)
             n_values += 1
             top -= 1
-        elif stage[top] == 0:          # the left half first
+        elif stage[top] == 0:  # the left half first
             stage[top] = 1
             top += 1
             starts[top], sizes[top], stage[top] = s, half, 0
-        elif stage[top] == 1:          # then the right half
+        elif stage[top] == 1:  # then the right half
             stage[top] = 2
             top += 1
             starts[top], sizes[top], stage[top] = s + half, m - half, 0
-        else:                          # both done: left + right
+        else:  # both done: left + right
             n_values -= 1
             values[n_values - 1] = values[n_values - 1] + values[n_values]
             top -= 1
@@ -88,13 +89,14 @@ def cells_near(q: np.ndarray, cells: np.ndarray, radius_rad: float) -> np.ndarra
 
 
 @compiled
-def influence_sum(q: np.ndarray, cells: np.ndarray, radius_rad: float, min_distance_rad: float,
-                  inv_radius_sq: float, unsigned: bool) -> np.ndarray:
+def influence_sum(
+    q: np.ndarray, cells: np.ndarray, radius_rad: float, min_distance_rad: float, inv_radius_sq: float, unsigned: bool
+) -> np.ndarray:
     """sum_i f(d_i) u_i (N,) over the cells within radius_rad of q, u_i = (q - c_i) / d_i
     (|q - c_i| / d_i if unsigned), f(d) = 1 / max(d, min)^2 - inv_radius_sq; zeros if none."""
     n = q.shape[0]
     d = _distances(q, cells)
-    out = np.zeros(n)   # numpy's sums start from +0.0 (which a sum of -0.0 terms shows)
+    out = np.zeros(n)  # numpy's sums start from +0.0 (which a sum of -0.0 terms shows)
     for i in range(cells.shape[0]):
         if not d[i] < radius_rad:
             continue

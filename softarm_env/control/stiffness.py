@@ -7,7 +7,7 @@ given to the vision system. Every reference is clipped to [min_fraction, max_fra
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -10,5 +10,12 @@ from .depth_table import ManipulatorDepthTable, load_or_build_table
 from .distance import cartesian_distance_m
 from .grid import CSpaceGrid
 
-__all__ = ["CObstacleMap", "CSpaceGrid", "ManipulatorDepthTable", "NeighbourhoodResult",
-           "PinholeCamera", "cartesian_distance_m", "load_or_build_table"]
+__all__ = [
+    "CObstacleMap",
+    "CSpaceGrid",
+    "ManipulatorDepthTable",
+    "NeighbourhoodResult",
+    "PinholeCamera",
+    "cartesian_distance_m",
+    "load_or_build_table",
+]

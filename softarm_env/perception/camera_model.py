@@ -87,17 +87,17 @@ class PinholeCamera:
         """(row, col, depth) of world points (..., 3); row/col are fractional pixel coords."""
         depth, right, up = self.view_components(points_m)
         tan_v = self.tan_half_fov
-        row, col = image_coords(depth.reshape(-1), right.reshape(-1), up.reshape(-1),
-                                tan_v * self.aspect, tan_v, self.width_px, self.height_px)
-        return row.reshape(depth.shape)[()], col.reshape(depth.shape)[()], depth   # [()]: a scalar for one point
+        row, col = image_coords(
+            depth.reshape(-1), right.reshape(-1), up.reshape(-1), tan_v * self.aspect, tan_v, self.width_px, self.height_px
+        )
+        return row.reshape(depth.shape)[()], col.reshape(depth.shape)[()], depth  # [()]: a scalar for one point
 
     def pixel_of(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Depth (N,) of points (N, 3) and the flat index (N,) of the pixel each falls in,
         -1 outside the image or in front of the near plane."""
         depth, right, up = self.view_components(points_m)
         tan_v = self.tan_half_fov
-        return depth, pixels_of(depth, right, up, tan_v * self.aspect, tan_v, self.width_px, self.height_px,
-                                self.near_m)
+        return depth, pixels_of(depth, right, up, tan_v * self.aspect, tan_v, self.width_px, self.height_px, self.near_m)
 
     def pixel_footprint_m(self, depth_m: float) -> float:
         """Side of one pixel's footprint at a given depth (m)."""
@@ -105,5 +105,7 @@ class PinholeCamera:
 
     def key(self) -> dict:
         """Everything that changes the depth a pixel sees (for cache keys)."""
-        return {k: getattr(self, k) for k in ("position_m", "look_at_m", "up", "vertical_fov_deg",
-                                              "width_px", "height_px", "near_m", "far_m")}
+        return {
+            k: getattr(self, k)
+            for k in ("position_m", "look_at_m", "up", "vertical_fov_deg", "width_px", "height_px", "near_m", "far_m")
+        }

@@ -20,8 +20,8 @@ smallest where none does).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -62,7 +62,7 @@ class CObstacleMap:
         self.grid = grid
         self.margin_m = float(margin_m)
         self._frames = [np.full(t.camera.n_pixels, np.inf, dtype=np.float32) for t in tables]
-        self._thresholds = [f.copy() for f in self._frames]   # U less the margin (float32), per camera
+        self._thresholds = [f.copy() for f in self._frames]  # U less the margin (float32), per camera
         self._full_view = np.stack([t.full_view for t in tables])  # (n_cams, N)
         # per-frame memos per camera: membership per cell (-1 = not computed yet) and d_min
         # per cell (NaN = not computed yet); neighbourhood queries fill them cell by cell
@@ -170,12 +170,16 @@ class CObstacleMap:
             d_min = np.full(len(cells), np.nan)
         return NeighbourhoodResult(cells, in_obs, d_min)
 
-    def neighbourhood(self, q: np.ndarray, radius_rad: float, snap: bool = False,
-                      with_d_min: bool = True) -> NeighbourhoodResult:
+    def neighbourhood(
+        self, q: np.ndarray, radius_rad: float, snap: bool = False, with_d_min: bool = True
+    ) -> NeighbourhoodResult:
         """C-obstacle membership and d_min of the cells within radius_rad of q (of the
         centre of q's cell if snap, which is memoised and cheaper)."""
-        cells = (self.grid.cell_neighbourhood(self.grid.nearest_cell(q), radius_rad) if snap
-                 else self.grid.neighbourhood(q, radius_rad))
+        cells = (
+            self.grid.cell_neighbourhood(self.grid.nearest_cell(q), radius_rad)
+            if snap
+            else self.grid.neighbourhood(q, radius_rad)
+        )
         return self._query(cells, with_d_min)
 
     @property

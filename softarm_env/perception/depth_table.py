@@ -31,8 +31,7 @@ from .grid import CSpaceGrid
 from .raycast import ray_capsule_interval, rows_cast_alike
 
 FORMAT_VERSION = 1
-_ARRAYS = ("cell_offsets", "pixel", "front_mm", "back_mm", "full_view", "pixel_offsets",
-           "pm_cell", "pm_back_mm")
+_ARRAYS = ("cell_offsets", "pixel", "front_mm", "back_mm", "full_view", "pixel_offsets", "pm_cell", "pm_back_mm")
 
 
 # What reading a damaged, truncated or foreign cache file can raise (a bug elsewhere is not
@@ -111,8 +110,12 @@ def table_key(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_
     return {
         "format": FORMAT_VERSION,
         "grow_m": round(float(grow_m), 9),
-        "arm": {"base_height_m": kin.base_height_m, "upper_arm_m": kin.upper_arm_m,
-                "forearm_m": kin.forearm_m, "radius_m": kin.radius_m[list(MOVING_CAPSULES)].tolist()},
+        "arm": {
+            "base_height_m": kin.base_height_m,
+            "upper_arm_m": kin.upper_arm_m,
+            "forearm_m": kin.forearm_m,
+            "radius_m": kin.radius_m[list(MOVING_CAPSULES)].tolist(),
+        },
         "camera": camera.key(),
         "grid": grid.key(),
     }
@@ -132,8 +135,14 @@ def inflation_m(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, mar
     return margin_m + camera.pixel_footprint_m(depth) * np.sqrt(2.0) / 2.0
 
 
-def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_m: float = 0.0,
-                chunk_cells: int = 128, progress: bool = True) -> ManipulatorDepthTable:
+def build_table(
+    kin: ArmKinematics,
+    camera: PinholeCamera,
+    grid: CSpaceGrid,
+    grow_m: float = 0.0,
+    chunk_cells: int = 128,
+    progress: bool = True,
+) -> ManipulatorDepthTable:
     """Ray-cast the arm's moving capsules, grown by grow_m, in every grid cell (progress
     bar on stderr)."""
     dirs = camera.ray_directions()
@@ -144,25 +153,23 @@ def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, gro
     pix_parts, front_parts, back_parts = [], [], []
     full_view = np.zeros(n, dtype=bool)
     limit_mm = 65535
-    for start in tqdm(range(0, n, chunk_cells), desc="M_DM table", unit="chunk",
-                      disable=not progress, leave=False):
-        q = cells[start:start + chunk_cells]
+    for start in tqdm(range(0, n, chunk_cells), desc="M_DM table", unit="chunk", disable=not progress, leave=False):
+        q = cells[start : start + chunk_cells]
         caps = kin.capsules(q)
         front = np.full((q.shape[0], camera.n_pixels), np.inf)
         back = np.full((q.shape[0], camera.n_pixels), -np.inf)
         for link in MOVING_CAPSULES:
-            f, b = ray_capsule_interval(origin, dirs, caps.p0[:, link], caps.p1[:, link],
-                                        float(caps.radius_m[link]) + grow_m)
+            f, b = ray_capsule_interval(origin, dirs, caps.p0[:, link], caps.p1[:, link], float(caps.radius_m[link]) + grow_m)
             front, back = np.minimum(front, f), np.maximum(back, b)
         hit = np.isfinite(front) & (back > camera.near_m) & (front < camera.far_m)
         rows, pix = np.nonzero(hit)
-        counts[start:start + q.shape[0]] = np.bincount(rows, minlength=q.shape[0])
+        counts[start : start + q.shape[0]] = np.bincount(rows, minlength=q.shape[0])
         pix_parts.append(pix.astype(np.uint16))
         f_mm = np.floor(np.clip(front[rows, pix], camera.near_m, camera.far_m) * 1000.0)
         b_mm = np.ceil(np.clip(back[rows, pix], camera.near_m, camera.far_m) * 1000.0)
         front_parts.append(np.clip(f_mm, 0, limit_mm).astype(np.uint16))
         back_parts.append(np.clip(b_mm, 0, limit_mm).astype(np.uint16))
-        full_view[start:start + q.shape[0]] = _fully_in_view(kin, camera, q)
+        full_view[start : start + q.shape[0]] = _fully_in_view(kin, camera, q)
     cell_offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
     pixel = np.concatenate(pix_parts) if pix_parts else np.empty(0, np.uint16)
     front_mm = np.concatenate(front_parts) if front_parts else np.empty(0, np.uint16)
@@ -171,15 +178,28 @@ def build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, gro
     order = np.lexsort((-back_mm.astype(np.int64), pixel))
     pixel_counts = np.bincount(pixel, minlength=camera.n_pixels)
     return ManipulatorDepthTable(
-        camera=camera, grid=grid, cell_offsets=cell_offsets, pixel=pixel, front_mm=front_mm,
-        back_mm=back_mm, full_view=full_view,
+        camera=camera,
+        grid=grid,
+        cell_offsets=cell_offsets,
+        pixel=pixel,
+        front_mm=front_mm,
+        back_mm=back_mm,
+        full_view=full_view,
         pixel_offsets=np.concatenate([[0], np.cumsum(pixel_counts)]).astype(np.int64),
-        pm_cell=entry_cell[order].astype(np.uint32), pm_back_mm=back_mm[order])
+        pm_cell=entry_cell[order].astype(np.uint32),
+        pm_back_mm=back_mm[order],
+    )
 
 
-def arm_sides_m(kin: ArmKinematics, camera: PinholeCamera, q_rad: np.ndarray, grow_m: float = 0.0,
-                moving: bool = True, pixels: np.ndarray | None = None,
-                fixed_sides_m: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+def arm_sides_m(
+    kin: ArmKinematics,
+    camera: PinholeCamera,
+    q_rad: np.ndarray,
+    grow_m: float = 0.0,
+    moving: bool = True,
+    pixels: np.ndarray | None = None,
+    fixed_sides_m: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Near and far side (P,) each, in m, of the whole arm (column and yaw housing
     included) at q, its capsules grown by grow_m; only the parts that do not move if not
     `moving`; +inf / -inf where it covers no pixel, and outside `pixels` (flat indices; all
@@ -213,8 +233,14 @@ def _fully_in_view(kin: ArmKinematics, camera: PinholeCamera, q: np.ndarray) -> 
     pts = kin.points(q)
     stacked = np.stack([pts["shoulder"], pts["elbow"], pts["tip"]], axis=1)
     row, col, depth = camera.project(stacked)
-    inside = ((row >= 0) & (row <= camera.height_px - 1) & (col >= 0) & (col <= camera.width_px - 1)
-              & (depth > camera.near_m) & (depth < camera.far_m))
+    inside = (
+        (row >= 0)
+        & (row <= camera.height_px - 1)
+        & (col >= 0)
+        & (col <= camera.width_px - 1)
+        & (depth > camera.near_m)
+        & (depth < camera.far_m)
+    )
     return inside.all(axis=1)
 
 
@@ -224,8 +250,9 @@ def save_table(table: ManipulatorDepthTable, path: Path, key: dict) -> None:
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, key_json=np.array(json.dumps(key, sort_keys=True)),
-                     **{name: getattr(table, name) for name in _ARRAYS})
+            np.savez(
+                fh, key_json=np.array(json.dumps(key, sort_keys=True)), **{name: getattr(table, name) for name in _ARRAYS}
+            )
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -243,7 +270,8 @@ def load_table(path: Path, key: dict, camera: PinholeCamera, grid: CSpaceGrid) -
     n, p = grid.n_cells, camera.n_pixels
     e = arrays["pixel"].shape[0]
     checks = [
-        arrays["cell_offsets"].shape == (n + 1,), arrays["pixel_offsets"].shape == (p + 1,),
+        arrays["cell_offsets"].shape == (n + 1,),
+        arrays["pixel_offsets"].shape == (p + 1,),
         arrays["full_view"].shape == (n,),
         all(arrays[k].shape == (e,) for k in ("front_mm", "back_mm", "pm_cell", "pm_back_mm")),
         e == 0 or (int(arrays["cell_offsets"][-1]) == e and int(arrays["pixel_offsets"][-1]) == e),
@@ -266,12 +294,17 @@ def default_cache_dir() -> Path:
 
 # Tables in use in this process, shared read-only by every env that needs the same one
 # (freed when the last env using a table is closed and collected).
-_IN_USE: "weakref.WeakValueDictionary[tuple, ManipulatorDepthTable]" = weakref.WeakValueDictionary()
+_IN_USE: weakref.WeakValueDictionary[tuple, ManipulatorDepthTable] = weakref.WeakValueDictionary()
 
 
-def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceGrid, grow_m: float,
-                        cache_dir: str | os.PathLike | None = None,
-                        progress: bool = True) -> tuple[ManipulatorDepthTable, Path]:
+def load_or_build_table(
+    kin: ArmKinematics,
+    camera: PinholeCamera,
+    grid: CSpaceGrid,
+    grow_m: float,
+    cache_dir: str | os.PathLike | None = None,
+    progress: bool = True,
+) -> tuple[ManipulatorDepthTable, Path]:
     """The cached table for (arm, camera, grid, growth), built and stored if missing or bad.
 
     A table already loaded in this process from the same, unchanged file is reused."""
@@ -289,27 +322,32 @@ def load_or_build_table(kin: ArmKinematics, camera: PinholeCamera, grid: CSpaceG
             _IN_USE[memo_key] = table
             return table, path
         except UNUSABLE_CACHE_ERRORS as exc:
-            warnings.warn(f"depth table cache {path} is unusable ({exc}); rebuilding it",
-                          CacheWarning, stacklevel=2)
+            warnings.warn(f"depth table cache {path} is unusable ({exc}); rebuilding it", CacheWarning, stacklevel=2)
     else:
-        warnings.warn(f"no cached depth table at {path}; building it (once for this arm, camera "
-                      "and grid)", CacheWarning, stacklevel=2)
-    problem = unwritable(folder)   # checked before the build, not after it
+        warnings.warn(
+            f"no cached depth table at {path}; building it (once for this arm, camera and grid)", CacheWarning, stacklevel=2
+        )
+    problem = unwritable(folder)  # checked before the build, not after it
     if problem:
-        warnings.warn(f"depth table cache folder {folder} is not writable ({problem}); the table is kept in "
-                      "memory only (built once per process; set perception.cache_dir or "
-                      "$SOFTARM_HRC_CACHE to a writable folder)", CacheWarning, stacklevel=2)
+        warnings.warn(
+            f"depth table cache folder {folder} is not writable ({problem}); the table is kept in "
+            "memory only (built once per process; set perception.cache_dir or "
+            "$SOFTARM_HRC_CACHE to a writable folder)",
+            CacheWarning,
+            stacklevel=2,
+        )
     memo = ("memory", key_digest(key))
-    if problem and memo in _IN_USE:            # built already in this process
+    if problem and memo in _IN_USE:  # built already in this process
         return _IN_USE[memo], path
     table = build_table(kin, camera, grid, grow_m, progress=progress)
     if not problem:
         try:
             save_table(table, path, key)
-        except OSError as exc:                 # the folder became unwritable (disk full, permissions)
+        except OSError as exc:  # the folder became unwritable (disk full, permissions)
             problem = f"{type(exc).__name__}: {exc}"
-            warnings.warn(f"could not write the depth table to {path} ({problem}); it is kept in memory only",
-                          CacheWarning, stacklevel=2)
+            warnings.warn(
+                f"could not write the depth table to {path} ({problem}); it is kept in memory only", CacheWarning, stacklevel=2
+            )
     if problem:
         _IN_USE[memo] = table
     return table, path

@@ -10,8 +10,7 @@ this one does not.
 
 from __future__ import annotations
 
-
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -41,17 +40,23 @@ def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndar
     return np.linalg.norm(p - q, axis=-1)
 
 
-UNKNOWN_SEARCH_M = 0.5   # distances beyond this from the arm's reach are not looked for
+UNKNOWN_SEARCH_M = 0.5  # distances beyond this from the arm's reach are not looked for
 SAMPLES_PER_RAY = 24
-MAX_RAYS = 2048          # per camera, evenly thinned beyond this
+MAX_RAYS = 2048  # per camera, evenly thinned beyond this
 _FRACTIONS = np.linspace(0.0, 1.0, SAMPLES_PER_RAY)
 
 
-def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarray], clear_m: list[np.ndarray],
-                   person_m: list[np.ndarray], centre_m: np.ndarray, radius_m: float,
-                   exempt: list[Callable[[np.ndarray], np.ndarray]] | None = None,
-                   tolerance_m: float = 0.0, clear_slack_m: list[np.ndarray] | None = None
-                   ) -> tuple[np.ndarray, float]:
+def unknown_points(
+    cameras: list[PinholeCamera],
+    occupied_from_m: list[np.ndarray],
+    clear_m: list[np.ndarray],
+    person_m: list[np.ndarray],
+    centre_m: np.ndarray,
+    radius_m: float,
+    exempt: list[Callable[[np.ndarray], np.ndarray]] | None = None,
+    tolerance_m: float = 0.0,
+    clear_slack_m: list[np.ndarray] | None = None,
+) -> tuple[np.ndarray, float]:
     """Points (N, 3) sampling the space no camera saw free within a sphere (the arm's reach
     plus UNKNOWN_SEARCH_M), and the largest sampling step (m) along a ray. occupied_from_m:
     the depth where each camera's possibly occupied space starts (S of
@@ -75,7 +80,7 @@ def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarra
         if not ok.any():
             continue
         t0, t_end, dirs = t0[ok], t_end[ok], dirs[ok]
-        t, pts = ray_samples(origin, dirs, t0, t_end, _FRACTIONS)   # (R, S), (R * S, 3)
+        t, pts = ray_samples(origin, dirs, t0, t_end, _FRACTIONS)  # (R, S), (R * S, 3)
         step = max(step, float(((t_end - t0) / (SAMPLES_PER_RAY - 1)).max()))
         keep = np.ones(len(pts), dtype=bool)
         for j, other in enumerate(cameras):
@@ -90,8 +95,7 @@ def unknown_points(cameras: list[PinholeCamera], occupied_from_m: list[np.ndarra
     return points, step
 
 
-def distance_to_points(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray,
-                       spacing_m: float) -> float:
+def distance_to_points(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray, spacing_m: float) -> float:
     """Lower bound (m, >= 0; +inf without points) of the distance from capsules p0 -> p1
     (S, 3) with radii (S,) to the sampled space: nearest point less half the spacing."""
     if len(points) == 0:
@@ -109,8 +113,9 @@ def _as_f64(*arrays) -> tuple[np.ndarray, ...]:
     return tuple(np.ascontiguousarray(a, dtype=np.float64) for a in arrays)
 
 
-def cartesian_distance_m(camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0: np.ndarray,
-                         p1: np.ndarray, radius_m: np.ndarray) -> float:
+def cartesian_distance_m(
+    camera: PinholeCamera, obstacle_depth_m: np.ndarray, p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray
+) -> float:
     """One camera's estimate (m, >= 0; +inf if nothing is seen): the distance from capsules
     p0 -> p1 (S, 3), radii (S,) to the obstacle and its grey area in `obstacle_depth_m`
     (H, W), by the same sampling as the fused estimate of the sensing pipeline."""

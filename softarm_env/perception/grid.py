@@ -24,7 +24,7 @@ class CSpaceGrid:
         self.n_cells = int(np.prod(self.shape))
         self._lower, self._step = self.lower_rad.tolist(), self.step_rad.tolist()
         self._shape_array = np.array(self.shape, dtype=np.int64)
-        self._stencils: dict[float, np.ndarray] = {}              # radius -> index offsets
+        self._stencils: dict[float, np.ndarray] = {}  # radius -> index offsets
         self._cell_neighbourhoods: dict[tuple[int, float], np.ndarray] = {}  # (cell, radius) -> cells
 
     def cells(self) -> np.ndarray:
@@ -41,11 +41,11 @@ class CSpaceGrid:
         """Flat index of the cell nearest to q (as nearest_index; in plain floats, which is
         quicker for one q, unless a coordinate is not finite or far off the grid)."""
         index = [(qj - lo) / step for qj, lo, step in zip(np.asarray(q, float).tolist(), self._lower, self._step)]
-        if not all(abs(x) < 1e15 for x in index):   # NaN, inf, or beyond an exact int
+        if not all(abs(x) < 1e15 for x in index):  # NaN, inf, or beyond an exact int
             return int(np.ravel_multi_index(tuple(self.nearest_index(q)), self.shape))
         flat = 0
         for x, n in zip(index, self.shape):
-            flat = flat * n + min(max(round(x), 0), n - 1)   # round: half to even, as np.rint
+            flat = flat * n + min(max(round(x), 0), n - 1)  # round: half to even, as np.rint
         return flat
 
     def _stencil(self, radius_rad: float) -> np.ndarray:
@@ -64,8 +64,15 @@ class CSpaceGrid:
         """Flat indices of the cells whose centre lies within radius_rad of q (joint-space
         Euclidean norm), sorted."""
         q = np.asarray(q, float)
-        return grid_cells_within(self.nearest_index(q), self._stencil(radius_rad), self._shape_array, self.lower_rad,
-                                 self.step_rad, q, float(radius_rad ** 2))
+        return grid_cells_within(
+            self.nearest_index(q),
+            self._stencil(radius_rad),
+            self._shape_array,
+            self.lower_rad,
+            self.step_rad,
+            q,
+            float(radius_rad**2),
+        )
 
     def cell_neighbourhood(self, cell: int, radius_rad: float) -> np.ndarray:
         """Flat indices of the cells within radius_rad of the centre of `cell` (memoised:
@@ -84,5 +91,4 @@ class CSpaceGrid:
         return self.lower_rad + idx * self.step_rad
 
     def key(self) -> dict:
-        return {"lower_rad": self.lower_rad.tolist(), "upper_rad": self.upper_rad.tolist(),
-                "shape": list(self.shape)}
+        return {"lower_rad": self.lower_rad.tolist(), "upper_rad": self.upper_rad.tolist(), "shape": list(self.shape)}

@@ -17,14 +17,21 @@ NaN could only come from a NaN input, a loop may drop it where numpy would keep 
 from __future__ import annotations
 
 import numpy as np
+
 from ..compiled import compiled
 
 MM_TO_M_F32 = np.float32(1e-3)
 
 
 @compiled
-def fill_membership(cell_offsets: np.ndarray, pixel: np.ndarray, back_mm: np.ndarray,
-                    threshold_m: np.ndarray, cells: np.ndarray, memo: np.ndarray) -> None:
+def fill_membership(
+    cell_offsets: np.ndarray,
+    pixel: np.ndarray,
+    back_mm: np.ndarray,
+    threshold_m: np.ndarray,
+    cells: np.ndarray,
+    memo: np.ndarray,
+) -> None:
     """For each cell of `cells` (K,) whose memo (int8 (N,)) is still -1: 1 if some table
     entry of it has far side back_mm * 1e-3 >= threshold_m[pixel] (float32 (P,), the
     frame's U less the margin), else 0. Table arrays as in ManipulatorDepthTable."""
@@ -41,8 +48,9 @@ def fill_membership(cell_offsets: np.ndarray, pixel: np.ndarray, back_mm: np.nda
 
 
 @compiled
-def fill_d_min(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray, frame_m: np.ndarray,
-               cells: np.ndarray, memo: np.ndarray) -> None:
+def fill_d_min(
+    cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray, frame_m: np.ndarray, cells: np.ndarray, memo: np.ndarray
+) -> None:
     """For each cell of `cells` (K,) whose memo (float64 (N,)) is NaN: the smallest
     frame_m[pixel] - front_mm * 1e-3 over its entries (float32 arithmetic; +inf if none)."""
     scale = MM_TO_M_F32
@@ -67,8 +75,7 @@ def _capsule_prep(p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 
 @compiled
-def _gap(p0: np.ndarray, axis: np.ndarray, den: np.ndarray, radius_m: np.ndarray,
-         x: float, y: float, z: float) -> float:
+def _gap(p0: np.ndarray, axis: np.ndarray, den: np.ndarray, radius_m: np.ndarray, x: float, y: float, z: float) -> float:
     best = np.inf
     for s in range(axis.shape[0]):
         r0, r1, r2 = x - p0[s, 0], y - p0[s, 1], z - p0[s, 2]
@@ -126,9 +133,17 @@ def capsule_axes(origin: np.ndarray, p0: np.ndarray, p1: np.ndarray):
 
 
 @compiled
-def capsule_intervals(dirs: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.ndarray, mu: np.ndarray,
-                      mm: np.ndarray, mm1: np.ndarray, length_m: np.ndarray,
-                      radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+def capsule_intervals(
+    dirs: np.ndarray,
+    du: np.ndarray,
+    md: np.ndarray,
+    m1d: np.ndarray,
+    mu: np.ndarray,
+    mm: np.ndarray,
+    mm1: np.ndarray,
+    length_m: np.ndarray,
+    radius_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """Entry and exit ray parameters (C, P) of rays dirs (P, 3) through capsules
     (raycast.ray_capsule_interval), from capsule_axes and the products numpy computes: du, md,
     m1d (C, P) = u.d, m.d and m1.d. +inf / -inf where a ray misses."""
@@ -163,16 +178,18 @@ def capsule_intervals(dirs: np.ndarray, du: np.ndarray, md: np.ndarray, m1d: np.
 
 
 @compiled
-def _row_col(depth: float, right: float, up: float, x_scale: float, y_scale: float, width_px: int,
-             height_px: int) -> tuple[float, float]:
+def _row_col(
+    depth: float, right: float, up: float, x_scale: float, y_scale: float, width_px: int, height_px: int
+) -> tuple[float, float]:
     x = right / depth / x_scale
     y = up / depth / y_scale
     return (1.0 - y) * 0.5 * height_px - 1.0, (x + 1.0) * 0.5 * width_px
 
 
 @compiled
-def image_coords(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float,
-                 width_px: int, height_px: int) -> tuple[np.ndarray, np.ndarray]:
+def image_coords(
+    depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float, width_px: int, height_px: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Fractional (row, col) (N,) of points with z-depth, right and up components (N,)
     (camera_model.PinholeCamera.project); x_scale = tan(fov/2) * aspect, y_scale = tan(fov/2)."""
     n = depth.shape[0]
@@ -183,8 +200,16 @@ def image_coords(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: 
 
 
 @compiled
-def pixels_of(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float,
-              width_px: int, height_px: int, near_m: float) -> np.ndarray:
+def pixels_of(
+    depth: np.ndarray,
+    right: np.ndarray,
+    up: np.ndarray,
+    x_scale: float,
+    y_scale: float,
+    width_px: int,
+    height_px: int,
+    near_m: float,
+) -> np.ndarray:
     """Flat index (N,) of the pixel nearest (half to even) to each point's image (as
     image_coords), -1 outside the image or in front of the near plane."""
     out = np.full(depth.shape[0], -1, dtype=np.int64)
@@ -198,8 +223,9 @@ def pixels_of(depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: flo
 
 
 @compiled
-def ray_samples(origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.ndarray,
-                fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def ray_samples(
+    origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.ndarray, fractions: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Ray parameters t (R, S) = t0 + (t_end - t0) * fractions and the points (R * S, 3)
     origin + t * dirs of rays (R, 3)."""
     n_rays, n_samples = dirs.shape[0], fractions.shape[0]
@@ -216,8 +242,7 @@ def ray_samples(origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.
 
 
 @compiled
-def mark_seen_free(depth: np.ndarray, pix: np.ndarray, clear_m: np.ndarray, tolerance_m: float,
-                   free: np.ndarray) -> None:
+def mark_seen_free(depth: np.ndarray, pix: np.ndarray, clear_m: np.ndarray, tolerance_m: float, free: np.ndarray) -> None:
     """free[i] |= point i lies in front of its pixel's clear-until depth (flat (P,)) less
     tolerance_m (pix -1: not seen)."""
     for i in range(depth.shape[0]):
@@ -227,8 +252,7 @@ def mark_seen_free(depth: np.ndarray, pix: np.ndarray, clear_m: np.ndarray, tole
 
 
 @compiled
-def mark_seen_person(depth: np.ndarray, pix: np.ndarray, person_m: np.ndarray, band_m: float,
-                     person: np.ndarray) -> None:
+def mark_seen_person(depth: np.ndarray, pix: np.ndarray, person_m: np.ndarray, band_m: float, person: np.ndarray) -> None:
     """person[i] |= point i lies within band_m of the seen person's depth at its pixel."""
     for i in range(depth.shape[0]):
         p = pix[i]
@@ -237,8 +261,15 @@ def mark_seen_person(depth: np.ndarray, pix: np.ndarray, person_m: np.ndarray, b
 
 
 @compiled
-def first_unseen(t: np.ndarray, free: np.ndarray, person: np.ndarray, zone_near: np.ndarray,
-                 zone_far: np.ndarray, margin_m: float, clearance_m: float) -> tuple[np.ndarray, np.ndarray]:
+def first_unseen(
+    t: np.ndarray,
+    free: np.ndarray,
+    person: np.ndarray,
+    zone_near: np.ndarray,
+    zone_far: np.ndarray,
+    margin_m: float,
+    clearance_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """(U, S) (R,) of shadow rays sampled at t (R, K) (visibility._shadow_starts): the last
     sample before the first one neither seen free nor exempt (inside [zone_near, zone_far]
     and not a seen person); moved beyond the zone unless a person was seen there."""
@@ -287,8 +318,9 @@ def min_filter_3x3(u: np.ndarray) -> np.ndarray:
 
 
 @compiled
-def clear_until(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray,
-                fill_from_neighbours: bool) -> np.ndarray:
+def clear_until(
+    depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray, fill_from_neighbours: bool
+) -> np.ndarray:
     """Per pixel (H, W) the depth (m) up to which the ray is seen free of people
     (visibility.clear_until_m). A dropped-out pixel (NaN) off the arm takes the smallest
     value of its valid neighbours (0 if none, or always 0 if not fill_from_neighbours)."""
@@ -323,8 +355,15 @@ def clear_until(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_ba
 
 
 @compiled
-def cell_sides_m(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray, back_mm: np.ndarray,
-                 cell: int, near_floor_m: np.ndarray, far_floor_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def cell_sides_m(
+    cell_offsets: np.ndarray,
+    pixel: np.ndarray,
+    front_mm: np.ndarray,
+    back_mm: np.ndarray,
+    cell: int,
+    near_floor_m: np.ndarray,
+    far_floor_m: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
     """(near side, far side) (P,) in m of one table cell's arm, each combined with a floor
     map: min(near_floor_m, front * 1e-3) and max(far_floor_m, back * 1e-3) where the cell
     covers a pixel, the floor maps elsewhere."""
@@ -338,8 +377,15 @@ def cell_sides_m(cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarr
 
 
 @compiled
-def grid_cells_within(centre_index: np.ndarray, stencil: np.ndarray, shape: np.ndarray, lower_rad: np.ndarray,
-                      step_rad: np.ndarray, q_rad: np.ndarray, radius_sq_rad2: float) -> np.ndarray:
+def grid_cells_within(
+    centre_index: np.ndarray,
+    stencil: np.ndarray,
+    shape: np.ndarray,
+    lower_rad: np.ndarray,
+    step_rad: np.ndarray,
+    q_rad: np.ndarray,
+    radius_sq_rad2: float,
+) -> np.ndarray:
     """Flat indices (sorted) of the grid cells centre_index + stencil (M, 3) that lie on the
     grid and whose centre lower + index * step is within sqrt(radius_sq_rad2) of q
     (CSpaceGrid.neighbourhood; the square comes from Python's **, libm's pow, which is not

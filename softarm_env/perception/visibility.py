@@ -49,24 +49,36 @@ PERSON_BAND = 2.0  # a point within this many tolerances of a seen person's surf
 _SHADOW_FRACTIONS = np.linspace(0.0, 1.0, SHADOW_SAMPLES)
 
 
-def clear_until_m(depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray,
-                  dropout_fill: str = "neighbours") -> np.ndarray:
+def clear_until_m(
+    depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray, dropout_fill: str = "neighbours"
+) -> np.ndarray:
     """Per pixel (H, W) the depth (m) up to which the ray is seen free of people (+inf: the
     whole ray). depth_m: measured depth (+inf no return, NaN dropped out); person, arm:
     bool masks of the first surface; arm_back_m: the arm's far side at the frame's
     configuration (-inf where it misses the pixel)."""
     if dropout_fill not in DROPOUT_FILLS:
         raise ValueError(f"dropout_fill {dropout_fill!r} is not one of {DROPOUT_FILLS}")
-    return clear_until(np.asarray(depth_m, dtype=np.float64), np.asarray(person, dtype=np.bool_),
-                       np.asarray(arm, dtype=np.bool_), np.asarray(arm_back_m, dtype=np.float64),
-                       dropout_fill == "neighbours")
+    return clear_until(
+        np.asarray(depth_m, dtype=np.float64),
+        np.asarray(person, dtype=np.bool_),
+        np.asarray(arm, dtype=np.bool_),
+        np.asarray(arm_back_m, dtype=np.float64),
+        dropout_fill == "neighbours",
+    )
 
 
-def possibly_occupied_from_m(cameras: list[PinholeCamera], clear: list[np.ndarray], person_m: list[np.ndarray],
-                             arm: list[np.ndarray], exempt_m: list[tuple[np.ndarray, np.ndarray]],
-                             centre_m: np.ndarray, radius_m: float, margin_m: float,
-                             tolerance_m: float, clear_slack_m: list[np.ndarray] | None = None
-                             ) -> tuple[list[np.ndarray], list[np.ndarray]]:
+def possibly_occupied_from_m(
+    cameras: list[PinholeCamera],
+    clear: list[np.ndarray],
+    person_m: list[np.ndarray],
+    arm: list[np.ndarray],
+    exempt_m: list[tuple[np.ndarray, np.ndarray]],
+    centre_m: np.ndarray,
+    radius_m: float,
+    margin_m: float,
+    tolerance_m: float,
+    clear_slack_m: list[np.ndarray] | None = None,
+) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Per camera (U, S), maps (H, W) in m: U the depth from which each ray counts as
     possibly occupied in the C-obstacle test (arm far side >= U - margin), S where the
     possibly occupied space really starts (for the Cartesian distance).
@@ -82,23 +94,42 @@ def possibly_occupied_from_m(cameras: list[PinholeCamera], clear: list[np.ndarra
     free_for = [dilate_min(c) for c in clear] if clear_slack_m is None else clear_slack_m
     people_for = [dilate_min(p) for p in person_m]
     us, ss = [], []
-    for c, cam in enumerate(cameras):
+    for c in range(len(cameras)):
         u, s = clear[c].copy(), clear[c].copy()
         rays = np.flatnonzero(arm[c].reshape(-1) & np.isfinite(u.reshape(-1)))
         if rays.size:
             zone = (exempt_m[c][0].reshape(-1)[rays], exempt_m[c][1].reshape(-1)[rays])
             u.reshape(-1)[rays], s.reshape(-1)[rays] = _shadow_starts(
-                c, cameras, rays, clear[c].reshape(-1)[rays], zone, free_for, people_for, centre_m, radius_m,
-                margin_m, tolerance_m)
+                c,
+                cameras,
+                rays,
+                clear[c].reshape(-1)[rays],
+                zone,
+                free_for,
+                people_for,
+                centre_m,
+                radius_m,
+                margin_m,
+                tolerance_m,
+            )
         us.append(u)
         ss.append(s)
     return us, ss
 
 
-def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: np.ndarray,
-                   zone: tuple[np.ndarray, np.ndarray], free_for: list[np.ndarray], people_for: list[np.ndarray],
-                   centre_m: np.ndarray, radius_m: float, margin_m: float,
-                   tolerance_m: float) -> tuple[np.ndarray, np.ndarray]:
+def _shadow_starts(
+    c: int,
+    cameras: list[PinholeCamera],
+    rays: np.ndarray,
+    t0: np.ndarray,
+    zone: tuple[np.ndarray, np.ndarray],
+    free_for: list[np.ndarray],
+    people_for: list[np.ndarray],
+    centre_m: np.ndarray,
+    radius_m: float,
+    margin_m: float,
+    tolerance_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """(U, S) (R,) of camera c's unseen rays: from the last sample seen free before the
     first one no other camera saw free and not exempt; U moved beyond the exempt zone by
     the margin unless a person was seen there."""
@@ -106,7 +137,7 @@ def _shadow_starts(c: int, cameras: list[PinholeCamera], rays: np.ndarray, t0: n
     origin = np.asarray(cam.position_m, float)
     dirs = cam.ray_directions()[rays]
     t_end = np.maximum(camera_sphere_exit(cam, centre_m, radius_m, rays), t0)
-    t, pts = ray_samples(origin, dirs, t0, t_end, _SHADOW_FRACTIONS)   # (R, S), (R * S, 3)
+    t, pts = ray_samples(origin, dirs, t0, t_end, _SHADOW_FRACTIONS)  # (R, S), (R * S, 3)
     free = np.zeros(t.size, dtype=bool)
     person = np.zeros(t.size, dtype=bool)
     for j, other in enumerate(cameras):
@@ -135,8 +166,9 @@ def dilate_min(u: np.ndarray) -> np.ndarray:
     return min_filter_3x3(np.asarray(u, dtype=np.float64))
 
 
-def ray_sphere_interval(origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray,
-                        radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+def ray_sphere_interval(
+    origin: np.ndarray, dirs: np.ndarray, centre: np.ndarray, radius_m: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Ray parameters (R,), (R,) where rays origin + t dirs enter and leave the sphere
     (+inf and -inf where they miss; entry < 0 when the origin is inside)."""
     m = origin - centre
@@ -160,13 +192,13 @@ def _camera_sphere_exit(camera: PinholeCamera, centre_m: tuple, radius_m: float)
     return exit_t
 
 
-def camera_sphere_exit(camera: PinholeCamera, centre_m: np.ndarray, radius_m: float,
-                       rays: np.ndarray) -> np.ndarray:
+def camera_sphere_exit(camera: PinholeCamera, centre_m: np.ndarray, radius_m: float, rays: np.ndarray) -> np.ndarray:
     """Ray parameter (R,) where the pixel rays `rays` (flat indices (R,)) of `camera` leave
     the sphere (-inf if they miss): read from a table of every pixel's, made once per camera
     and sphere, where that gives the bits of casting the rays themselves
     (raycast.rows_cast_alike), else cast."""
     if not rows_cast_alike(len(rays)):
-        return ray_sphere_exit(np.asarray(camera.position_m, float), camera.ray_directions()[rays],
-                               np.asarray(centre_m, float), radius_m)
+        return ray_sphere_exit(
+            np.asarray(camera.position_m, float), camera.ray_directions()[rays], np.asarray(centre_m, float), radius_m
+        )
     return _camera_sphere_exit(camera, tuple(float(x) for x in np.asarray(centre_m, float)), float(radius_m))[rays]

@@ -5,5 +5,13 @@ from .kinematics import MOVING_CAPSULES, MOVING_LINK_INDICES, ArmKinematics, Cap
 from .robot import ArmBody, SoftArmRobot
 from .vsa import Allocation, VSABank
 
-__all__ = ["MOVING_CAPSULES", "MOVING_LINK_INDICES", "Allocation", "ArmBody", "ArmKinematics", "Capsules",
-           "SoftArmRobot", "VSABank"]
+__all__ = [
+    "MOVING_CAPSULES",
+    "MOVING_LINK_INDICES",
+    "Allocation",
+    "ArmBody",
+    "ArmKinematics",
+    "Capsules",
+    "SoftArmRobot",
+    "VSABank",
+]

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import ArmConfig
-from ..names import N_JOINTS
 
 # The arm's primitives, in the order `ArmKinematics.capsules` returns them. The column is
 # pybullet's base link (-1); capsule i >= 1 is pybullet link i - 1 (link index = joint index).
@@ -53,8 +52,7 @@ class ArmKinematics:
         self.gravity_m_per_s2 = gravity_m_per_s2
         self.lower_limit_rad = np.array([j.lower_limit_rad for j in cfg.joints])
         self.upper_limit_rad = np.array([j.upper_limit_rad for j in cfg.joints])
-        self.radius_m = np.array(
-            [cfg.base_radius_m, j1.link_radius_m, j2.link_radius_m, j3.link_radius_m])
+        self.radius_m = np.array([cfg.base_radius_m, j1.link_radius_m, j2.link_radius_m, j3.link_radius_m])
         self.link_names = CAPSULE_NAMES
         self.radius_m.setflags(write=False)
         self._last_capsules: tuple[bytes | None, Capsules | None] = (None, None)
@@ -65,7 +63,7 @@ class ArmKinematics:
         yaw, pitch2 = q[..., 0], q[..., 1]
         pitch3 = pitch2 + q[..., 2]
         cy, sy = np.cos(yaw), np.sin(yaw)
-        d2, d3 = np.empty(q.shape[:-1] + (3,)), np.empty(q.shape[:-1] + (3,))   # link directions
+        d2, d3 = np.empty(q.shape[:-1] + (3,)), np.empty(q.shape[:-1] + (3,))  # link directions
         for d, pitch in ((d2, pitch2), (d3, pitch3)):
             c = np.cos(pitch)
             d[..., 0], d[..., 1], d[..., 2] = cy * c, sy * c, np.sin(pitch)
@@ -80,7 +78,7 @@ class ArmKinematics:
         column and base included, in every configuration."""
         shoulder = self.points(np.zeros(3))["shoulder"]
         reach = self.upper_arm_m + self.forearm_m + float(self.radius_m.max())
-        column = float(np.hypot(self.base_height_m, float(self.radius_m.max())))   # the column below the shoulder
+        column = float(np.hypot(self.base_height_m, float(self.radius_m.max())))  # the column below the shoulder
         return shoulder, max(reach, column)
 
     def capsules(self, q: np.ndarray) -> Capsules:
@@ -92,7 +90,7 @@ class ArmKinematics:
         if key is not None and self._last_capsules[0] == key:
             return self._last_capsules[1]
         pts = self.points(q)
-        p0, p1 = np.zeros((q.shape[0], 4, 3)), np.empty((q.shape[0], 4, 3))   # column from the floor
+        p0, p1 = np.zeros((q.shape[0], 4, 3)), np.empty((q.shape[0], 4, 3))  # column from the floor
         p0[:, 1] = p0[:, 2] = p1[:, 0] = p1[:, 1] = pts["shoulder"]
         p0[:, 3] = p1[:, 2] = pts["elbow"]
         p1[:, 3] = pts["tip"]
@@ -106,9 +104,8 @@ class ArmKinematics:
     def moving_capsules(self, q: np.ndarray) -> Capsules:
         """The moving links' primitives only (upper arm, forearm) for configurations q (N, 3)."""
         caps = self.capsules(q)
-        idx = slice(MOVING_CAPSULES[0], MOVING_CAPSULES[-1] + 1)   # contiguous: views, no copies
-        return Capsules(p0=caps.p0[:, idx], p1=caps.p1[:, idx], radius_m=caps.radius_m[idx],
-                        names=CAPSULE_NAMES[idx])
+        idx = slice(MOVING_CAPSULES[0], MOVING_CAPSULES[-1] + 1)  # contiguous: views, no copies
+        return Capsules(p0=caps.p0[:, idx], p1=caps.p1[:, idx], radius_m=caps.radius_m[idx], names=CAPSULE_NAMES[idx])
 
     def lowest_point_m(self, q: np.ndarray) -> np.ndarray:
         """Lowest height (N,) of the moving links' surfaces (m), for floor clearance."""

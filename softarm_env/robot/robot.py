@@ -10,7 +10,7 @@ the pressure lag, and runs one control step as `substeps` physics steps.
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -21,7 +21,7 @@ from .kinematics import ArmKinematics
 from .urdf import arm_urdf
 from .vsa import Allocation, VSABank
 
-BeforeSubstep = Callable[[int], None]               # k: pose the world for substep k
+BeforeSubstep = Callable[[int], None]  # k: pose the world for substep k
 ContactSink = Callable[[float, list[Contact]], None]  # (time s, contacts of that substep)
 
 
@@ -32,8 +32,13 @@ class ArmBody:
         self.sim = sim
         self.body_id = sim.load_urdf_text(arm_urdf(cfg))
         self.joint_indices = list(range(sim.num_joints(self.body_id)))
-        sim.set_link_dynamics(self.body_id, [-1] + self.joint_indices, lateral_friction,
-                              cfg.contact_stiffness_n_per_m, cfg.contact_damping_ns_per_m)
+        sim.set_link_dynamics(
+            self.body_id,
+            [-1] + self.joint_indices,
+            lateral_friction,
+            cfg.contact_stiffness_n_per_m,
+            cfg.contact_damping_ns_per_m,
+        )
         sim.disable_velocity_motors(self.body_id, self.joint_indices)
 
     def reset(self, q_rad: np.ndarray, qdot_rad_per_s: np.ndarray | None = None) -> None:
@@ -68,8 +73,7 @@ class SoftArmRobot:
     steps with the VSA torque re-applied at each, pressures following their commands
     through the first-order lag (closed form per control step)."""
 
-    def __init__(self, sim: PhysicsClient, arm_cfg: ArmConfig, sim_cfg: SimConfig,
-                 holdable_torque_fraction: float) -> None:
+    def __init__(self, sim: PhysicsClient, arm_cfg: ArmConfig, sim_cfg: SimConfig, holdable_torque_fraction: float) -> None:
         self.sim = sim
         self.kinematics = ArmKinematics(arm_cfg, sim_cfg.gravity_m_per_s2)
         self.vsa = VSABank(arm_cfg.joints)
@@ -102,8 +106,9 @@ class SoftArmRobot:
         self.vsa.command(alloc)
         return alloc
 
-    def run_control_step(self, t0_s: float, before_substep: BeforeSubstep | None,
-                         on_contacts: ContactSink) -> tuple[float, bool]:
+    def run_control_step(
+        self, t0_s: float, before_substep: BeforeSubstep | None, on_contacts: ContactSink
+    ) -> tuple[float, bool]:
         """Advance one control step from time t0_s; returns (time at its end in s, whether
         the physics blew up: a non-finite state or a joint faster than the blow-up speed)."""
         dt, limit = self.physics_dt_s, self.blowup_speed_rad_per_s

@@ -15,8 +15,8 @@ above p_max a muscle would saturate and the range shrink again, so it is never c
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -27,11 +27,11 @@ from ..config import JointConfig
 class Allocation:
     """Pressure commands for a desired (torque, stiffness) and what could not be met."""
 
-    p1_cmd_pa: np.ndarray          # (3,)
-    p2_cmd_pa: np.ndarray          # (3,)
-    torque_nm: np.ndarray          # (3,) torque the commands give at the q used
+    p1_cmd_pa: np.ndarray  # (3,)
+    p2_cmd_pa: np.ndarray  # (3,)
+    torque_nm: np.ndarray  # (3,) torque the commands give at the q used
     stiffness_nm_per_rad: np.ndarray  # (3,)
-    torque_saturated: np.ndarray   # (3,) bool: desired torque outside the feasible range
+    torque_saturated: np.ndarray  # (3,) bool: desired torque outside the feasible range
     stiffness_saturated: np.ndarray  # (3,) bool: desired stiffness outside [0, max]
 
 
@@ -59,8 +59,7 @@ class VSABank:
         self._c = self.damping_nms_per_rad.tolist()
 
     # ------------------------------------------------------------------ state
-    def reset(self, stiffness_fraction: np.ndarray | float, q: np.ndarray,
-              torque_nm: np.ndarray | float = 0.0) -> None:
+    def reset(self, stiffness_fraction: np.ndarray | float, q: np.ndarray, torque_nm: np.ndarray | float = 0.0) -> None:
         """Set pressures (and commands) at once to give `torque_nm` and the stiffness."""
         alloc = self.allocate(torque_nm, np.asarray(stiffness_fraction) * self.max_stiffness_nm_per_rad, q)
         self.p1_pa[:] = self.p1_cmd_pa[:] = alloc.p1_cmd_pa
@@ -85,7 +84,7 @@ class VSABank:
 
         Same model as `step_pressures` + `torque`, vectorised over the steps so that the
         physics loop does only scalar work per step."""
-        decay = (1.0 - lag_factor)[None, :] ** np.arange(1, n_steps + 1)[:, None]   # (n, 3)
+        decay = (1.0 - lag_factor)[None, :] ** np.arange(1, n_steps + 1)[:, None]  # (n, 3)
         p1 = self.p1_cmd_pa + (self.p1_pa - self.p1_cmd_pa) * decay
         p2 = self.p2_cmd_pa + (self.p2_pa - self.p2_cmd_pa) * decay
         self._drive = (self.torque_gain * (p1 - p2)).tolist()
@@ -96,17 +95,21 @@ class VSABank:
     def substep_torque(self, k: int, q: list[float], qdot: list[float]) -> list[float]:
         """Torque (3 floats, N*m) during planned step k at angles q, speeds qdot."""
         d, s, q0, c = self._drive[k], self._spring[k], self._q0, self._c
-        return [d[0] - s[0] * (q[0] - q0[0]) - c[0] * qdot[0],
-                d[1] - s[1] * (q[1] - q0[1]) - c[1] * qdot[1],
-                d[2] - s[2] * (q[2] - q0[2]) - c[2] * qdot[2]]
+        return [
+            d[0] - s[0] * (q[0] - q0[0]) - c[0] * qdot[0],
+            d[1] - s[1] * (q[1] - q0[1]) - c[1] * qdot[1],
+            d[2] - s[2] * (q[2] - q0[2]) - c[2] * qdot[2],
+        ]
 
     # ------------------------------------------------------------------ model
     def torque(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         """Joint torque (3,) in N*m from the present pressures at angles q, speeds qdot."""
         total = self.p1_pa + self.p2_pa
-        return (self.torque_gain * (self.p1_pa - self.p2_pa)
-                - self.stiffness_gain * total * (q - self.neutral_angle_rad)
-                - self.damping_nms_per_rad * qdot)
+        return (
+            self.torque_gain * (self.p1_pa - self.p2_pa)
+            - self.stiffness_gain * total * (q - self.neutral_angle_rad)
+            - self.damping_nms_per_rad * qdot
+        )
 
     @property
     def stiffness_nm_per_rad(self) -> np.ndarray:
@@ -123,8 +126,7 @@ class VSABank:
         span = self.torque_gain * total
         return -span - spring, span - spring
 
-    def allocate(self, torque_nm: np.ndarray | float, stiffness_nm_per_rad: np.ndarray | float,
-                 q: np.ndarray) -> Allocation:
+    def allocate(self, torque_nm: np.ndarray | float, stiffness_nm_per_rad: np.ndarray | float, q: np.ndarray) -> Allocation:
         """Pressures that give `torque_nm` at angle q with the stiffness asked for.
 
         Stiffness has priority: it is clipped to [0, max] first, then the torque is

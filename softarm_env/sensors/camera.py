@@ -11,8 +11,8 @@ from the arm's model (arm pixels). What each pixel tells about the space along i
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Iterable
 
 import numpy as np
 
@@ -23,18 +23,26 @@ from .kernels import metric_depth, noisy_depth, segment_masks
 
 
 def pinhole_from_config(cfg: CameraConfig) -> PinholeCamera:
-    return PinholeCamera(tuple(cfg.position_m), tuple(cfg.look_at_m), tuple(cfg.up), cfg.vertical_fov_deg,
-                         cfg.width_px, cfg.height_px, cfg.near_m, cfg.far_m)
+    return PinholeCamera(
+        tuple(cfg.position_m),
+        tuple(cfg.look_at_m),
+        tuple(cfg.up),
+        cfg.vertical_fov_deg,
+        cfg.width_px,
+        cfg.height_px,
+        cfg.near_m,
+        cfg.far_m,
+    )
 
 
 @dataclass(frozen=True)
 class DepthFrame:
     """One delivered frame; arrays (H, W)."""
 
-    depth_m: np.ndarray      # noisy depth: +inf no return within range, NaN dropped out
-    person: np.ndarray       # bool: the first surface is a person
-    arm: np.ndarray          # bool: the first surface is the arm (column included)
-    arm_q_rad: np.ndarray    # the arm's configuration when the frame was taken (3,)
+    depth_m: np.ndarray  # noisy depth: +inf no return within range, NaN dropped out
+    person: np.ndarray  # bool: the first surface is a person
+    arm: np.ndarray  # bool: the first surface is the arm (column included)
+    arm_q_rad: np.ndarray  # the arm's configuration when the frame was taken (3,)
 
     @property
     def obstacle_m(self) -> np.ndarray:
@@ -70,8 +78,15 @@ class DepthCamera:
         cfg = self.cfg
         normal = self.rng.standard_normal(depth_m.shape)
         uniform = self.rng.random(depth_m.shape)
-        return noisy_depth(np.asarray(depth_m, dtype=np.float64), normal, uniform, cfg.noise_std_base_m,
-                           cfg.noise_std_per_m2, cfg.max_range_m, cfg.dropout_probability)
+        return noisy_depth(
+            np.asarray(depth_m, dtype=np.float64),
+            normal,
+            uniform,
+            cfg.noise_std_base_m,
+            cfg.noise_std_per_m2,
+            cfg.max_range_m,
+            cfg.dropout_probability,
+        )
 
     def capture(self, obstacle_ids: Iterable[int], arm_id: int, arm_q_rad: np.ndarray) -> DepthFrame:
         """Take a frame now (the arm at arm_q_rad); returns the frame delivered after the

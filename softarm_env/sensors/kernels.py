@@ -4,12 +4,14 @@ operations in the same order as the numpy expressions they replaced (bit for bit
 from __future__ import annotations
 
 import numpy as np
+
 from ..compiled import compiled
 
 
 @compiled
-def metric_depth(zbuffer: np.ndarray, far_times_near_m2: float, far_minus_near_m: float, far_m: float,
-                 max_range_m: float) -> np.ndarray:
+def metric_depth(
+    zbuffer: np.ndarray, far_times_near_m2: float, far_minus_near_m: float, far_m: float, max_range_m: float
+) -> np.ndarray:
     """z-depth (H, W) in m from pybullet's z-buffer (H, W) in [0, 1]: far near / (far - (far -
     near) z); +inf where nothing was hit (z >= 1) or beyond max_range_m."""
     h, w = zbuffer.shape
@@ -39,8 +41,15 @@ def segment_masks(segmentation: np.ndarray, person_ids: np.ndarray, arm_id: int)
 
 
 @compiled
-def noisy_depth(depth_m: np.ndarray, normal: np.ndarray, uniform: np.ndarray, std_base_m: float,
-                std_per_m2: float, max_range_m: float, dropout_probability: float) -> np.ndarray:
+def noisy_depth(
+    depth_m: np.ndarray,
+    normal: np.ndarray,
+    uniform: np.ndarray,
+    std_base_m: float,
+    std_per_m2: float,
+    max_range_m: float,
+    dropout_probability: float,
+) -> np.ndarray:
     """depth + normal * (base + per_m2 depth^2) where finite; +inf beyond max_range_m or where
     nothing was measured; NaN where uniform < dropout_probability. Arrays (H, W)."""
     h, w = depth_m.shape

@@ -16,8 +16,8 @@ import numpy as np
 from ..config import ConfigError, PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
 from ..perception.depth_table import arm_sides_m, inflation_m
-from ..perception.kernels import cell_sides_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
+from ..perception.kernels import cell_sides_m
 from ..perception.visibility import clear_until_m, dilate_min, possibly_occupied_from_m, ray_sphere_interval
 from ..robot.kinematics import ArmKinematics
 from ..sim import PhysicsClient
@@ -28,27 +28,36 @@ from .camera import DepthCamera, DepthFrame
 class Percept:
     """What perception says at the current configuration."""
 
-    near: NeighbourhoodResult      # cells within the neighbourhood radius of q (d_min not filled)
-    d_min_m: float                 # depth-space distance estimate at q's cell (m)
-    cartesian_distance_m: float    # back-projected distance estimate (m)
-    frame_time_s: float            # capture time of the frames in use (s)
+    near: NeighbourhoodResult  # cells within the neighbourhood radius of q (d_min not filled)
+    d_min_m: float  # depth-space distance estimate at q's cell (m)
+    cartesian_distance_m: float  # back-projected distance estimate (m)
+    frame_time_s: float  # capture time of the frames in use (s)
 
     def info(self) -> dict:
         """The env's info keys for this percept."""
-        return {"d_min_m": self.d_min_m, "cartesian_distance_m": self.cartesian_distance_m,
-                "c_obstacle_cells_near": int(self.near.in_obstacle.sum()), "frame_time_s": self.frame_time_s}
+        return {
+            "d_min_m": self.d_min_m,
+            "cartesian_distance_m": self.cartesian_distance_m,
+            "c_obstacle_cells_near": int(self.near.in_obstacle.sum()),
+            "frame_time_s": self.frame_time_s,
+        }
 
 
 # info keys without perception
-NO_PERCEPT_INFO = {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0,
-                   "frame_time_s": np.nan}
+NO_PERCEPT_INFO = {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0, "frame_time_s": np.nan}
 
 
 class SensingPipeline:
     """Cameras -> per-pixel "possibly occupied from" maps -> C-obstacle and distances."""
 
-    def __init__(self, sim: PhysicsClient, cfg: PerceptionConfig, kin: ArmKinematics,
-                 progress: bool = True, keep_depth_frames: bool = False) -> None:
+    def __init__(
+        self,
+        sim: PhysicsClient,
+        cfg: PerceptionConfig,
+        kin: ArmKinematics,
+        progress: bool = True,
+        keep_depth_frames: bool = False,
+    ) -> None:
         """keep_depth_frames: render the floor too (for a depth-image observation);
         otherwise it is left out of the renders (it never hides a person)."""
         self.cfg = cfg
@@ -68,8 +77,9 @@ class SensingPipeline:
             self._grow_m.append(grow)
             table, path = load_or_build_table(kin, cam.model, self.grid, grow, cfg.cache_dir or None, progress)
             if table.n_entries == 0:
-                raise ConfigError(f"perception.cameras[{i}] (camera {i}) never sees the arm in any grid cell; "
-                                  "point it at the workspace")
+                raise ConfigError(
+                    f"perception.cameras[{i}] (camera {i}) never sees the arm in any grid cell; point it at the workspace"
+                )
             self.tables.append(table)
             self.table_paths.append(path)
             self._fixed_sides_grown_m.append(arm_sides_m(kin, cam.model, np.zeros(3), grow, moving=False))
@@ -79,13 +89,13 @@ class SensingPipeline:
         self.max_range_m = max(c.max_range_m for c in cfg.cameras)
         self._next_frame_s = [0.0] * len(self.cameras)
         blank = [np.full((c.height_px, c.width_px), np.inf) for c in cfg.cameras]
-        self.depth_frames = [f.copy() for f in blank]        # noisy depth per camera (m)
-        self.occupied_from_m = [f.copy() for f in blank]     # U per camera (m), all cameras fused
-        self.clear_until_m = [f.copy() for f in blank]       # seen free of people up to (m), per camera
-        self._person_m = [f.copy() for f in blank]           # seen people's depth (m)
+        self.depth_frames = [f.copy() for f in blank]  # noisy depth per camera (m)
+        self.occupied_from_m = [f.copy() for f in blank]  # U per camera (m), all cameras fused
+        self.clear_until_m = [f.copy() for f in blank]  # seen free of people up to (m), per camera
+        self._person_m = [f.copy() for f in blank]  # seen people's depth (m)
         # the present grown arm's (near, far) side per camera (m): the exempt zone
         self._exempt_m = [(np.full(f.shape, np.inf), np.full(f.shape, -np.inf)) for f in blank]
-        self._unknown_start_m = [f.copy() for f in blank]    # S per camera (m): where unseen space starts
+        self._unknown_start_m = [f.copy() for f in blank]  # S per camera (m): where unseen space starts
         self._arm_masks = [np.zeros(f.shape, dtype=bool) for f in blank]
         self._frame_q_rad = [np.zeros(3) for _ in blank]  # the arm's configuration in each camera's frame
         self._unknown_points = np.empty((0, 3))
@@ -97,13 +107,14 @@ class SensingPipeline:
         sphere the arm can reach between the camera's near plane and its range (z-depth
         along the ray's forward component 1)."""
         centre, radius = self.kin.reach_sphere()
-        entry_t, exit_t = ray_sphere_interval(np.asarray(camera.position_m, float), camera.ray_directions(),
-                                              centre, radius)
-        sees = (exit_t > camera.near_m) & (entry_t < max_range_m)   # entry < 0: the camera is inside
+        entry_t, exit_t = ray_sphere_interval(np.asarray(camera.position_m, float), camera.ray_directions(), centre, radius)
+        sees = (exit_t > camera.near_m) & (entry_t < max_range_m)  # entry < 0: the camera is inside
         if not np.any(sees):
-            raise ConfigError(f"perception.cameras[{i}] (camera {i}) never sees the arm: no pixel looks, within its range, at the "
-                              f"sphere of radius {radius:.2f} m around {np.round(centre, 2).tolist()} the arm can "
-                              f"reach (position_m {camera.position_m}, look_at_m {camera.look_at_m}); point it at the workspace")
+            raise ConfigError(
+                f"perception.cameras[{i}] (camera {i}) never sees the arm: no pixel looks, within its range, at the "
+                f"sphere of radius {radius:.2f} m around {np.round(centre, 2).tolist()} the arm can "
+                f"reach (position_m {camera.position_m}, look_at_m {camera.look_at_m}); point it at the workspace"
+            )
 
     @property
     def obstacle_frames(self) -> list[np.ndarray]:
@@ -132,13 +143,27 @@ class SensingPipeline:
         models = [c.model for c in self.cameras]
         slack = [dilate_min(c) for c in self.clear_until_m]
         self.occupied_from_m, self._unknown_start_m = possibly_occupied_from_m(
-            models, self.clear_until_m, self._person_m, self._arm_masks, self._exempt_m, *self._reach,
-            margin_m=self.cfg.margin_m, tolerance_m=self.cfg.margin_m, clear_slack_m=slack)
+            models,
+            self.clear_until_m,
+            self._person_m,
+            self._arm_masks,
+            self._exempt_m,
+            *self._reach,
+            margin_m=self.cfg.margin_m,
+            tolerance_m=self.cfg.margin_m,
+            clear_slack_m=slack,
+        )
         self.cobstacle.set_frames(self.occupied_from_m)
         self._unknown_points, self._unknown_spacing_m = unknown_points(
-            models, self._unknown_start_m, self.clear_until_m, self._person_m, *self._reach,
-            exempt=[self._inside_grown_arm(q) for q in self._frame_q_rad], tolerance_m=self.cfg.margin_m,
-            clear_slack_m=slack)
+            models,
+            self._unknown_start_m,
+            self.clear_until_m,
+            self._person_m,
+            *self._reach,
+            exempt=[self._inside_grown_arm(q) for q in self._frame_q_rad],
+            tolerance_m=self.cfg.margin_m,
+            clear_slack_m=slack,
+        )
         self.frame_time_s = t_s
         return True
 
@@ -150,6 +175,7 @@ class SensingPipeline:
 
         def inside(points: np.ndarray) -> np.ndarray:
             return point_capsule_gap_m(caps.p0[0], caps.p1[0], caps.radius_m, points) < grow
+
         return inside
 
     def _take(self, i: int, frame: DepthFrame) -> None:
@@ -158,22 +184,29 @@ class SensingPipeline:
         shape = (cam.height_px, cam.width_px)
         self.depth_frames[i] = frame.depth_m
         # the arm's far side is only read where the arm is the first surface
-        arm_back = arm_sides_m(self.kin, cam, frame.arm_q_rad, pixels=np.flatnonzero(frame.arm),
-                               fixed_sides_m=self._fixed_sides_m[i])[1].reshape(shape)
+        arm_back = arm_sides_m(
+            self.kin, cam, frame.arm_q_rad, pixels=np.flatnonzero(frame.arm), fixed_sides_m=self._fixed_sides_m[i]
+        )[1].reshape(shape)
         self.clear_until_m[i] = clear_until_m(frame.depth_m, frame.person, frame.arm, arm_back, self.cfg.dropout_fill)
         self._person_m[i] = frame.obstacle_m
         self._frame_q_rad[i] = frame.arm_q_rad
         self._arm_masks[i] = frame.arm | np.isnan(frame.depth_m)  # unseen: behind the arm, or dropped out
         t = self.tables[i]
-        near, far = cell_sides_m(t.cell_offsets, t.pixel, t.front_mm, t.back_mm, self.grid.nearest_cell(frame.arm_q_rad),
-                                 *self._fixed_sides_grown_m[i])
+        near, far = cell_sides_m(
+            t.cell_offsets,
+            t.pixel,
+            t.front_mm,
+            t.back_mm,
+            self.grid.nearest_cell(frame.arm_q_rad),
+            *self._fixed_sides_grown_m[i],
+        )
         self._exempt_m[i] = (near.reshape(shape), far.reshape(shape))
 
     def percept(self, q: np.ndarray) -> Percept:
         """Perception at q; the neighbourhood is that of q's grid cell."""
         near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True, with_d_min=False)
         caps = self.kin.moving_capsules(q)
-        cart = distance_to_points(caps.p0[0], caps.p1[0], caps.radius_m, self._unknown_points,
-                                  self._unknown_spacing_m)
-        return Percept(near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart,
-                       frame_time_s=self.frame_time_s)
+        cart = distance_to_points(caps.p0[0], caps.p1[0], caps.radius_m, self._unknown_points, self._unknown_spacing_m)
+        return Percept(
+            near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart, frame_time_s=self.frame_time_s
+        )

@@ -19,17 +19,17 @@ wait out of every camera's range.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from importlib import resources
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 import yaml
-from pydantic import model_validator
 
 from ..config import ConfigError, RandomPeopleConfig, read_yaml, validate
+from ..names import SCENARIO_KINDS as KINDS
 from .motions import FixedBodyConfig, MotionConfig, PersonConfig, ScenarioConfig
 
-from ..names import SCENARIO_KINDS as KINDS
 WHOLE_PERSON = ("hand", "forearm", "upper_arm", "head", "torso")
 TABLE = FixedBodyConfig(position_m=(0.45, 0.0, 0.1), half_extents_m=(0.12, 0.2, 0.1))
 
@@ -66,7 +66,7 @@ class ScenarioGenerator:
             offset = rng.normal(size=3)
             offset *= self.cfg.aim_offset_m * rng.uniform() ** (1 / 3) / max(np.linalg.norm(offset), 1e-12)
             point = self._aim[int(rng.integers(len(self._aim)))] + offset
-            point[2] = max(point[2], self.cfg.reach_box_low_m[2])   # never below the box's floor
+            point[2] = max(point[2], self.cfg.reach_box_low_m[2])  # never below the box's floor
             return point
         return rng.uniform(self.cfg.reach_box_low_m, self.cfg.reach_box_high_m)
 
@@ -75,11 +75,16 @@ class ScenarioGenerator:
         away = _horizontal(rng.uniform(0.0, 2 * np.pi))
         wrist = target + self._u(rng, self.cfg.approach_distance_m) * away
         shoulder = wrist + 0.45 * away + np.array([0.0, 0.0, 0.1])
-        motion = MotionConfig(kind="approach", moves="body", end_m=_t(shoulder + (target - wrist)),
-                              speed_m_per_s=self._u(rng, self.cfg.speed_m_per_s),
-                              start_delay_s=self._u(rng, self.cfg.start_delay_s))
-        return ScenarioConfig(people=(PersonConfig(parts=("hand", "forearm"), shoulder_m=_t(shoulder),
-                                                   wrist_m=_t(wrist), motion=motion),))
+        motion = MotionConfig(
+            kind="approach",
+            moves="body",
+            end_m=_t(shoulder + (target - wrist)),
+            speed_m_per_s=self._u(rng, self.cfg.speed_m_per_s),
+            start_delay_s=self._u(rng, self.cfg.start_delay_s),
+        )
+        return ScenarioConfig(
+            people=(PersonConfig(parts=("hand", "forearm"), shoulder_m=_t(shoulder), wrist_m=_t(wrist), motion=motion),)
+        )
 
     def _pass_through(self, rng):
         heading = rng.uniform(0.0, 2 * np.pi)
@@ -87,24 +92,35 @@ class ScenarioGenerator:
         closest = self._u(rng, self.cfg.pass_distance_m) * normal
         z = self._u(rng, self.cfg.shoulder_height_m)
         start = closest - 1.5 * direction + np.array([0.0, 0.0, z])
-        wrist = start - 0.25 * normal + np.array([0.0, 0.0, -0.45])   # arm hanging towards the workspace
-        motion = MotionConfig(kind="pass_through", moves="body", end_m=_t(start + 3.0 * direction),
-                              speed_m_per_s=self._u(rng, self.cfg.speed_m_per_s),
-                              start_delay_s=self._u(rng, self.cfg.start_delay_s))
-        return ScenarioConfig(people=(PersonConfig(parts=WHOLE_PERSON, shoulder_m=_t(start), wrist_m=_t(wrist),
-                                                   motion=motion),))
+        wrist = start - 0.25 * normal + np.array([0.0, 0.0, -0.45])  # arm hanging towards the workspace
+        motion = MotionConfig(
+            kind="pass_through",
+            moves="body",
+            end_m=_t(start + 3.0 * direction),
+            speed_m_per_s=self._u(rng, self.cfg.speed_m_per_s),
+            start_delay_s=self._u(rng, self.cfg.start_delay_s),
+        )
+        return ScenarioConfig(
+            people=(PersonConfig(parts=WHOLE_PERSON, shoulder_m=_t(start), wrist_m=_t(wrist), motion=motion),)
+        )
 
     def _reach_and_retreat(self, rng):
         away = _horizontal(rng.uniform(0.0, 2 * np.pi))
         shoulder = self._u(rng, self.cfg.stand_distance_m) * away + np.array(
-            [0.0, 0.0, self._u(rng, self.cfg.shoulder_height_m)])
+            [0.0, 0.0, self._u(rng, self.cfg.shoulder_height_m)]
+        )
         wrist = shoulder - 0.2 * away + np.array([0.0, 0.0, -0.35])
-        motion = MotionConfig(kind="reach_and_retreat", moves="hand", end_m=_t(self._point(rng)),
-                              speed_m_per_s=self._u(rng, self.cfg.speed_m_per_s),
-                              start_delay_s=self._u(rng, self.cfg.start_delay_s),
-                              hold_s=self._u(rng, self.cfg.hold_s))
-        return ScenarioConfig(people=(PersonConfig(parts=WHOLE_PERSON, shoulder_m=_t(shoulder), wrist_m=_t(wrist),
-                                                   motion=motion),))
+        motion = MotionConfig(
+            kind="reach_and_retreat",
+            moves="hand",
+            end_m=_t(self._point(rng)),
+            speed_m_per_s=self._u(rng, self.cfg.speed_m_per_s),
+            start_delay_s=self._u(rng, self.cfg.start_delay_s),
+            hold_s=self._u(rng, self.cfg.hold_s),
+        )
+        return ScenarioConfig(
+            people=(PersonConfig(parts=WHOLE_PERSON, shoulder_m=_t(shoulder), wrist_m=_t(wrist), motion=motion),)
+        )
 
     def _clamp_on_table(self, rng):
         top = TABLE.position_m[2] + TABLE.half_extents_m[2]
@@ -112,9 +128,12 @@ class ScenarioGenerator:
         wrist = np.array([spot[0], spot[1], top + 0.04])
         away = _horizontal(rng.uniform(0.0, 2 * np.pi))
         shoulder = wrist + np.array([0.54 * away[0], 0.54 * away[1], 0.0])
-        return ScenarioConfig(people=(PersonConfig(parts=("hand",), shoulder_m=_t(shoulder), wrist_m=_t(wrist),
-                                                   motion=MotionConfig(kind="static")),),
-                              fixed_bodies=(TABLE,))
+        return ScenarioConfig(
+            people=(
+                PersonConfig(parts=("hand",), shoulder_m=_t(shoulder), wrist_m=_t(wrist), motion=MotionConfig(kind="static")),
+            ),
+            fixed_bodies=(TABLE,),
+        )
 
     def _nobody(self, rng):
         return ScenarioConfig()

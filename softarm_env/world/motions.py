@@ -6,7 +6,7 @@ person's wrist, or the whole person) from its start.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from pydantic import Field
@@ -56,7 +56,8 @@ _PATHS: dict[str, PathMaker] = {
     "pass_through": lambda start, end, cfg, rng: np.vstack([start, end]),
     "reach_and_retreat": lambda start, end, cfg, rng: np.vstack([start, end, end, start]),
     "random_waypoints": lambda start, end, cfg, rng: np.vstack(
-        [start, rng.uniform(cfg.box_low_m, cfg.box_high_m, size=(cfg.n_waypoints, 3))]),
+        [start, rng.uniform(cfg.box_low_m, cfg.box_high_m, size=(cfg.n_waypoints, 3))]
+    ),
 }
 
 
@@ -104,4 +105,3 @@ class MotionScript:
     def position(self, t_s: float) -> np.ndarray:
         """Moving point (3,) at time t_s (m)."""
         return self.positions(np.array([t_s]))[0]
-

@@ -30,7 +30,7 @@ def quat_z_to(direction: np.ndarray) -> np.ndarray:
     return quat_z_to_rows(np.ascontiguousarray(d.reshape(-1, 3))).reshape(d.shape[:-1] + (4,))
 
 
-NEAR_MARGIN_M = 0.1   # beyond the arm's reach by more than this, a part cannot touch it within a step
+NEAR_MARGIN_M = 0.1  # beyond the arm's reach by more than this, a part cannot touch it within a step
 
 
 def part_extent_m(part: BodyPartConfig) -> float:
@@ -83,10 +83,16 @@ class People:
     drawn scenario does not use wait out of range (PARKED_M).
     """
 
-    def __init__(self, sim: PhysicsClient, source: ScenarioConfig | ScenarioGenerator,
-                 body_parts: tuple[BodyPartConfig, ...], layout: BodyLayoutConfig, lateral_friction: float,
-                 withdrawal: WithdrawalConfig = WithdrawalConfig(),
-                 arm_sphere: tuple[np.ndarray, float] | None = None) -> None:
+    def __init__(
+        self,
+        sim: PhysicsClient,
+        source: ScenarioConfig | ScenarioGenerator,
+        body_parts: tuple[BodyPartConfig, ...],
+        layout: BodyLayoutConfig,
+        lateral_friction: float,
+        withdrawal: WithdrawalConfig = WithdrawalConfig(),
+        arm_sphere: tuple[np.ndarray, float] | None = None,
+    ) -> None:
         """arm_sphere: (centre (3,) m, radius m) holding everything of the arm that moves or
         can be touched; None poses every part at every substep."""
         self.sim = sim
@@ -98,24 +104,37 @@ class People:
         self.kind = "fixed" if self.generator is None else "nobody"
         self.layout = layout
         self.part_cfg = {p.name: p for p in body_parts}
-        self._bodies: dict[tuple[int, str], PartBody] = {}   # (person index, part name) -> body
+        self._bodies: dict[tuple[int, str], PartBody] = {}  # (person index, part name) -> body
         self.fixed_body_ids: list[int] = []
         for i, person in enumerate(template.people):
             for name in person.parts:
                 part = self.part_cfg[name]
-                body = sim.create_static_body(part_primitive(part), PARKED_M, SKIN_RGBA, part.contact_stiffness_n_per_m,
-                                              part.contact_damping_ns_per_m, lateral_friction)
+                body = sim.create_static_body(
+                    part_primitive(part),
+                    PARKED_M,
+                    SKIN_RGBA,
+                    part.contact_stiffness_n_per_m,
+                    part.contact_damping_ns_per_m,
+                    lateral_friction,
+                )
                 self._bodies[(i, name)] = PartBody(body, part, i)
         for fixed in template.fixed_bodies:
             box = Primitive("box", half_extents_m=tuple(fixed.half_extents_m))
-            self.fixed_body_ids.append(sim.create_static_body(
-                box, fixed.position_m, TABLE_RGBA, fixed.contact_stiffness_n_per_m, fixed.contact_damping_ns_per_m,
-                lateral_friction))
+            self.fixed_body_ids.append(
+                sim.create_static_body(
+                    box,
+                    fixed.position_m,
+                    TABLE_RGBA,
+                    fixed.contact_stiffness_n_per_m,
+                    fixed.contact_damping_ns_per_m,
+                    lateral_friction,
+                )
+            )
         self._set_parts(list(self._bodies.values()))
         self.part_of_body = {p.body_id: p for p in self._bodies.values()}
         self.scripts: list[MotionScript] = []
         self.clocks: list[MotionClock] = []
-        self.withdrawals = 0    # withdrawals started since reset
+        self.withdrawals = 0  # withdrawals started since reset
         self.moving = False
         self._plan: list[list[tuple[list[float], list[float]]]] = []
 
@@ -142,8 +161,7 @@ class People:
             self.sim.set_base_pose(body, list(placed), [0.0, 0.0, 0.0, 1.0])
 
     # ------------------------------------------------------------------ motion
-    def reset(self, rng: np.random.Generator, arm_body: int | None = None,
-              arm_points_m: np.ndarray | None = None) -> None:
+    def reset(self, rng: np.random.Generator, arm_body: int | None = None, arm_points_m: np.ndarray | None = None) -> None:
         """New seeded motions (and a new scenario if drawn); people placed at their t = 0 pose.
 
         A drawn scenario whose people start within `start_clearance_m` of `arm_body` is
@@ -159,12 +177,14 @@ class People:
             self._start(rng)
             if arm_body is None or self.clearance_m(arm_body, cfg.start_clearance_m) >= cfg.start_clearance_m:
                 return
-        raise RuntimeError(f"people.random: no scenario in {cfg.max_draws} draws (max_draws) starts "
-                           f"{cfg.start_clearance_m} m (start_clearance_m) clear of the arm; widen the distribution")
+        raise RuntimeError(
+            f"people.random: no scenario in {cfg.max_draws} draws (max_draws) starts "
+            f"{cfg.start_clearance_m} m (start_clearance_m) clear of the arm; widen the distribution"
+        )
 
     def clearance_m(self, arm_body: int, max_m: float) -> float:
         """Smallest distance (m) from the arm to a person's part or a fixed body, up to max_m."""
-        bodies = self.body_ids + self.fixed_body_ids[:len(self.scenario.fixed_bodies)]
+        bodies = self.body_ids + self.fixed_body_ids[: len(self.scenario.fixed_bodies)]
         return min((self.sim.closest_distance_m(arm_body, None, b, max_m) for b in bodies), default=max_m)
 
     def _start(self, rng: np.random.Generator) -> None:
@@ -189,10 +209,14 @@ class People:
                 if clock.rate != 1.0 or clock.schedule or not script.advancing(float(clock.times(np.array(t_s)))):
                     continue
                 force = max((peak_force_by_body_n.get(p.body_id, 0.0) for p in self.parts if p.person == i), default=0.0)
-                if force >= wd.trigger_force_n:   # blocked at once; pulls back after the reaction time
+                if force >= wd.trigger_force_n:  # blocked at once; pulls back after the reaction time
                     t_back = t_s + wd.reaction_delay_s
-                    clock.schedule = [(t_s, 0.0), (t_back, -1.0), (t_back + wd.retreat_s, 0.0),
-                                      (t_back + wd.retreat_s + wd.pause_s, 1.0)]
+                    clock.schedule = [
+                        (t_s, 0.0),
+                        (t_back, -1.0),
+                        (t_back + wd.retreat_s, 0.0),
+                        (t_back + wd.retreat_s + wd.pause_s, 1.0),
+                    ]
                     self.withdrawals += 1
         for clock in self.clocks:
             clock.advance_to(t_s)
@@ -209,7 +233,7 @@ class People:
             pos, quat = self._person_poses(person, script.positions(clock.times(times_s)))
             positions.extend(pos)
             quats.extend(quat)
-        pos, quat = np.stack(positions, axis=1), np.stack(quats, axis=1)      # (T, P, 3), (T, P, 4)
+        pos, quat = np.stack(positions, axis=1), np.stack(quats, axis=1)  # (T, P, 3), (T, P, 4)
         last = len(times_s) - 1
         if self.arm_sphere is None:
             near = [True] * len(self.parts)
@@ -218,8 +242,10 @@ class People:
             near = (np.linalg.norm(pos - centre, axis=2) - self._extent_m < radius + NEAR_MARGIN_M).any(axis=0).tolist()
         # per time step, per part: (position list, quaternion list), or None: not posed then
         pos_list, quat_list = pos.tolist(), quat.tolist()
-        self._plan = [[(p, q) if near_i or k == last else None for p, q, near_i in zip(pk, qk, near)]
-                      for k, (pk, qk) in enumerate(zip(pos_list, quat_list))]
+        self._plan = [
+            [(p, q) if near_i or k == last else None for p, q, near_i in zip(pk, qk, near)]
+            for k, (pk, qk) in enumerate(zip(pos_list, quat_list))
+        ]
 
     def apply(self, k: int) -> None:
         """Move the parts to their planned pose k (those planned at k)."""
@@ -244,10 +270,21 @@ class People:
         cfg, lay = self.part_cfg, self.layout
         upper, fore = cfg["upper_arm"].length_m, cfg["forearm"].length_m
         pos, quat = person_part_poses(
-            np.ascontiguousarray(shoulder), np.ascontiguousarray(wrist, dtype=np.float64), np.ascontiguousarray(facing),
-            np.sin(half_yaw), np.cos(half_yaw), upper, fore, upper**2, upper**2 - fore**2,
-            cfg["hand"].length_m + cfg["hand"].radius_m, lay.torso_below_shoulder_m, lay.torso_sideways_m,
-            lay.torso_behind_shoulder_m, lay.head_above_torso_m)
+            np.ascontiguousarray(shoulder),
+            np.ascontiguousarray(wrist, dtype=np.float64),
+            np.ascontiguousarray(facing),
+            np.sin(half_yaw),
+            np.cos(half_yaw),
+            upper,
+            fore,
+            upper**2,
+            upper**2 - fore**2,
+            cfg["hand"].length_m + cfg["hand"].radius_m,
+            lay.torso_below_shoulder_m,
+            lay.torso_sideways_m,
+            lay.torso_behind_shoulder_m,
+            lay.head_above_torso_m,
+        )
         index = [PART_ORDER.index(name) for name in person.parts]
         return [pos[:, i] for i in index], [quat[:, i] for i in index]
 

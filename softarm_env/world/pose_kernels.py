@@ -9,6 +9,7 @@ sin/cos need not match libm's.
 from __future__ import annotations
 
 import numpy as np
+
 from ..compiled import compiled
 
 # the parts person_part_poses returns, in this order
@@ -43,9 +44,16 @@ def quat_z_to_rows(directions: np.ndarray) -> np.ndarray:
 
 
 @compiled
-def _arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float, forearm_m: float,
-               upper_arm_sq_m2: float, sq_difference_m2: float, elbow_out: np.ndarray,
-               wrist_out: np.ndarray) -> None:
+def _arm_chain(
+    shoulder: np.ndarray,
+    wrist: np.ndarray,
+    upper_arm_m: float,
+    forearm_m: float,
+    upper_arm_sq_m2: float,
+    sq_difference_m2: float,
+    elbow_out: np.ndarray,
+    wrist_out: np.ndarray,
+) -> None:
     """Elbow and wrist (3,) of an arm reaching from shoulder towards wrist (3,), the elbow
     hanging down; a wrist beyond reach is pulled back within reach. The squares come from
     Python (upper_arm**2, upper_arm**2 - forearm**2): Python's ** is libm's pow, numba's is
@@ -57,7 +65,7 @@ def _arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float, fore
     dist = min(max(dist, abs(upper_arm_m - forearm_m) + 1e-6), upper_arm_m + forearm_m - 1e-6)
     a = (sq_difference_m2 + dist * dist) / (2 * dist)
     h = np.sqrt(max(upper_arm_sq_m2 - a * a, 0.0))
-    d0, d1, d2 = 0.0 - u2 * u0, 0.0 - u2 * u1, -1.0 - u2 * u2   # straight down, less its part along u
+    d0, d1, d2 = 0.0 - u2 * u0, 0.0 - u2 * u1, -1.0 - u2 * u2  # straight down, less its part along u
     n = _norm3(d0, d1, d2)
     if n > 1e-9:
         m = max(n, 1e-12)
@@ -71,10 +79,22 @@ def _arm_chain(shoulder: np.ndarray, wrist: np.ndarray, upper_arm_m: float, fore
 
 
 @compiled
-def person_part_poses(shoulder: np.ndarray, wrist: np.ndarray, facing: np.ndarray, sin_half_yaw: np.ndarray,
-                      cos_half_yaw: np.ndarray, upper_arm_m: float, forearm_m: float, upper_arm_sq_m2: float,
-                      sq_difference_m2: float, hand_len_m: float, below_m: float, sideways_m: float,
-                      behind_m: float, head_above_m: float) -> tuple[np.ndarray, np.ndarray]:
+def person_part_poses(
+    shoulder: np.ndarray,
+    wrist: np.ndarray,
+    facing: np.ndarray,
+    sin_half_yaw: np.ndarray,
+    cos_half_yaw: np.ndarray,
+    upper_arm_m: float,
+    forearm_m: float,
+    upper_arm_sq_m2: float,
+    sq_difference_m2: float,
+    hand_len_m: float,
+    below_m: float,
+    sideways_m: float,
+    behind_m: float,
+    head_above_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """Positions (T, 5, 3) and quaternions (T, 5, 4) of PART_ORDER at T times, from the
     shoulder and the wrist target (T, 3), the horizontal facing direction (T, 2) and the
     torso's half yaw's sine and cosine (T,); lengths and layout offsets in m, the squares as
