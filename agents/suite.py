@@ -225,6 +225,9 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
         raise SystemExit("--episodes 0 and --per-named 0: the suite would have no episodes")
     if args.out.exists() and not args.out.is_dir():
         raise SystemExit(f"--out {str(args.out)!r} is a file, not a folder")
+    blocker = next((p for p in args.out.parents if p.exists() and not p.is_dir()), None)
+    if blocker is not None:
+        raise SystemExit(f"--out {str(args.out)!r}: {str(blocker)!r} is a file, so the folder cannot be made there")
     outputs = [args.out / f for f in ("suite.md", "suite.csv", "episodes.csv", "impulse_vs_time.png", "per_scenario.png")]
     existing = [str(p) for p in outputs if p.exists()]
     if existing and not args.overwrite:

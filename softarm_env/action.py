@@ -8,6 +8,7 @@ baseline controller's command in the same units; in "absolute" mode it is the ac
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -26,6 +27,8 @@ class ActionCodec:
         min_stiffness_fraction: float,
         mode: ActionMode,
         residual_scale: float,
+        fade_start_rad: float = 0.0,
+        fade_length_rad: float = 0.0,
     ) -> None:
         self.max_torque_nm = np.asarray(max_torque_nm, float)
         self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
@@ -33,12 +36,20 @@ class ActionCodec:
         self.mode = mode
         self.residual = mode == "residual"
         self.residual_scale = float(residual_scale)
+        # the torque part of the residual fades to zero near the target (controller.residual_fade_rad)
+        self.fade_start_rad = float(fade_start_rad)
+        self.fade_length_rad = float(fade_length_rad)
         self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
         """The action as a float64 array (6,) clipped to [-1, 1] (Gymnasium's convention for
         finite out-of-range values). ValueError for a wrong shape, a complex, non-numeric or
         non-finite entry, naming it."""
+        if isinstance(action, (Mapping, str, bytes)):
+            raise ValueError(
+                f"an action is an array of {N_ACTIONS} real numbers in [-1, 1] (torque commands of joints 1-3, "
+                f"then stiffness commands), not a {type(action).__name__}: {action!r}"
+            )
         raw = np.asarray(action)
         if raw.dtype.kind not in "biuf":
             raise ValueError(f"action must be real numbers, got dtype {raw.dtype}: {action!r}")
@@ -49,11 +60,23 @@ class ActionCodec:
             raise ValueError(f"action has non-finite entries at {np.flatnonzero(~np.isfinite(a)).tolist()}: {a}")
         return _clip_unit(a)
 
-    def mix(self, base_command: np.ndarray, action: np.ndarray) -> np.ndarray:
-        """The command (6,) an already checked action gives on top of the base command."""
-        if self.residual:
-            return _clip_unit(base_command + self.residual_scale * action)
-        return action
+    def torque_gain(self, distance_to_target_rad: float) -> float:
+        """The weight in [0, 1] of the residual's torque part at this joint-space distance to
+        the target: 0 within fade_start_rad, rising linearly to 1 over fade_length_rad (1
+        everywhere when fade_length_rad is 0)."""
+        if self.fade_length_rad <= 0.0:
+            return 1.0
+        return min(max((distance_to_target_rad - self.fade_start_rad) / self.fade_length_rad, 0.0), 1.0)
+
+    def mix(self, base_command: np.ndarray, action: np.ndarray, distance_to_target_rad: float = np.inf) -> np.ndarray:
+        """The command (6,) an already checked action gives on top of the base command
+        (distance_to_target_rad in rad sets the torque part's fade; see torque_gain)."""
+        if not self.residual:
+            return action
+        if self.fade_length_rad > 0.0:
+            action = action.copy()
+            action[:N_JOINTS] *= self.torque_gain(distance_to_target_rad)
+        return _clip_unit(base_command + self.residual_scale * action)
 
     def decode(self, command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(desired torque (3,) N*m, desired stiffness (3,) N*m/rad) from a command in [-1, 1]."""

@@ -23,7 +23,7 @@ from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
 import yaml
 from annotated_types import Ge, Le
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .names import (
     BODY_PART_NAMES,
@@ -327,6 +327,10 @@ class ControllerConfig(Settings):
 
     action_mode: ActionMode = "residual"
     residual_scale: float = Field(0.3, ge=0.0, le=2.0)
+    # > 0: the residual's torque part fades out near the target, linearly from full weight at
+    # task.success_tolerance_rad + this distance (rad) to zero at the success tolerance, so
+    # that exploration noise cannot keep the arm from settling; 0: no fade
+    residual_fade_rad: float = Field(0.0, ge=0.0, le=3.0)
     # False: the C-force only feeds the stiffness law (CF-VST) and is not added to the
     # torque -- the paper's VST crash tests, where the arm is meant to hit.
     cforce_in_torque: bool = True
@@ -354,6 +358,9 @@ class ObservationConfig(Settings):
     cforce_limit_nm: float = Field(100.0, ge=1e-3, le=1e6)
     # The joint-angle slot's bounds reach this far beyond the joint limits (rad).
     joint_angle_slack_rad: float = Field(0.2, ge=0.0, le=1.0)
+    # True: three more slots after base_action (softarm_env.observation.PROGRESS_SLOTS): the
+    # distance to the target, its fall over the last second, the time since the last progress
+    progress_memory: bool = False
 
 
 class RewardConfig(Settings):
@@ -438,6 +445,14 @@ class PerceptionConfig(Settings):
     dropout_fill: DropoutFill = "neighbours"
     # "" = $SOFTARM_HRC_CACHE, else ~/.cache/softarm-hrc
     cache_dir: str = ""
+
+    @field_validator("cache_dir")
+    @classmethod
+    def _cache_dir_not_a_file(cls, value: str) -> str:
+        if value and Path(value).is_file():
+            raise ValueError(f'{value!r} is an existing file, not a folder; give a folder for the depth tables (or "")')
+        return value
+
     # refuse grids and cameras whose depth tables would take more memory than this (GB)
     max_table_gb: float = Field(4.0, gt=0.0, le=1e4)
 

@@ -55,9 +55,15 @@ class PointToPointTask:
             raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
         lower, upper, out = self.kin.lower_limit_rad, self.kin.upper_limit_rad, {}
         for key, value in options.items():
-            q = np.array(value, dtype=float)  # a copy: the caller's array is not kept
-            if q.shape != (3,) or not np.all(np.isfinite(q)):
-                raise ValueError(f"reset option {key} = {value!r} must be 3 finite joint angles in rad")
+            try:
+                q = np.array(value, dtype=float)  # a copy: the caller's array is not kept
+            except (TypeError, ValueError):
+                q = None
+            if isinstance(value, (str, bytes, Mapping)) or q is None or q.shape != (3,) or not np.all(np.isfinite(q)):
+                raise ValueError(
+                    f"reset option {key!r} = {value!r} must be a sequence of 3 finite joint angles in rad "
+                    f"(joints 1-3, e.g. [0.0, 0.5, 0.0]), got a {type(value).__name__}"
+                )
             if np.any(q < lower) or np.any(q > upper):
                 raise ValueError(
                     f"reset option {key} = {q.tolist()} is beyond the joint limits {lower.tolist()} .. {upper.tolist()} rad"

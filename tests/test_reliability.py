@@ -163,6 +163,8 @@ def env():
         (np.zeros((2, 6)), "shape"),
         (np.zeros(6, complex), "complex"),
         (["a"] * 6, "real numbers"),
+        ({"torque": [0, 0, 0], "stiffness": [0, 0, 0]}, "array of 6 real numbers.*not a dict"),
+        ("0 0 0 0 0 0", "not a str"),
     ],
 )
 def test_bad_actions(env, action, named):
@@ -230,6 +232,10 @@ def test_reset_options_set_the_start_and_target():
         ({"start_rad": [0.0, 0.1]}, "start_rad"),
         ({"target_rad": [0.0, np.nan, 0.0]}, "nan"),
         ({"target_rad": [0.0, 0.0, 9.0]}, "9.0"),
+        ({"start_rad": "not-a-list"}, "'start_rad' = 'not-a-list' must be a sequence of 3 finite joint angles in rad"),
+        ({"start_rad": "0.1"}, "'start_rad' = '0.1' must be a sequence of 3"),
+        ({"target_rad": [0.0, "x", 0.0]}, "'target_rad'"),
+        ({"target_rad": {"a": 1}}, "'target_rad'"),
     ],
 )
 def test_bad_reset_options(options, named):
@@ -270,6 +276,14 @@ def test_a_pickle_holds_the_constructor_arguments_and_rebuilds_a_fresh_env():
 
 
 # ---------------------------------------------------------------------------- cache
+def test_a_cache_dir_that_is_an_existing_file_is_a_config_error_naming_it(tmp_path):
+    a_file = tmp_path / "tables.bin"
+    a_file.write_text("not a folder")
+    with pytest.raises(ConfigError, match=r"perception\.cache_dir: .*tables\.bin' is an existing file, not a folder"):
+        load_config(None, {"perception": {"cache_dir": str(a_file)}})
+    assert load_config(None, {"perception": {"cache_dir": str(tmp_path)}}).perception.cache_dir == str(tmp_path)
+
+
 def test_an_unusable_cache_folder_falls_back_to_memory_with_a_warning(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder")
@@ -312,6 +326,20 @@ def test_suite_cli_refuses_an_output_path_that_is_a_file(tmp_path):
     with pytest.raises(SystemExit, match="file.txt"):
         main(["--policy", "baseline", "--episodes", "1", "--per-named", "0", "--out", str(out)])
     assert out.read_text() == "mine"
+
+
+def test_suite_cli_refuses_an_output_below_a_file_before_any_episode(tmp_path, monkeypatch):
+    import agents.suite as suite_cli
+
+    def no_episodes(*args, **kwargs):
+        raise AssertionError("an episode ran before --out was checked")
+
+    monkeypatch.setattr(suite_cli, "evaluate", no_episodes)
+    blocker = tmp_path / "file.txt"
+    blocker.write_text("mine")
+    with pytest.raises(SystemExit, match="file.txt' is a file"):
+        suite_cli.main(["--policy", "baseline", "--episodes", "1", "--per-named", "0", "--out", str(blocker / "suite")])
+    assert blocker.read_text() == "mine"
 
 
 def test_train_cli_refuses_nonpositive_timesteps():
