@@ -21,7 +21,8 @@ from .action import ActionCodec
 from .config import ConfigSource, config_to_dict, load_config
 from .control import Command, baseline_from_config
 from .impact import ImpactMonitor
-from .observation import BoundsContext, ObservationSpec, Readings, observation_space
+from .observation import PROGRESS_STEP_RAD, BoundsContext, ObservationSpec, Readings, observation_space, slots_for
+from .progress import ProgressMemory
 from .robot import SoftArmRobot
 from .sensors import NO_PERCEPT_INFO, Percept, SensingPipeline
 from .sim import PhysicsClient
@@ -80,6 +81,8 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             cfg.arm.min_stiffness_fraction,
             cfg.controller.action_mode,
             cfg.controller.residual_scale,
+            fade_start_rad=cfg.task.success_tolerance_rad,
+            fade_length_rad=cfg.controller.residual_fade_rad,
         )
         self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.dt, self.cell_volume_rad3)
         self.impact = ImpactMonitor(
@@ -88,7 +91,10 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             cfg.sim.physics_dt_s,
             set(self.people.body_ids) | set(self.people.fixed_body_ids),
         )
-        self.obs_spec = ObservationSpec(BoundsContext(kin.lower_limit_rad, kin.upper_limit_rad, self.max_range_m, cfg))
+        self.obs_spec = ObservationSpec(
+            BoundsContext(kin.lower_limit_rad, kin.upper_limit_rad, self.max_range_m, cfg), slots_for(cfg)
+        )
+        self.progress = ProgressMemory(self.dt, step_rad=PROGRESS_STEP_RAD)
         self.obs_slices = self.obs_spec.slices
         self.action_space = self.codec.space
         self.observation_space = observation_space(self.obs_spec, cfg, self.perception is not None, self.max_range_m)
@@ -145,6 +151,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self._needs_reset = True  # until this reset has finished
         self.robot.reset(start)
         self._distance = self.task.distance_rad(self.robot.q)
+        self.progress.reset(self._distance)
         self._steps, self._time_s = 0, 0.0
         self.people.reset(self.np_random, self.robot.body.body_id, self._path_points_m(start, _target))
         if self.perception is not None:
@@ -168,7 +175,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step()")
         base_action, base = self._base_action, self._base
-        command = self.codec.mix(base_action, self.codec.check(action))
+        command = self.codec.mix(base_action, self.codec.check(action), self._distance)
         alloc = self.robot.command(*self.codec.decode(command))
         people = self.people if self.people.moving else None
         if people is not None:
@@ -188,6 +195,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         success = not blowup and self.task.is_success(q, qdot)
         terms = self.task.reward_terms(self._distance, distance, success, impact["impulse_ns"], self.dt)
         self._distance = distance
+        self.progress.update(distance)
         terminated = success and self.config.task.terminate_on_success
         reason = (
             "physics_blowup"
@@ -252,6 +260,9 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
                 cartesian_distance_m=p.cartesian_distance_m if p else np.inf,
                 cforce_nm=self._base.cforce_nm,
                 base_action=self._base_action,
+                distance_to_target_rad=self.progress.distance_rad,
+                progress_1s_rad=self.progress.progress_rad,
+                time_since_progress_s=self.progress.time_since_progress_s,
             )
         )
         if not self.config.observation.include_depth_image:

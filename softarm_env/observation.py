@@ -30,6 +30,11 @@ class Readings:
     cartesian_distance_m: float
     cforce_nm: np.ndarray
     base_action: np.ndarray
+    # progress memory (observation.progress_memory): present distance to the target (rad),
+    # how much it fell over the last second (rad), time since it last fell by PROGRESS_STEP_RAD (s)
+    distance_to_target_rad: float = 0.0
+    progress_1s_rad: float = 0.0
+    time_since_progress_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -119,6 +124,41 @@ SLOTS: tuple[Slot, ...] = (
         lambda r: r.base_action,
     ),
 )
+
+
+# the distance to the target must fall by this much (rad) to count as progress
+PROGRESS_STEP_RAD = 0.02
+
+# appended with observation.progress_memory: a stuck arm looks like a moving one to a
+# memoryless policy
+PROGRESS_SLOTS: tuple[Slot, ...] = (
+    Slot(
+        "distance_to_target_rad",
+        1,
+        "joint-space distance to the target, rad",
+        lambda c: _box(0.0, 10.0, 1),
+        lambda r: r.distance_to_target_rad,
+    ),
+    Slot(
+        "progress_1s_rad",
+        1,
+        "how much the distance to the target fell over the last second, rad",
+        lambda c: _box(-10.0, 10.0, 1),
+        lambda r: r.progress_1s_rad,
+    ),
+    Slot(
+        "time_since_progress_s",
+        1,
+        f"time since the distance to the target last fell by {PROGRESS_STEP_RAD} rad, s",
+        lambda c: _box(0.0, c.cfg.task.time_limit_s, 1),
+        lambda r: r.time_since_progress_s,
+    ),
+)
+
+
+def slots_for(cfg: EnvConfig) -> tuple[Slot, ...]:
+    """The observation's slots under this config."""
+    return SLOTS + PROGRESS_SLOTS if cfg.observation.progress_memory else SLOTS
 
 
 def obs_slices(slots: tuple[Slot, ...] = SLOTS) -> dict[str, slice]:

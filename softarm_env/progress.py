@@ -1,0 +1,44 @@
+"""Progress memory of one episode: how the joint-space distance to the target evolved, for
+the observation's progress slots (`observation.progress_memory`)."""
+
+from __future__ import annotations
+
+from collections import deque
+
+
+class ProgressMemory:
+    """Distances to the target (rad) over the last window_s, and the time (s) since the
+    distance last fell by step_rad below its best so far."""
+
+    def __init__(self, dt_s: float, window_s: float = 1.0, step_rad: float = 0.02) -> None:
+        if dt_s <= 0 or window_s <= 0 or step_rad <= 0:
+            raise ValueError(f"ProgressMemory needs dt_s, window_s, step_rad > 0; got {dt_s}, {window_s}, {step_rad}")
+        self.dt_s, self.step_rad = float(dt_s), float(step_rad)
+        self._history: deque[float] = deque(maxlen=max(1, round(window_s / dt_s)) + 1)
+        self._best_rad, self._since_s = float("inf"), 0.0
+
+    def reset(self, distance_rad: float) -> None:
+        self._history.clear()
+        self._history.append(float(distance_rad))
+        self._best_rad, self._since_s = float(distance_rad), 0.0
+
+    def update(self, distance_rad: float) -> None:
+        """One control step later, the distance is distance_rad."""
+        self._history.append(float(distance_rad))
+        if distance_rad <= self._best_rad - self.step_rad:
+            self._best_rad, self._since_s = float(distance_rad), 0.0
+        else:
+            self._since_s += self.dt_s
+
+    @property
+    def distance_rad(self) -> float:
+        return self._history[-1]
+
+    @property
+    def progress_rad(self) -> float:
+        """How much the distance fell over the window (the oldest kept distance less the present)."""
+        return self._history[0] - self._history[-1]
+
+    @property
+    def time_since_progress_s(self) -> float:
+        return self._since_s
