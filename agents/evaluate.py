@@ -30,7 +30,7 @@ import softarm_env  # noqa: F401
 from softarm_env.config import merge
 
 from .baselines import BaselinePolicy, baseline_overrides
-from .training import run_episodes
+from .episodes import run_episode, run_episodes
 
 STIFFNESS_METHODS = ("max", "min", "v_vst", "cf_vsta", "cf_vstb")
 CFORCE_VARIANTS = ("none", "static", "md", "pd", "cog")
@@ -62,20 +62,21 @@ def make_env(experiment: str, cforce: str, stiffness: str) -> gym.Env:
 def run(experiment: str, cforce: str, stiffness: str, seed: int = 0) -> dict:
     """One episode of the baseline (the zero residual); time series and impact summary."""
     env = make_env(experiment, cforce, stiffness)
-    policy = BaselinePolicy(env)
-    obs, info = env.reset(seed=seed)
     t, force, error, stiff, distance = [], [], [], [], []
-    steps = 0
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
-        steps += 1
-        t.append(steps * env.unwrapped.dt)
+    last: dict = {}
+
+    def record(env_: gym.Env, obs, info: dict) -> None:
+        base = env_.unwrapped
+        if base.elapsed_steps == 0:
+            return
+        t.append(base.elapsed_steps * base.dt)
         force.append(info["peak_contact_force_n"])
         error.append(info["distance_to_target_rad"])
-        stiff.append(obs[env.unwrapped.obs_slices["stiffness_fraction"]].astype(float))
+        stiff.append(obs[base.obs_slices["stiffness_fraction"]].astype(float))
         distance.append(info["cartesian_distance_m"])
-        if terminated or truncated:
-            break
+        last.update(info)
+
+    row = run_episode(BaselinePolicy(env), env, seed, record)
     env.close()
     return {
         "t_s": np.array(t),
@@ -83,8 +84,8 @@ def run(experiment: str, cforce: str, stiffness: str, seed: int = 0) -> dict:
         "error_rad": np.array(error),
         "stiffness_fraction": np.array(stiff),
         "distance_m": np.array(distance),
-        "success": bool(info["is_success"]),
-        "impact": info["episode_impact"],
+        "success": row["success"],
+        "impact": last["episode_impact"],
     }
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import sys
 from pathlib import Path
@@ -23,9 +24,11 @@ import numpy as np
 from tqdm import tqdm
 
 import softarm_env  # noqa: F401
+from softarm_env.world.ground_truth import arm_people_distance_m, people_geometry
 
 from . import cspace2d, evaluate
 from .baselines import BaselinePolicy
+from .episodes import run_episode
 
 # Table I of the paper (real arm): method -> (peak force N, impulse over 3 s after impact N s)
 PAPER_TABLE_I = {
@@ -80,44 +83,98 @@ def vst_table(rows: list[dict]) -> str:
 
 
 # ---------------------------------------------------------------------------- Fig. 11
-def stuck_episode(env: gym.Env, seed: int) -> dict | None:
-    """Run the baseline; if it ends short of the target, what the stuck state is."""
+class PathRecorder:
+    """Per-step hook (agents.episodes): the joint path (T + 1, 3) in rad of the episode
+    and its last info."""
+
+    def __init__(self) -> None:
+        self.q: list[np.ndarray] = []
+        self.last_info: dict = {}
+
+    def __call__(self, env: gym.Env, obs, info: dict) -> None:
+        if env.unwrapped.elapsed_steps == 0:
+            self.q = []
+        self.q.append(env.unwrapped.robot.q.copy())
+        self.last_info = info
+
+    @property
+    def path_rad(self) -> np.ndarray:
+        return np.array(self.q)
+
+
+# How an episode ended, in the order `classify_end` tests them (README: Fig. 11, headroom)
+END_KINDS = (
+    "success",
+    "physics blowup",
+    "target occupied",  # a person's part within the perception margin of the arm at the target
+    "target in the grey area",  # the target's cell in the C-obstacle with nobody there, or q's neighbourhood grey
+    "time limit, person in the way",  # still getting closer; the straight path to the target crosses the C-obstacle
+    "time limit, slow",  # still getting closer, nothing in the way
+    "limit cycle",  # moving, but getting nowhere: C-obstacle cells near q come and go
+    "local minimum",  # standing still short of the target: the repulsion balances the pull
+)
+PROGRESS_WINDOW_S = 2.0  # an episode still gained PROGRESS_RAD over its last this long: not stuck
+PROGRESS_RAD = 0.05
+
+
+def _path_blocked(grid, occupied: np.ndarray, q: np.ndarray, target: np.ndarray) -> bool:
+    """Whether the straight joint-space segment from q to the target crosses an occupied cell."""
+    n = int(np.ceil(np.linalg.norm(target - q) / float(np.min(grid.step_rad)))) + 1
+    cells = {grid.nearest_cell(q + s * (target - q)) for s in np.linspace(0.0, 1.0, n + 1)}
+    return bool(occupied[list(cells)].any())
+
+
+def classify_end(env: gym.Env, path_rad: np.ndarray, success: bool, end: str = "") -> dict:
+    """What ended an episode (one of END_KINDS) from its joint path and the env at its
+    end (before the next reset), with the facts the kind rests on."""
     base = env.unwrapped
-    policy = BaselinePolicy(env)
-    obs, info = env.reset(seed=seed)
-    path = [base.robot.q.copy()]
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
-        path.append(base.robot.q.copy())
-        if terminated or truncated:
-            break
-    if info["is_success"]:
-        return None
-    path = np.array(path)
-    last = path[-int(2.0 / base.dt) :]
     target = base.task.target_rad
-    if np.linalg.norm(last[0] - target) - np.linalg.norm(last[-1] - target) >= 0.05:
-        return None  # still getting closer when time ran out: slow, not stuck
-    q = path[-1]
+    facts = {"kind": "success", "grey_fraction": math.nan, "target_clearance_m": math.nan}
+    if success:
+        return facts
+    if end == "physics_blowup":
+        return {**facts, "kind": "physics blowup"}
+    q = path_rad[-1]
+    last = path_rad[-max(int(PROGRESS_WINDOW_S / base.dt), 1) :]
     grid, occupied = base.perception.grid, base.perception.cobstacle.full_map()
     cells = grid.neighbourhood(q, NEIGHBOURHOOD_RAD)
     grey = float(occupied[cells].mean()) if len(cells) else 0.0
-    if np.ptp(last, axis=0).max() > 0.05:
-        kind = "limit cycle"  # moving, but getting nowhere: C-obstacle cells near q come and go
-    elif grey >= GREY_NEIGHBOURHOOD:
-        kind = "grey neighbourhood"  # q sits in the grey area: repulsion from every side
-    else:
-        kind = "local minimum"  # the repulsion balances the pull to the target
+    people = people_geometry(base.sim, {b: p.part for b, p in base.people.part_of_body.items()}, base.people.body_ids)
+    clearance = float(arm_people_distance_m(base.robot.kinematics, target, people, np.inf)[0])
+    facts = {**facts, "grey_fraction": grey, "target_clearance_m": clearance}
+    if clearance <= base.config.perception.margin_m:
+        return {**facts, "kind": "target occupied"}
+    if occupied[grid.nearest_cell(target)] or grey >= GREY_NEIGHBOURHOOD:
+        return {**facts, "kind": "target in the grey area"}
+    if np.linalg.norm(last[0] - target) - np.linalg.norm(last[-1] - target) >= PROGRESS_RAD:
+        blocked = _path_blocked(grid, occupied, q, target)
+        return {**facts, "kind": "time limit, person in the way" if blocked else "time limit, slow"}
+    return {**facts, "kind": "limit cycle" if np.ptp(last, axis=0).max() > 0.05 else "local minimum"}
+
+
+STUCK_KINDS = ("target occupied", "target in the grey area", "limit cycle", "local minimum")
+
+
+def stuck_episode(env: gym.Env, seed: int) -> dict | None:
+    """Run the baseline; if it ends stuck short of the target (one of STUCK_KINDS), what
+    the stuck state is; None if it reached the target or was still getting closer."""
+    base = env.unwrapped
+    recorder = PathRecorder()
+    row = run_episode(BaselinePolicy(env), env, seed, recorder)
+    path = recorder.path_rad
+    facts = classify_end(env, path, row["success"], row["end"])
+    if facts["kind"] not in STUCK_KINDS:
+        return None
+    grid = base.perception.grid
     return {
         "seed": seed,
-        "kind": kind,
-        "q_rad": q.round(3).tolist(),
+        **facts,
+        "q_rad": path[-1].round(3).tolist(),
         "target_rad": base.task.target_rad.round(3).tolist(),
-        "distance_to_target_rad": float(info["distance_to_target_rad"]),
-        "grey_fraction": grey,
-        "cforce_nm": np.round(info["cforce_nm"], 3).tolist(),
+        "distance_to_target_rad": row["final_distance_rad"],
+        "cforce_nm": np.round(recorder.last_info["cforce_nm"], 3).tolist(),
         "path_rad": path,
-        "occupied_cells": grid.centres(np.flatnonzero(occupied)),
+        "occupied_cells": grid.centres(np.flatnonzero(base.perception.cobstacle.full_map())),
         "frame": env.render(),
         "lower_rad": grid.lower_rad,
         "upper_rad": grid.upper_rad,
@@ -223,22 +280,25 @@ def hand_entering(case: tuple[float, float, float, str], scenarios_file: Path) -
     scenarios_file.write_text(yaml.safe_dump({"fig12": {"people": [fig12_hand(*case)]}}))
     cfg = {"people": {"scenario": "fig12", "scenarios_file": str(scenarios_file)}, "task": FIG12_TASK, "render": FIG12_VIEW}
     env = gym.make("SoftArmHRC-v0", config=cfg, render_mode="rgb_array")
-    base, policy = env.unwrapped, BaselinePolicy(env)
-    obs, info = env.reset(seed=0)
-    t, tip, distance, stiffness, force, frames, reached_s = [], [], [], [], [], {}, None
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+    base = env.unwrapped
+    t, tip, distance, stiffness, force, frames, last = [], [], [], [], [], {}, {}
+    reached: list[float] = []
+
+    def record(env_: gym.Env, obs, info: dict) -> None:
+        if base.elapsed_steps == 0:
+            return
         t.append(base.elapsed_steps * base.dt)
-        if reached_s is None and info["is_success"]:
-            reached_s = t[-1]
+        if not reached and info["is_success"]:
+            reached.append(t[-1])
         tip.append(base.robot.kinematics.points(base.robot.q)["tip"])
         distance.append(info["cartesian_distance_m"])
         stiffness.append(info["stiffness_nm_per_rad"] / base.robot.vsa.max_stiffness_nm_per_rad)
         force.append(info["peak_contact_force_n"])
         for s in [s for s in FIG12_FRAMES_S if s not in frames and t[-1] >= s - 1e-9]:
-            frames[s] = env.render()
-        if terminated or truncated:
-            break
+            frames[s] = env_.render()
+        last.update(info)
+
+    run_episode(BaselinePolicy(env), env, 0, record)
     env.close()
     return {
         "t_s": np.array(t),
@@ -247,9 +307,9 @@ def hand_entering(case: tuple[float, float, float, str], scenarios_file: Path) -
         "stiffness_fraction": np.array(stiffness),
         "force_n": np.array(force),
         "frames": frames,
-        "reached_s": reached_s,
-        "impact": info["episode_impact"],
-        "withdrawals": info["people_withdrawals"],
+        "reached_s": reached[0] if reached else None,
+        "impact": last["episode_impact"],
+        "withdrawals": last["people_withdrawals"],
     }
 
 

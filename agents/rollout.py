@@ -10,49 +10,19 @@ default residual mode its action is zero.
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass
 
 import gymnasium as gym
 import numpy as np
-from tqdm import tqdm
 
 import softarm_env  # noqa: F401  (registers the ids)
 from softarm_env.config import merge
 from softarm_env.names import CFORCE_VARIANTS, STIFFNESS_PRESETS
 
 from .baselines import BaselinePolicy, baseline_overrides
+from .episodes import run_episodes
 
 
-@dataclass
-class EpisodeMetrics:
-    seed: int
-    steps: int
-    success: bool
-    time_s: float
-    final_distance_rad: float
-    episode_return: float
-    impulse_ns: float
-    peak_force_n: float
-
-
-def run_episode(env: gym.Env, policy, seed: int) -> EpisodeMetrics:
-    obs, info = env.reset(seed=seed)
-    ret, impulse, peak, steps = 0.0, 0.0, 0.0, 0
-    while True:
-        action, _ = policy.predict(obs, deterministic=True)
-        obs, reward, terminated, truncated, info = env.step(action)
-        ret += reward
-        impulse += info["impulse_ns"]
-        peak = max(peak, info["peak_contact_force_n"])
-        steps += 1
-        if terminated or truncated:
-            break
-    return EpisodeMetrics(
-        seed, steps, bool(info["is_success"]), steps * env.unwrapped.dt, info["distance_to_target_rad"], ret, impulse, peak
-    )
-
-
-def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
+def main(argv: list[str] | None = None) -> list[dict]:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--config", default=None, help="YAML config (default: built-in defaults)")
     parser.add_argument("--episodes", type=int, default=5)
@@ -68,7 +38,7 @@ def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
     )
     env = gym.make("SoftArmHRC-v0", config=args.config, overrides=overrides)
     policy = BaselinePolicy(env)
-    results = [run_episode(env, policy, args.seed + i) for i in tqdm(range(args.episodes), desc="episodes")]
+    results = run_episodes(policy, env, range(args.seed, args.seed + args.episodes), progress="episodes")
     env.close()
     print(
         f"{'seed':>5} {'steps':>6} {'success':>8} {'time_s':>7} {'final_err_rad':>13} "
@@ -76,12 +46,12 @@ def main(argv: list[str] | None = None) -> list[EpisodeMetrics]:
     )
     for m in results:
         print(
-            f"{m.seed:>5} {m.steps:>6} {str(m.success):>8} {m.time_s:>7.2f} {m.final_distance_rad:>13.4f} "
-            f"{m.episode_return:>8.3f} {m.impulse_ns:>10.4f} {m.peak_force_n:>7.1f}"
+            f"{m['seed']:>5} {m['steps']:>6} {str(m['success']):>8} {m['time_s']:>7.2f} {m['final_distance_rad']:>13.4f} "
+            f"{m['episode_return']:>8.3f} {m['impulse_ns']:>10.4f} {m['peak_force_n']:>7.1f}"
         )
     print(
-        f"success rate {np.mean([m.success for m in results]):.2f}, mean time "
-        f"{np.mean([m.time_s for m in results]):.2f} s over {len(results)} episodes"
+        f"success rate {np.mean([m['success'] for m in results]):.2f}, mean time "
+        f"{np.mean([m['time_s'] for m in results]):.2f} s over {len(results)} episodes"
     )
     return results
 

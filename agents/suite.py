@@ -1,21 +1,27 @@
-"""Evaluate policies on the fixed, seeded held-out suite: a table (Markdown + CSV) and plots.
+"""Evaluate policies on the fixed, seeded held-out suite: paired tables (Markdown + CSV) and plots.
 
     python -m agents.suite --policy baseline --policy models/ppo_residual.zip
+    python -m agents.suite --policy baseline --policy privileged --episodes 200 --out results/suite_200
     python -m agents.suite --policy baseline:pd:cf_vstb --policy random --episodes 20 --out results/suite_x
 
 Policies: `baseline` (the env's configured baseline: the zero residual), `baseline:<cforce>:
-<stiffness preset>` (another combination), `zero` (the zero residual, = baseline), `random`,
-or an SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` of the same name
-next to it, e.g. models/ppo_residual.yaml, or the run folder's env.yaml, unless
---env-config is given).
+<stiffness preset>` (another combination; `baseline:none:max` is no avoidance at all),
+`privileged` (the baseline fed the geometric C-obstacle of the people, no camera:
+`perception.source: ground_truth`), `zero` (the zero residual, = baseline), `random`, or an
+SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` of the same name next to
+it, e.g. models/ppo_residual.yaml, or the run folder's env.yaml, unless --env-config is given).
 
-The suite: episodes drawn from the training distribution (`people.scenario: random`) with
-seeds 2,000,000 + i (training and its held-out checks use other seeds), plus the named
-scenarios of the library, each with seeded random start and target; 8 s per episode. Per
-policy: success rate, time to target (successful episodes), peak force, impulse, the share
-of episodes with a force-limit violation, and cost, as mean and 95 % confidence interval
-(normal approximation, 1.96 standard errors) over episodes. Existing output files are never
-overwritten unless --overwrite is given.
+The suite (agents/episodes.py `cases`): episodes drawn from the training distribution
+(`people.scenario: random`) with seeds 2,000,000 + i, plus the named scenarios of the
+library (seeds 3,000,000 + 100 k + j), each with seeded random start and target; 8 s per
+episode. `--split validation` runs the validation episodes instead (seeds 1,000,000 + i and
+1,500,000 + 100 k + j; training selects models on these), never the same as the test
+suite's. Every policy runs the same episodes. Per policy: success rate, time to target
+(successful episodes), peak force, impulse, the share of episodes with a force-limit
+violation, and cost, as mean and 95 % Student t interval over episodes; then, against the
+--baseline (default the first policy), the paired differences (policy - baseline per
+episode) of success, impulse, peak force and time to target with 95 % Student t intervals.
+Existing output files are never overwritten unless --overwrite is given.
 """
 
 from __future__ import annotations
@@ -23,47 +29,42 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
-from tqdm import tqdm
 
 import softarm_env  # noqa: F401
-from softarm_env.config import ConfigError, EnvConfig, config_to_dict, load_config, merge
+from softarm_env.config import ConfigError, EnvConfig, load_config
 
 from .baselines import BaselinePolicy, baseline_overrides
-from .training import load_model, run_episodes
-
-NAMED = (
-    "static_hand",
-    "hand_approach_slow",
-    "hand_approach_fast",
-    "person_pass_through",
-    "reach_and_retreat",
-    "random_waypoints",
-    "hand_clamp",
+from .episodes import (
+    EPISODE_S,
+    METRICS,
+    NAMED,
+    SPLIT_SEEDS,
+    Case,
+    cases,
+    evaluate,
+    paired_differences,
+    paired_table,
+    summarise,
+    summary_table,
 )
-RANDOM_SEED0, NAMED_SEED0 = 2_000_000, 3_000_000
-EPISODE_S = 8.0
-METRICS = ("success", "time_to_target_s", "peak_force_n", "impulse_ns", "violation", "cost")
+from .training import load_model
+
+__all__ = ["EPISODE_S", "METRICS", "NAMED", "Case", "cases", "evaluate", "load_policy", "suite", "summarise", "main"]
+RANDOM_SEED0, NAMED_SEED0 = SPLIT_SEEDS["test"]
+OUTPUTS = ("suite.md", "suite.csv", "paired.csv", "episodes.csv", "impulse_vs_time.png", "per_scenario.png")
 
 
-@dataclass(frozen=True)
-class Case:
-    scenario: str  # "random" or a named scenario
-    seed: int
-
-
-def suite(random_episodes: int = 40, per_named: int = 3) -> list[Case]:
-    """The held-out suite's episodes."""
-    cases = [Case("random", RANDOM_SEED0 + i) for i in range(random_episodes)]
-    cases += [Case(name, NAMED_SEED0 + 100 * k + j) for k, name in enumerate(NAMED) for j in range(per_named)]
-    return cases
+def suite(random_episodes: int = 40, per_named: int = 3, split: str = "test") -> list[Case]:
+    """The held-out suite's episodes (the test split; "validation" for model selection)."""
+    return cases(split, random_episodes, per_named)
 
 
 class RandomPolicy:
+    """Uniform random actions in [-1, 1]^6 (seeded)."""
+
     def __init__(self, seed: int = 0) -> None:
         self.rng = np.random.default_rng(seed)
 
@@ -75,89 +76,57 @@ def load_policy(spec: str, env_cfg: EnvConfig):
     """(policy, env config to run it in) for a policy spec (see module docstring)."""
     if spec in ("baseline", "zero"):
         return BaselinePolicy(env_cfg), env_cfg
+    if spec == "privileged":
+        cfg = load_config(env_cfg, {"perception": {"source": "ground_truth"}})
+        return BaselinePolicy(cfg), cfg
     if spec.startswith("baseline:"):
-        _, cforce, stiffness = spec.split(":")
-        cfg = load_config(env_cfg, baseline_overrides(cforce, stiffness))
+        parts = spec.split(":")
+        if len(parts) != 3:
+            raise SystemExit(f"--policy {spec!r}: write baseline:<cforce>:<stiffness preset>")
+        try:
+            cfg = load_config(env_cfg, baseline_overrides(parts[1], parts[2]))
+        except ValueError as exc:
+            raise SystemExit(f"--policy {spec!r}: {exc}") from None
         return BaselinePolicy(cfg), cfg
     if spec == "random":
         return RandomPolicy(), env_cfg
     path = Path(spec)
     if path.suffix != ".zip" or not path.is_file():
-        raise SystemExit(f"--policy {spec!r}: not baseline[:cforce:stiffness], zero, random or an existing .zip")
+        raise SystemExit(f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, random or an existing .zip")
     try:
         return load_model(path), env_cfg
     except ValueError as exc:
         raise SystemExit(f"--policy {spec!r}: {exc}") from None
 
 
-def evaluate(policy, env_cfg: EnvConfig, cases: list[Case], name: str = "", episode_s: float = EPISODE_S) -> list[dict]:
-    """One row per case: the episode metrics of `policy` (episodes of episode_s)."""
-    rows = []
-    by_scenario: dict[str, list[Case]] = {}
-    for case in cases:
-        by_scenario.setdefault(case.scenario, []).append(case)
-    with tqdm(total=len(cases), desc=f"suite {name}".strip()) as bar:
-        for scenario, group in by_scenario.items():
-            cfg = merge(config_to_dict(env_cfg), {"people": {"scenario": scenario}, "task": {"time_limit_s": episode_s}})
-            env = gym.make("SoftArmHRC-v0", config=cfg)
-            for row in run_episodes(policy, env, [c.seed for c in group]):
-                row["suite_scenario"] = scenario if scenario != "random" else f"random:{row['scenario']}"
-                row["time_to_target_s"] = row["time_s"] if row["success"] else np.nan
-                rows.append(row)
-                bar.update(1)
-            env.close()
-    return rows
-
-
-def summarise(rows: list[dict]) -> dict[str, tuple[float, float]]:
-    """metric -> (mean, 95 % CI half-width) over episodes (time to target: successes only)."""
-    out = {}
-    for m in METRICS:
-        x = np.array([float(r[m]) for r in rows], dtype=float)
-        x = x[np.isfinite(x)]
-        half = 1.96 * x.std(ddof=1) / np.sqrt(len(x)) if len(x) > 1 else np.nan
-        out[m] = (float(x.mean()) if len(x) else np.nan, float(half))
-    return out
-
-
-def write_table(results: dict[str, list[dict]], out: Path) -> str:
-    """Markdown and CSV tables of the summaries; returns the Markdown."""
-    header = [
-        "policy",
-        "episodes",
-        "success rate",
-        "time to target (s)",
-        "peak force (N)",
-        "impulse (N s)",
-        "episodes with a force-limit violation",
-        "cost",
-    ]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+def write_table(results: dict[str, list[dict]], out: Path, baseline: str | None = None) -> str:
+    """suite.md (the summary table, and the paired table against `baseline` if given),
+    suite.csv, paired.csv and episodes.csv in `out`; returns the Markdown."""
     with (out / "suite.csv").open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["policy", "episodes"] + [f"{m}_{k}" for m in METRICS for k in ("mean", "ci95")])
         for name, rows in results.items():
             s = summarise(rows)
             w.writerow([name, len(rows)] + [f"{v:.6g}" for m in METRICS for v in s[m]])
-            cells = [f"{s[m][0]:.3f} ± {s[m][1]:.3f}" for m in METRICS]
-            lines.append(f"| {name} | {len(rows)} | " + " | ".join(cells) + " |")
-    md = "\n".join(lines)
-    (out / "suite.md").write_text(
-        md + "\n\n95 % confidence intervals: 1.96 standard errors over episodes; time to target over successful episodes.\n"
-    )
+    md = summary_table(results)
+    notes = "95 % intervals: Student t over episodes; time to target over successful episodes."
+    if baseline is not None and len(results) > 1:
+        md += f"\n\nPaired against {baseline} (policy - baseline, the same episodes):\n\n" + paired_table(results, baseline)
+        notes += (
+            " Paired: mean [95 % Student t interval] of the per-episode differences; time to target over"
+            " the episodes both finished."
+        )
+        with (out / "paired.csv").open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["policy", "baseline", "metric", "episodes", "mean", "low95", "high95"])
+            for name, rows in results.items():
+                if name != baseline:
+                    for m, d in paired_differences(rows, results[baseline]).items():
+                        w.writerow([name, baseline, m, d.n, f"{d.mean:.6g}", f"{d.low:.6g}", f"{d.high:.6g}"])
+    (out / "suite.md").write_text(md + "\n\n" + notes + "\n")
     with (out / "episodes.csv").open("w", newline="") as fh:
-        keys = [
-            "policy",
-            "suite_scenario",
-            "seed",
-            "success",
-            "time_s",
-            "time_to_target_s",
-            "impulse_ns",
-            "peak_force_n",
-            "violation",
-            "cost",
-        ]
+        keys = ["policy", "suite_scenario", "seed", "success", "steps", "time_s", "time_to_target_s"]
+        keys += ["impulse_ns", "peak_force_n", "contact", "violation", "cost", "end"]
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         for name, rows in results.items():
@@ -215,6 +184,8 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     parser.add_argument("--env-config", default=None, help="env config YAML (default: the model's .yaml, else the defaults)")
     parser.add_argument("--episodes", type=int, default=40, help="episodes from the random distribution")
     parser.add_argument("--per-named", type=int, default=3, help="episodes per named scenario")
+    parser.add_argument("--split", choices=tuple(SPLIT_SEEDS), default="test", help="test: the held-out suite (default)")
+    parser.add_argument("--baseline", default=None, help="the policy the others are paired against (default: the first)")
     parser.add_argument("--out", type=Path, default=Path("results") / "suite")
     parser.add_argument("--overwrite", action="store_true")
     args = parser.parse_args(argv)
@@ -223,15 +194,12 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
             raise SystemExit(f"{flag} {value}: must be 0 or more")
     if args.episodes + args.per_named == 0:
         raise SystemExit("--episodes 0 and --per-named 0: the suite would have no episodes")
-    if args.out.exists() and not args.out.is_dir():
-        raise SystemExit(f"--out {str(args.out)!r} is a file, not a folder")
-    blocker = next((p for p in args.out.parents if p.exists() and not p.is_dir()), None)
-    if blocker is not None:
-        raise SystemExit(f"--out {str(args.out)!r}: {str(blocker)!r} is a file, so the folder cannot be made there")
-    outputs = [args.out / f for f in ("suite.md", "suite.csv", "episodes.csv", "impulse_vs_time.png", "per_scenario.png")]
-    existing = [str(p) for p in outputs if p.exists()]
-    if existing and not args.overwrite:
-        raise SystemExit(f"refusing to overwrite {', '.join(existing)}; pass --overwrite or another --out")
+    if len(set(args.policy)) != len(args.policy):
+        raise SystemExit(f"--policy {args.policy}: a policy is given twice")
+    baseline = args.baseline or args.policy[0]
+    if baseline not in args.policy:
+        raise SystemExit(f"--baseline {baseline!r} is not one of the --policy values {args.policy}")
+    check_out(args.out, OUTPUTS, args.overwrite)
     env_path = args.env_config or next(
         (
             str(c)
@@ -244,21 +212,33 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     )
     try:
         env_cfg = load_config(env_path)
-    except ConfigError as exc:
+        suite_cases = suite(args.episodes, args.per_named, args.split)
+    except (ConfigError, ValueError) as exc:
         raise SystemExit(str(exc)) from None
-    cases = suite(args.episodes, args.per_named)
     policies = {spec: load_policy(spec, env_cfg) for spec in args.policy}  # every policy checked before any episode
-    results = {spec: evaluate(policy, cfg, cases, spec) for spec, (policy, cfg) in policies.items()}
+    results = {spec: evaluate(policy, cfg, suite_cases, spec) for spec, (policy, cfg) in policies.items()}
     args.out.mkdir(parents=True, exist_ok=True)
-    md = write_table(results, args.out)
+    md = write_table(results, args.out, baseline)
     plot(results, args.out)
     print(md)
     print(
-        f"env config: {env_path or 'defaults'}; wrote {args.out}/suite.md, suite.csv, episodes.csv, "
-        f"impulse_vs_time.png, per_scenario.png"
+        f"{args.split} split, {len(suite_cases)} episodes per policy; env config: {env_path or 'defaults'}; wrote {args.out}/"
     )
-    print(f"reproduce: python -m agents.suite {' '.join(sys.argv[1:])}")
+    print(f"reproduce: python -m agents.suite {' '.join(sys.argv[1:] if argv is None else argv)}")
     return results
+
+
+def check_out(out: Path, outputs: tuple[str, ...], overwrite: bool) -> None:
+    """Exit, before any episode, if `out` is a file or lies below one, or if it holds one
+    of `outputs` and overwrite is not given."""
+    if out.exists() and not out.is_dir():
+        raise SystemExit(f"--out {str(out)!r} is a file, not a folder")
+    blocker = next((p for p in out.parents if p.exists() and not p.is_dir()), None)
+    if blocker is not None:
+        raise SystemExit(f"--out {str(out)!r}: {str(blocker)!r} is a file, so the folder cannot be made there")
+    existing = [str(out / f) for f in outputs if (out / f).exists()]
+    if existing and not overwrite:
+        raise SystemExit(f"refusing to overwrite {', '.join(existing)}; pass --overwrite or another --out")
 
 
 if __name__ == "__main__":

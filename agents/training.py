@@ -3,7 +3,9 @@ vectorised envs, callbacks. `train.py` is the CLI over `train(config, run_dir)`.
 
 A run folder holds: `train.yaml` (the training config it ran), `env.yaml` (the exact env
 config, loadable as `config=`), `tb/` (TensorBoard logs), `checkpoints/`, `eval.csv` (the
-held-out evaluations), `best_model.zip` (best on the selection rule) and `final_model.zip`.
+checks on the suite's validation split, with paired differences against the baseline),
+`selection.json`, `best_model.zip` (best on the selection rule; a run shorter than
+eval_freq_steps is checked at its end, so it always exists) and `final_model.zip`.
 """
 
 from __future__ import annotations
@@ -18,9 +20,9 @@ from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
-from softarm_env.config import EnvConfig, Settings, config_to_dict, load_config, merge, read_yaml, validate
+from softarm_env.config import ConfigError, EnvConfig, Settings, config_to_dict, load_config, merge, read_yaml, validate
 
 ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
 
@@ -39,6 +41,11 @@ class PPOParams(Settings):
     # a small initial action noise: the residual starts at the baseline and explores near it
     log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
     net_arch: tuple[int, ...] = (64, 64)
+    # generalised state-dependent exploration: the noise is a function of the state, so at a
+    # standing (stuck) state it is a steady push rather than white noise; resampled every
+    # sde_sample_freq steps (-1: once per rollout)
+    use_sde: bool = False
+    sde_sample_freq: int = Field(-1, ge=-1)
 
 
 class SACParams(Settings):
@@ -62,10 +69,13 @@ class TrainConfig(Settings):
     # env config: a YAML path ("" = defaults) and overrides on top (scenario distribution, reward, ...)
     env_config: str = ""
     env: dict[str, Any] = {}
-    # held-out evaluation: the training distribution with other seeds
+    # model selection on the suite's validation split (agents/episodes.py `cases`; never the
+    # test suite's seeds): eval_episodes of the training distribution plus eval_per_named of
+    # each named scenario, episodes of eval_episode_s as in the suite, every eval_freq_steps
     eval_freq_steps: int = Field(25_000, ge=1)
-    eval_episodes: int = Field(40, ge=1)
-    eval_seed: int = Field(1_000_000, ge=0)
+    eval_episodes: int = Field(40, ge=0)
+    eval_per_named: int = Field(1, ge=0, le=100)
+    eval_episode_s: float = Field(8.0, gt=0.0, le=600.0)
     # best-model selection: the lowest mean impulse among evaluations whose success rate is
     # at least the baseline's minus this; if none, the highest success rate
     success_tolerance: float = Field(0.05, ge=0.0, le=1.0)
@@ -77,6 +87,12 @@ class TrainConfig(Settings):
     sac: SACParams = SACParams()
     progress_bar: bool = True
 
+    @model_validator(mode="after")
+    def _some_eval_episodes(self) -> TrainConfig:
+        if self.eval_episodes + self.eval_per_named == 0:
+            raise ValueError("eval_episodes and eval_per_named are both 0: model selection would have no episodes")
+        return self
+
     def env_config_model(self) -> EnvConfig:
         """The exact env config the run trains on (raises ConfigError naming bad keys)."""
         return load_config(self.env_config or None, self.env or None)
@@ -86,6 +102,13 @@ def load_train_config(path: str | os.PathLike | None, overrides: dict | None = N
     """TrainConfig from a YAML file (None = defaults) with overrides; the env config is
     checked too, so a bad config fails before training starts."""
     data = {} if path is None else (read_yaml(path, "training config") or {})
+    if "eval_seed" in data:  # older configs: the validation split now fixes the seeds
+        if data["eval_seed"] != 1_000_000:
+            raise ConfigError(
+                f"eval_seed = {data['eval_seed']} is no longer a setting: model selection runs the suite's "
+                "validation split (agents/episodes.py SPLIT_SEEDS); remove the key"
+            )
+        data = {k: v for k, v in data.items() if k != "eval_seed"}
     where = f"training config {os.fspath(path)!r}" if path else "training config"
     cfg = validate(TrainConfig, merge(data, overrides or {}), where)
     cfg.env_config_model()
@@ -149,144 +172,126 @@ def load_model(path: str | os.PathLike):
     return model
 
 
-def run_episodes(policy, env: gym.Env, seeds: list[int]) -> list[dict]:
-    """Episodes of `policy` (SB3 predict()) on `env`, one per seed: success, time (s),
-    impulse (N s), peak force (N), cost, scenario kind."""
-    out = []
-    for seed in seeds:
-        obs, info = env.reset(seed=seed)
-        kind = info.get("scenario", "")
-        steps, impulse, peak, cost = 0, 0.0, 0.0, 0.0
-        while True:
-            action, _ = policy.predict(obs, deterministic=True)
-            obs, _, terminated, truncated, info = env.step(action)
-            steps += 1
-            impulse += info["impulse_ns"]
-            peak = max(peak, info["peak_contact_force_n"])
-            cost += info["cost"]
-            if terminated or truncated:
-                break
-        out.append(
-            {
-                "seed": seed,
-                "scenario": kind,
-                "success": bool(info["is_success"]),
-                "time_s": steps * env.unwrapped.dt,
-                "impulse_ns": impulse,
-                "peak_force_n": peak,
-                "cost": cost,
-                "violation": cost > 0,
-            }
-        )
-    return out
-
-
 IMPULSE_TIE_NS = 0.05  # mean impulses closer than this count as equal in model selection
+# eval.csv's columns after timesteps: the suite's metrics (means over the validation episodes),
+# then the paired differences against the baseline's episodes (mean and 95 % t interval)
+EVAL_COLUMNS = ("success", "time_to_target_s", "impulse_ns", "peak_force_n", "contact")
+PAIRED_COLUMNS = tuple(f"d_{m}_{k}" for m in ("success", "impulse_ns") for k in ("mean", "low95", "high95"))
 
 
 def selection_key(summary: dict, baseline_success: float, tolerance: float) -> tuple:
-    """Model selection order (larger is better): first a success rate within `tolerance`
-    of the baseline's; among those, the lower mean impulse (to IMPULSE_TIE_NS), then the
-    higher success rate, then the shorter mean time; otherwise the higher success rate."""
-    ok = summary["success_rate"] >= baseline_success - tolerance
+    """Model selection order (larger is better) on the suite's metrics (`episodes.means`):
+    first a success rate within `tolerance` of the baseline's; among those, the lower mean
+    impulse (to IMPULSE_TIE_NS), then the higher success rate, then the shorter time to
+    target; otherwise the higher success rate."""
+    ok = summary["success"] >= baseline_success - tolerance
     if not ok:
-        return (False, summary["success_rate"])
-    return (True, -round(summary["mean_impulse_ns"] / IMPULSE_TIE_NS), summary["success_rate"], -summary["mean_time_s"])
+        return (False, summary["success"])
+    time_s = summary["time_to_target_s"]
+    return (
+        True,
+        -round(summary["impulse_ns"] / IMPULSE_TIE_NS),
+        summary["success"],
+        -time_s if np.isfinite(time_s) else -np.inf,
+    )
+
+
+def validation_cases(cfg: TrainConfig) -> list:
+    """The validation episodes model selection runs (disjoint from the test suite's)."""
+    from .episodes import cases
+
+    return cases("validation", cfg.eval_episodes, cfg.eval_per_named)
 
 
 class SafetyEvalCallback:
-    """Every eval_freq steps: the deterministic policy on held-out episodes; keeps the best
-    model by impulse subject to success (see TrainConfig.success_tolerance) and writes a
-    row to eval.csv. Built lazily as an SB3 callback (see `make`)."""
+    """Every eval_freq steps: the deterministic policy on the validation episodes (the
+    suite's runner and metrics); keeps the best model by impulse subject to success (see
+    TrainConfig.success_tolerance) and writes a row to eval.csv, with the paired differences
+    against the baseline's episodes. A run that ends before its first check is checked at
+    its end, so best_model.zip always exists. Built lazily as an SB3 callback (`make`)."""
 
     @staticmethod
     def make(env_cfg: EnvConfig, cfg: TrainConfig, run_dir: Path):
         from stable_baselines3.common.callbacks import BaseCallback
 
         from .baselines import BaselinePolicy
+        from .episodes import evaluate, means, paired_differences
+
+        def check(policy, name: str) -> list[dict]:
+            return evaluate(policy, env_cfg, validation_cases(cfg), name, cfg.eval_episode_s, progress=False)
 
         class _Callback(BaseCallback):
             def _on_training_start(self) -> None:
-                self.env = gym.make(ENV_ID, config=config_to_dict(env_cfg))
-                self.seeds = [cfg.eval_seed + i for i in range(cfg.eval_episodes)]
                 self.selection = run_dir / "selection.json"
                 self.csv = run_dir / "eval.csv"
                 f = cfg.eval_freq_steps
                 self.next_eval = (self.model.num_timesteps // f + 1) * f
                 if self.selection.exists():  # resumed: the baseline and the best so far carry over
                     saved = json.loads(self.selection.read_text())
-                    self.baseline, self.best = saved["baseline"], saved.get("best_summary")
-                    if self.best is None and saved.get("best"):
-                        warnings.warn(
-                            f"{self.selection} is from an older version (no best_summary): the next "
-                            "held-out check becomes the best model",
-                            UserWarning,
-                        )
-                    return
-                self.baseline = _summary(run_episodes(BaselinePolicy(env_cfg), self.env, self.seeds))
-                self.best = None
+                    if "baseline_episodes" in saved:
+                        self.baseline_rows, self.best = saved["baseline_episodes"], saved.get("best_summary")
+                        self.baseline = means(self.baseline_rows)
+                        return
+                    warnings.warn(
+                        f"{self.selection} is from an older version (other metrics): the baseline is checked again "
+                        "and the next check becomes the best model",
+                        UserWarning,
+                    )
+                self.baseline_rows = check(BaselinePolicy(env_cfg), "baseline")
+                self.baseline, self.best = means(self.baseline_rows), None
                 self._save_selection()
                 with self.csv.open("w", newline="") as fh:
                     w = csv.writer(fh)
-                    w.writerow(
-                        ["timesteps", "success_rate", "mean_time_s", "mean_impulse_ns", "mean_peak_n", "wall_s", "best"]
-                    )
-                    w.writerow([0, *self._row(self.baseline), round(time.time() - T0, 1), "baseline"])
+                    w.writerow(["timesteps", *EVAL_COLUMNS, *PAIRED_COLUMNS, "wall_s", "best"])
+                    w.writerow([0, *self._row(self.baseline_rows), round(time.time() - T0, 1), "baseline"])
 
             def _save_selection(self) -> None:
-                self.selection.write_text(json.dumps({"baseline": self.baseline, "best_summary": self.best}))
+                data = {"baseline": self.baseline, "best_summary": self.best, "baseline_episodes": self.baseline_rows}
+                self.selection.write_text(json.dumps(data, default=float))
 
-            def _row(self, s: dict) -> list:
-                return [
-                    round(s["success_rate"], 4),
-                    round(s["mean_time_s"], 4),
-                    round(s["mean_impulse_ns"], 5),
-                    round(s["mean_peak_n"], 3),
-                ]
+            def _row(self, rows: list[dict]) -> list:
+                s = means(rows)
+                d = paired_differences(rows, self.baseline_rows)
+                paired = [getattr(d[m], k) for m in ("success", "impulse_ns") for k in ("mean", "low", "high")]
+                return [round(float(s[m]), 5) for m in EVAL_COLUMNS] + [round(float(x), 5) for x in paired]
 
             def _on_step(self) -> bool:
-                if self.num_timesteps < self.next_eval:
-                    return True
-                self.next_eval += cfg.eval_freq_steps
+                if self.num_timesteps >= self.next_eval:
+                    self.next_eval += cfg.eval_freq_steps
+                    self._check()
+                return True
+
+            def _check(self) -> None:
                 vecnorm = self.model.get_vec_normalize_env()
                 policy = self.model if vecnorm is None else NormalizedPolicy(self.model, vecnorm)
-                s = _summary(run_episodes(policy, self.env, self.seeds))
+                rows = check(policy, f"check at {self.num_timesteps}")
+                s = means(rows)
 
                 def key(summary: dict) -> tuple:
-                    return selection_key(summary, self.baseline["success_rate"], cfg.success_tolerance)
+                    return selection_key(summary, self.baseline["success"], cfg.success_tolerance)
 
                 better = self.best is None or key(s) > key(self.best)
                 if better:
-                    self.best = s
+                    self.best = {**s, "timesteps": self.num_timesteps}
                     self.model.save(run_dir / "best_model.zip")
                     if vecnorm is not None:
                         vecnorm.save(stats_path(run_dir / "best_model.zip"))
                     self._save_selection()
                 for name, value in s.items():
-                    self.logger.record(f"heldout/{name}", value)
+                    self.logger.record(f"validation/{name}", value)
                 with self.csv.open("a", newline="") as fh:
                     csv.writer(fh).writerow(
-                        [self.num_timesteps, *self._row(s), round(time.time() - T0, 1), "yes" if better else ""]
+                        [self.num_timesteps, *self._row(rows), round(time.time() - T0, 1), "yes" if better else ""]
                     )
-                return True
 
             def _on_training_end(self) -> None:
-                self.env.close()
+                if not (run_dir / "best_model.zip").is_file():  # shorter than eval_freq_steps: check the end
+                    self._check()
 
         return _Callback()
 
 
 T0 = time.time()
-
-
-def _summary(rows: list[dict]) -> dict:
-    success = [r for r in rows if r["success"]]
-    return {
-        "success_rate": len(success) / len(rows),
-        "mean_time_s": float(np.mean([r["time_s"] for r in rows])),
-        "mean_impulse_ns": float(np.mean([r["impulse_ns"] for r in rows])),
-        "mean_peak_n": float(np.mean([r["peak_force_n"] for r in rows])),
-    }
 
 
 def build_model(cfg: TrainConfig, vec, run_dir: Path):
@@ -308,6 +313,8 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path):
             clip_range=p.clip_range,
             target_kl=p.target_kl,
             ent_coef=p.ent_coef,
+            use_sde=p.use_sde,
+            sde_sample_freq=p.sde_sample_freq,
             seed=cfg.seed,
             device="cpu",
             tensorboard_log=tb,
@@ -406,23 +413,27 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     return final
 
 
+OLD_EVAL_NAMES = {"success_rate": "success", "mean_impulse_ns": "impulse_ns"}  # eval.csv before the validation split
+
+
 def plot_run(run_dir: Path, out: Path | None = None) -> Path:
-    """learning_curve.png of a run: the held-out checks (success rate, mean impulse, mean
-    time) against training steps, the baseline as a dashed line."""
+    """learning_curve.png of a run: the validation checks (success rate, mean impulse, time
+    to target) against training steps, the baseline as a dashed line."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = list(csv.DictReader((Path(run_dir) / "eval.csv").open()))
+    rows = [{OLD_EVAL_NAMES.get(k, k): v for k, v in r.items()} for r in csv.DictReader((Path(run_dir) / "eval.csv").open())]
     base = next(r for r in rows if r["best"] == "baseline")
     rows = [r for r in rows if r["best"] != "baseline"]
     steps = [int(r["timesteps"]) for r in rows]
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    time_key = "time_to_target_s" if "time_to_target_s" in base else "mean_time_s"
     for ax, key, label in zip(
         axes,
-        ("success_rate", "mean_impulse_ns", "mean_time_s"),
-        ("success rate", "mean impulse (N s)", "mean episode time (s)"),
+        ("success", "impulse_ns", time_key),
+        ("success rate", "mean impulse (N s)", "time to target (s)" if time_key == "time_to_target_s" else "episode time (s)"),
     ):
         ax.plot(steps, [float(r[key]) for r in rows], "o-", label="residual policy")
         ax.axhline(float(base[key]), ls="--", color="k", label="baseline")
@@ -432,7 +443,7 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
         ax.set_xlabel("training steps")
         ax.set_title(label)
     axes[0].legend(fontsize=8)
-    fig.suptitle(f"held-out checks of {run_dir}")
+    fig.suptitle(f"validation checks of {run_dir}")
     fig.tight_layout()
     out = out or Path(run_dir) / "learning_curve.png"
     fig.savefig(out, dpi=110)

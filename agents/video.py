@@ -21,6 +21,7 @@ import numpy as np
 import softarm_env  # noqa: F401
 from softarm_env.config import config_to_dict, load_config, merge
 
+from .episodes import run_episode
 from .suite import load_policy
 
 STRIP_FRAMES = 4  # frames in a .png strip
@@ -45,16 +46,13 @@ def record(
         render_mode="rgb_array",
         config=merge(config_to_dict(cfg), {"people": {"scenario": scenario}, "task": {"time_limit_s": seconds}}),
     )
-    obs, _ = env.reset(seed=seed)
-    frames = [env.render()]
-    steps = 0
-    while True:
-        obs, _, terminated, truncated, _ = env.step(policy.predict(obs, deterministic=True)[0])
-        steps += 1
-        if steps % every == 0:
-            frames.append(env.render())
-        if terminated or truncated:
-            break
+    frames = []
+
+    def keep(env_: gym.Env, obs, info: dict) -> None:
+        if env_.unwrapped.elapsed_steps % every == 0:  # the reset's frame, then every n-th step
+            frames.append(env_.render())
+
+    run_episode(policy, env, seed, keep)
     env.close()
     fps = max(1, round(1.0 / (cfg.sim.control_dt_s * every)))
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -432,6 +432,9 @@ class PerceptionConfig(Settings):
     """Cameras, the C-space grid and the C-obstacle from depth maps."""
 
     enabled: bool = True
+    # "cameras": the C-obstacle from the depth maps; "ground_truth": the people's geometric
+    # C-obstacle at every step, no camera (a privileged reference: world/ground_truth.py)
+    source: Literal["cameras", "ground_truth"] = "cameras"
     # Two cameras on either side of the workspace (one is the paper's set-up; a second one
     # covers more of what the first cannot see, the paper's future work).
     cameras: tuple[CameraConfig, ...] = (CameraConfig(), CameraConfig(position_m=(1.2, 1.5, 1.3)))

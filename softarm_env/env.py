@@ -11,6 +11,7 @@ The env owns its time limit (task.time_limit_s); the registry adds no TimeLimit 
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import gymnasium as gym
@@ -28,6 +29,7 @@ from .sensors import NO_PERCEPT_INFO, Percept, SensingPipeline
 from .sim import PhysicsClient
 from .task import PointToPointTask
 from .world import People, load_scenario
+from .world.ground_truth import GroundTruthPerception
 
 
 class SoftArmHRCEnv(gym.Env, EzPickle):
@@ -70,7 +72,9 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             kin.reach_sphere(),
         )
         self.perception = (
-            SensingPipeline(self.sim, cfg.perception, kin, keep_depth_frames=cfg.observation.include_depth_image)
+            (SensingPipeline if cfg.perception.source == "cameras" else partial(GroundTruthPerception, self.people))(
+                self.sim, cfg.perception, kin, keep_depth_frames=cfg.observation.include_depth_image
+            )
             if cfg.perception.enabled
             else None
         )

@@ -14,8 +14,11 @@ env:                      # overrides on top
     impulse_weight_per_ns: 10.0
     time_penalty_per_s: 1.0
 eval_freq_steps: 25000
+# model selection on the suite's validation split (seeds disjoint from the test suite's):
+# 40 episodes of the training distribution + 1 of each of the 7 named scenarios, 8 s each
 eval_episodes: 40
-eval_seed: 1000000
+eval_per_named: 1
+eval_episode_s: 8.0
 success_tolerance: 0.05
 checkpoint_freq_steps: 50000
 normalize: false         # true: VecNormalize of observations and rewards (statistics saved with each model)

@@ -1,0 +1,205 @@
+"""The headroom of a residual, measured on the held-out suite before any training: the
+baseline, no avoidance at all, and a privileged reference (the same baseline fed the
+people's geometric C-obstacle, no camera), paired against the baseline, and every episode
+the baseline fails, classified.
+
+    python -m agents.headroom --episodes 200 --out results/headroom
+    python -m agents.headroom --episodes 200 --out results/headroom --resume      # after an interruption
+
+Rows (agents.suite policy specs): `baseline` (C-force + CF-VST from the depth maps),
+`baseline:none:max` (no C-force, full stiffness: no avoidance) and `privileged`
+(`perception.source: ground_truth`). Every policy runs the same test-split episodes
+(agents/episodes.py `cases`). Each episode that does not reach the target is classified
+(agents/paper.py `classify_end`): target occupied, target in the grey area, time limit with
+a person in the way, time limit while slow, limit cycle, local minimum, physics blow-up.
+
+Writes `headroom.md` (the tables), `headroom.json` (summaries, paired differences,
+classes) and `episodes_<policy>.jsonl` (one line per finished episode, which --resume
+reads back; a resume from another git revision or env config is refused). An existing
+--out is never overwritten unless --overwrite is given.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+import gymnasium as gym
+
+import softarm_env  # noqa: F401
+from softarm_env.config import ConfigError, config_to_dict, load_config
+
+from .episodes import (
+    EPISODE_S,
+    PAIRED_METRICS,
+    Case,
+    case_of,
+    cases,
+    evaluate,
+    means,
+    paired_differences,
+    paired_table,
+    summary_table,
+)
+from .paper import END_KINDS, PathRecorder, classify_end
+from .suite import check_out, load_policy
+
+POLICIES = {"baseline": "baseline", "no avoidance": "baseline:none:max", "privileged reference": "privileged"}
+OUTPUTS = ("headroom.md", "headroom.json")
+
+
+def _slug(name: str) -> str:
+    return name.replace(" ", "_")
+
+
+def _revision() -> str:
+    """The code's git revision, with a digest of the uncommitted changes to the package and
+    agents/ (episodes of other code are not resumed), or 'unknown'."""
+    import hashlib
+
+    root = Path(__file__).resolve().parents[1]
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True).stdout
+        diff = subprocess.run(
+            ["git", "diff", "HEAD", "--", "softarm_env", "agents"], cwd=root, capture_output=True, check=True
+        ).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return head.strip() + (f"+{hashlib.sha256(diff).hexdigest()[:12]}" if diff else "")
+
+
+def _load_done(path: Path, meta: dict) -> list[dict]:
+    """The episodes a previous run of the same revision and config finished (resume)."""
+    if not path.is_file():
+        return []
+    lines = path.read_text().splitlines()
+    saved = json.loads(lines[0]) if lines else {}
+    if saved != meta:
+        raise SystemExit(
+            f"--resume: {path} was written by another revision or env config ({saved.get('revision')}, here "
+            f"{meta['revision']}); pass --overwrite to start anew"
+        )
+    return [json.loads(line) for line in lines[1:]]
+
+
+def run_policy(name: str, spec: str, env_cfg, suite_cases: list[Case], out: Path, meta: dict, resume: bool) -> list[dict]:
+    """The policy's rows on every case (finished ones read back when resuming), each with
+    its end class; every finished episode is appended to episodes_<name>.jsonl."""
+    policy, cfg = load_policy(spec, env_cfg)
+    path = out / f"episodes_{_slug(name)}.jsonl"
+    done = {case_of(r): r for r in (_load_done(path, meta) if resume else [])}
+    todo = [c for c in suite_cases if c not in done]
+    if not path.is_file() or not resume:
+        path.write_text(json.dumps(meta) + "\n")
+    recorder = PathRecorder()
+
+    def classify(env: gym.Env, row: dict) -> None:
+        row.update(classify_end(env, recorder.path_rad, row["success"], row["end"]))
+        with path.open("a") as fh:
+            fh.write(json.dumps(row) + "\n")
+
+    for row in evaluate(policy, cfg, todo, name, EPISODE_S, hook=recorder, after=classify) if todo else []:
+        done[case_of(row)] = row
+    return [done[c] for c in suite_cases]
+
+
+def class_table(results: dict[str, list[dict]], baseline: str = "baseline") -> str:
+    """Markdown: per end class of the baseline's episodes, how many, and how many of those
+    same episodes each other policy reaches the target in."""
+    others = [n for n in results if n != baseline]
+    base = results[baseline]
+    failed = [i for i, r in enumerate(base) if not r["success"]]
+    header = ["baseline's end", "episodes", "share of failures"] + [f"{n} succeeds" for n in others]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    counts = Counter(base[i]["kind"] for i in failed)
+    for kind in END_KINDS[1:]:
+        index = [i for i in failed if base[i]["kind"] == kind]
+        if not index:
+            continue
+        wins = [str(sum(results[n][i]["success"] for i in index)) for n in others]
+        lines.append(f"| {kind} | {counts[kind]} | {counts[kind] / len(failed):.2f} | " + " | ".join(wins) + " |")
+    wins = [str(sum(results[n][i]["success"] for i in failed)) for n in others]
+    lines.append(f"| all failures | {len(failed)} | 1.00 | " + " | ".join(wins) + " |")
+    return "\n".join(lines)
+
+
+def own_classes(results: dict[str, list[dict]]) -> dict[str, dict[str, int]]:
+    """policy -> end class -> episodes, over every policy's own episodes."""
+    return {n: dict(Counter(r["kind"] for r in rows)) for n, rows in results.items()}
+
+
+def report(results: dict[str, list[dict]], n_random: int, per_named: int) -> tuple[str, dict]:
+    """(headroom.md, headroom.json) of the three policies' rows."""
+    n = len(results["baseline"])
+    md = "\n\n".join(
+        [
+            f"# Headroom on the held-out suite ({n} episodes: {n_random} of the training distribution, "
+            f"{per_named} per named scenario; test split, {EPISODE_S:g} s each)",
+            "## Each policy (mean ± 95 % Student t half-width over episodes)\n\n" + summary_table(results),
+            "## Paired against the baseline (policy - baseline per episode: mean [95 % Student t interval])\n\n"
+            + paired_table(results, "baseline"),
+            "## The baseline's failed episodes, by how they ended, and who reaches the target in them\n\n"
+            + class_table(results),
+            "## Every policy's own episodes, by how they ended\n\n"
+            + "\n".join(
+                f"- {name}: " + ", ".join(f"{k} {v}" for k, v in sorted(c.items())) for name, c in own_classes(results).items()
+            ),
+        ]
+    )
+    data = {
+        "episodes": n,
+        "summaries": {name: means(rows) for name, rows in results.items()},
+        "paired_against_baseline": {
+            name: {m: vars(d) for m, d in paired_differences(rows, results["baseline"]).items() if m in PAIRED_METRICS}
+            for name, rows in results.items()
+            if name != "baseline"
+        },
+        "baseline_failures": {k: v for k, v in own_classes(results)["baseline"].items() if k != "success"},
+        "classes": own_classes(results),
+    }
+    return md + "\n", data
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--episodes", type=int, default=200, help="episodes of the training distribution (test split)")
+    parser.add_argument("--per-named", type=int, default=3, help="episodes per named scenario")
+    parser.add_argument("--env-config", default=None, help="env config YAML (default: the defaults)")
+    parser.add_argument("--out", type=Path, default=Path("results") / "headroom")
+    parser.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
+    parser.add_argument("--overwrite", action="store_true", help="start anew in an existing --out")
+    args = parser.parse_args(argv)
+    for flag, value in (("--episodes", args.episodes), ("--per-named", args.per_named)):
+        if value < 0:
+            raise SystemExit(f"{flag} {value}: must be 0 or more")
+    if args.resume and args.overwrite:
+        raise SystemExit("--resume and --overwrite: choose one")
+    episode_files = tuple(f"episodes_{_slug(n)}.jsonl" for n in POLICIES)
+    check_out(args.out, OUTPUTS + (() if args.resume else episode_files), args.overwrite or args.resume)
+    try:
+        env_cfg = load_config(args.env_config)
+        suite_cases = cases("test", args.episodes, args.per_named)
+    except (ConfigError, ValueError) as exc:
+        raise SystemExit(str(exc)) from None
+    if not suite_cases:
+        raise SystemExit("--episodes 0 and --per-named 0: the suite would have no episodes")
+    args.out.mkdir(parents=True, exist_ok=True)
+    meta = {"revision": _revision(), "env_config": config_to_dict(env_cfg)}
+    results = {
+        name: run_policy(name, spec, env_cfg, suite_cases, args.out, meta, args.resume) for name, spec in POLICIES.items()
+    }
+    md, data = report(results, args.episodes, args.per_named)
+    (args.out / "headroom.md").write_text(md)
+    (args.out / "headroom.json").write_text(json.dumps({**data, "revision": meta["revision"]}, indent=1, default=float))
+    print(md)
+    print(f"wrote {args.out}/headroom.md, headroom.json, episodes_*.jsonl")
+    print(f"reproduce: python -m agents.headroom {' '.join(sys.argv[1:] if argv is None else argv)}")
+    return {"results": results, **data}
+
+
+if __name__ == "__main__":
+    main()
