@@ -163,8 +163,14 @@ perception:
   margin_m: 0.05
   neighbourhood_radius_rad: 0.4
   dropout_fill: neighbours
+  renderer: analytic
   cache_dir: ''
   max_table_gb: 4.0
+  memory: true
+  person_speed_m_per_s: 2.0
+  memory_voxel_m: 0.05
+  body_model: true
+  body_thickness_m: 0.35
 people:
   scenario: empty
   scenarios_file: ''

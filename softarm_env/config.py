@@ -361,6 +361,10 @@ class ObservationConfig(Settings):
     # True: three more slots after base_action (softarm_env.observation.PROGRESS_SLOTS): the
     # distance to the target, its fall over the last second, the time since the last progress
     progress_memory: bool = False
+    # info of a step: "full" (every key) or "minimal" (what training, the suite and the cost
+    # convention read: impact and cost, percept, reward terms, success, distance, episode
+    # ends; no command or actuator arrays: softarm_env.env.SoftArmHRCEnv._command_info)
+    info_level: Literal["full", "minimal"] = "full"
 
 
 class RewardConfig(Settings):
@@ -446,6 +450,9 @@ class PerceptionConfig(Settings):
     # a dropped-out pixel takes its smallest valid neighbour ("neighbours"), or makes its
     # whole ray unknown ("unknown"): see softarm_env/perception/visibility.py
     dropout_fill: DropoutFill = "neighbours"
+    # what draws the depth frames: "analytic" (exact rays against the scene's primitives,
+    # sensors/analytic.py) or "tiny_renderer" (pybullet's getCameraImage; for meshes, checks)
+    renderer: Literal["analytic", "tiny_renderer"] = "analytic"
     # "" = $SOFTARM_HRC_CACHE, else ~/.cache/softarm-hrc
     cache_dir: str = ""
 
@@ -458,6 +465,15 @@ class PerceptionConfig(Settings):
 
     # refuse grids and cameras whose depth tables would take more memory than this (GB)
     max_table_gb: float = Field(4.0, gt=0.0, le=1e4)
+    # memory bounded by reachability (perception/memory.py): unseen space stays free while no
+    # person at person_speed_m_per_s (ISO 13855's hand speed, 2.0 m/s) could have reached it
+    memory: bool = True
+    person_speed_m_per_s: float = Field(2.0, gt=0.0, le=20.0)
+    memory_voxel_m: float = Field(0.05, ge=0.01, le=0.5)
+    # body model: behind a seen person's surface the grey area is possibly occupied only this
+    # deep; beyond it the space is unknown (other cameras and the memory decide)
+    body_model: bool = True
+    body_thickness_m: float = Field(0.35, gt=0.0, le=5.0)
 
     @model_validator(mode="after")
     def _cameras(self) -> PerceptionConfig:

@@ -298,16 +298,28 @@ def test_cache_rebuilds_corrupt_and_reuses_good(tmp_path, grid):
     assert not list(tmp_path.glob("*.tmp"))
 
 
-def test_env_reports_distances_and_they_shrink_as_a_hand_approaches(make_env):
-    env = make_env(config={"people": {"scenario": "hand_approach_slow"}})
+@pytest.mark.parametrize("rules", [False, True])
+def test_env_reports_distances_below_the_true_one_as_a_hand_approaches(make_env, rules):
+    """The Cartesian estimate never exceeds the true arm-to-person distance; with the
+    paper's unbounded grey area (memory and body model off) it shrinks as the hand comes."""
+    config = {"people": {"scenario": "hand_approach_slow"}, "perception": {"memory": rules, "body_model": rules}}
+    env = make_env(config=config)
     obs, info = env.reset(seed=0)
     base = env.unwrapped
     sl = base.obs_slices
     first = info["cartesian_distance_m"]
     hold = np.zeros(6, dtype=np.float32)
-    for _ in range(150):  # the arm holds still-ish while the hand comes closer
+    for step in range(150):  # the arm holds still-ish while the hand comes closer
         obs, *_, info = env.step(hold)
-    assert info["cartesian_distance_m"] < first
+        if step % 25 == 0:
+            true = min(
+                base.sim.closest_distance_m(base.robot.body.body_id, link, body, 3.0)
+                for link in (1, 2)
+                for body in base.people.body_ids
+            )
+            assert info["cartesian_distance_m"] <= true + 0.02  # frames are one period old
+    if not rules:
+        assert info["cartesian_distance_m"] < first
     assert obs[sl["cartesian_distance_m"]][0] == pytest.approx(info["cartesian_distance_m"], abs=1e-4)
     assert np.isfinite(obs).all()
 

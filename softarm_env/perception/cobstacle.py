@@ -16,6 +16,13 @@ camera saw the whole space the arm sweeps there as free, i.e. the fused C-obstac
 intersection of the cameras' C-obstacles (each already counting what it cannot see).
 d_min of the fusion is the largest d_min of the cameras seeing the whole arm (the
 smallest where none does).
+
+With the body model (perception.visibility.occupied_intervals_m) a pixel's possibly
+occupied depths are [U, E] U [U2, inf): the cell is in where some entry has
+
+    M_back(q) >= U2 - eps,  or  M_back(q) >= U - eps and M_front(q) <= E + eps
+
+(`set_frames(..., ends, agains)`); d_min stays that of U.
 """
 
 from __future__ import annotations
@@ -27,6 +34,7 @@ import numpy as np
 
 from .depth_table import ManipulatorDepthTable
 from .kernels import combined_d_min, combined_membership, fill_d_min, fill_membership
+from .memory_kernels import fill_membership_intervals
 
 
 def _ranges(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -71,12 +79,25 @@ class CObstacleMap:
         self._memo_in = np.full((len(tables), n), -1, dtype=np.int8)
         self._memo_d = np.full((len(tables), n), np.nan)
         self._empty = np.ones(len(tables), dtype=bool)
+        # per camera, with the body model: (E + margin, U2 - margin) float32 maps, else None
+        self._intervals: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(tables)
 
-    def set_frames(self, obstacle_depths: Sequence[np.ndarray]) -> None:
+    def set_frames(
+        self,
+        obstacle_depths: Sequence[np.ndarray],
+        ends: Sequence[np.ndarray] | None = None,
+        agains: Sequence[np.ndarray] | None = None,
+    ) -> None:
         """New maps U, one per camera: the depth (m) from which each pixel's ray is possibly
-        occupied (+inf/NaN = seen free); an O_DM of seen people is one such map."""
+        occupied (+inf/NaN = seen free); an O_DM of seen people is one such map. With ends
+        and agains (E, U2 per camera, both or neither) a ray is possibly occupied over
+        [U, E] U [U2, inf) only."""
         if len(obstacle_depths) != len(self.tables):
             raise ValueError(f"got {len(obstacle_depths)} frames for {len(self.tables)} cameras")
+        if (ends is None) != (agains is None):
+            raise ValueError("give both ends and agains, or neither")
+        if ends is not None and not len(ends) == len(agains) == len(self.tables):
+            raise ValueError(f"got {len(ends)} ends and {len(agains)} agains for {len(self.tables)} cameras")
         for i, (t, frame) in enumerate(zip(self.tables, obstacle_depths)):
             flat = np.asarray(frame, dtype=np.float32).reshape(-1)
             if flat.shape[0] != t.camera.n_pixels:
@@ -84,12 +105,22 @@ class CObstacleMap:
             self._frames[i] = np.where(np.isnan(flat), np.inf, flat)
             self._thresholds[i] = self._frames[i] - self.margin_m
             self._empty[i] = not np.isfinite(self._frames[i]).any()
+            self._intervals[i] = None
+            if ends is not None:
+                end = np.asarray(ends[i], dtype=np.float32).reshape(-1)
+                again = np.asarray(agains[i], dtype=np.float32).reshape(-1)
+                if end.shape[0] != t.camera.n_pixels or again.shape[0] != t.camera.n_pixels:
+                    raise ValueError(f"ends/agains {i} do not have the camera's {t.camera.n_pixels} pixels")
+                again = np.where(np.isnan(again), np.inf, again)
+                if np.isfinite(end).any():  # some ray has a bounded first interval
+                    self._intervals[i] = (end + np.float32(self.margin_m), again - np.float32(self.margin_m))
             self._memo_in[i].fill(-1)
             self._memo_d[i].fill(np.nan)
 
     # ------------------------------------------------------------------ per camera
-    def _camera_full_map(self, i: int) -> np.ndarray:
-        t, frame = self.tables[i], self._frames[i]
+    def _cells_reaching(self, i: int, frame: np.ndarray) -> np.ndarray:
+        """Cells (bool (n_cells,)) with an entry of camera i whose far side reaches frame - margin."""
+        t = self.tables[i]
         pixels = np.flatnonzero(np.isfinite(frame))
         mask = np.zeros(self.grid.n_cells, dtype=bool)
         if pixels.size == 0 or t.n_entries == 0:
@@ -100,6 +131,27 @@ class CObstacleMap:
         idx, _ = _ranges(t.pixel_offsets[pixels], ends)
         mask[t.pm_cell[idx]] = True
         return mask
+
+    def _camera_full_map(self, i: int) -> np.ndarray:
+        intervals = self._intervals[i]
+        if intervals is None:
+            return self._cells_reaching(i, self._frames[i])
+        # candidates: cells reaching U somewhere; decided entry by entry (cell-major)
+        candidates = np.flatnonzero(self._cells_reaching(i, self._frames[i]))
+        memo = np.full(self.grid.n_cells, -1, dtype=np.int8)
+        self._fill_camera(i, candidates, memo)
+        return memo == 1
+
+    def _fill_camera(self, i: int, cells: np.ndarray, memo: np.ndarray) -> None:
+        """Fill camera i's membership memo at `cells` (cell-major table)."""
+        t, intervals = self.tables[i], self._intervals[i]
+        if intervals is None:
+            fill_membership(t.cell_offsets, t.pixel, t.back_mm, self._thresholds[i], cells, memo)
+        else:
+            hi, again = intervals
+            fill_membership_intervals(
+                t.cell_offsets, t.pixel, t.front_mm, t.back_mm, self._thresholds[i], hi, again, cells, memo
+            )
 
     def _camera_d_min_full(self, i: int) -> np.ndarray:
         t, frame = self.tables[i], self._frames[i]
@@ -125,9 +177,9 @@ class CObstacleMap:
 
     def _fill_membership(self, cells: np.ndarray) -> None:
         """Fill each camera's membership memo at `cells` (cell-major table)."""
-        for i, t in enumerate(self.tables):
+        for i in range(len(self.tables)):
             if not self._empty[i]:
-                fill_membership(t.cell_offsets, t.pixel, t.back_mm, self._thresholds[i], cells, self._memo_in[i])
+                self._fill_camera(i, cells, self._memo_in[i])
 
     def _fill_d_min(self, cells: np.ndarray) -> None:
         """Fill each camera's d_min memo at `cells`."""

@@ -56,6 +56,8 @@ def unknown_points(
     exempt: list[Callable[[np.ndarray], np.ndarray]] | None = None,
     tolerance_m: float = 0.0,
     clear_slack_m: list[np.ndarray] | None = None,
+    gaps_m: list[tuple[np.ndarray, np.ndarray]] | None = None,
+    memory_free: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> tuple[np.ndarray, float]:
     """Points (N, 3) sampling the space no camera saw free within a sphere (the arm's reach
     plus UNKNOWN_SEARCH_M), and the largest sampling step (m) along a ray. occupied_from_m:
@@ -64,7 +66,9 @@ def unknown_points(
     each camera's seen people's depth; exempt[c](points) -> bool: points of camera c's rays
     not counted (the present arm's grown shape in c's frame) unless they are a seen person's
     surface. Seen free: as in the C-obstacle (one pixel of slack, tolerance_m); clear_slack_m:
-    dilate_min of each clear map, if the caller has it."""
+    dilate_min of each clear map, if the caller has it. gaps_m: per camera (E, U2) maps of
+    the body model (samples strictly between them are not possibly occupied);
+    memory_free(points) -> bool: points the reachability memory says no person can reach."""
     slack = [dilate_min(c) for c in clear_m] if clear_slack_m is None else clear_slack_m
     kept, step = [], 0.0
     for i, (cam, u, seen) in enumerate(zip(cameras, occupied_from_m, person_m)):
@@ -86,10 +90,17 @@ def unknown_points(
         for j, other in enumerate(cameras):
             if j != i:
                 keep &= ~seen_free(other, slack[j], pts, tolerance_m)
+        if gaps_m is not None:
+            end = np.asarray(gaps_m[i][0], dtype=np.float64).reshape(-1)[rays[ok]]
+            again = np.asarray(gaps_m[i][1], dtype=np.float64).reshape(-1)[rays[ok]]
+            keep &= ~((t > end[:, None]) & (t < again[:, None])).reshape(-1)
+        surface = np.zeros(t.shape, dtype=bool)  # a seen person's surface is always kept
+        surface[:, 0] = np.asarray(seen, dtype=np.float64).reshape(-1)[rays[ok]] == u[rays[ok]]
+        surface = surface.reshape(-1)
+        if memory_free is not None:
+            keep &= ~memory_free(pts) | surface
         if exempt is not None:
-            surface = np.zeros(t.shape, dtype=bool)
-            surface[:, 0] = np.asarray(seen, dtype=np.float64).reshape(-1)[rays[ok]] == u[rays[ok]]
-            keep &= ~exempt[i](pts) | surface.reshape(-1)
+            keep &= ~exempt[i](pts) | surface
         kept.append(pts[keep])
     points = np.concatenate(kept) if kept else np.empty((0, 3))
     return points, step

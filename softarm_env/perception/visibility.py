@@ -28,11 +28,23 @@ not seen). Each shadow
 ray is sampled from the arm's far side to where it leaves the arm's reach; its value U is
 the first possibly occupied sample, moved beyond the exempt zone by the margin when no
 person was seen there (the C-obstacle test is arm far side >= U - margin).
+
+Two rules bound what counts as possibly occupied (`occupied_intervals_m`; both can be
+switched off, which gives the maps above):
+- **memory** (`memory_free`, perception.memory): a shadow sample no other camera sees free
+  is free if the reachability memory is sure no person can be there until the frame is
+  replaced;
+- **body model** (`thickness_m`): behind a seen person's surface O the ray is possibly
+  occupied over [O, O + thickness]; beyond it the ray is unknown and is sampled as a
+  shadow ray is (another camera, the memory), from O + thickness on. Each ray's possibly
+  occupied depths are then [U, E] U [U2, inf) (E = +inf, U2 = U where the rule is off).
 """
 
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import get_args
 
 import numpy as np
@@ -40,7 +52,6 @@ import numpy as np
 from ..names import DropoutFill
 from .camera_model import PinholeCamera
 from .kernels import clear_until, first_unseen, mark_seen_free, mark_seen_person, min_filter_3x3, ray_samples
-from .raycast import rows_cast_alike
 
 DROPOUT_FILLS: tuple[str, ...] = get_args(DropoutFill)
 SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside its shadow
@@ -67,6 +78,18 @@ def clear_until_m(
     )
 
 
+@dataclass(frozen=True)
+class OccupiedRays:
+    """Per camera, maps (H, W) in m of each pixel ray's possibly occupied depths [u, end] U
+    [again, inf) (end = +inf and again = u where the body model does not apply), and start:
+    where the possibly occupied space really starts (for the Cartesian distance)."""
+
+    u: list[np.ndarray]
+    start: list[np.ndarray]
+    end: list[np.ndarray]
+    again: list[np.ndarray]
+
+
 def possibly_occupied_from_m(
     cameras: list[PinholeCamera],
     clear: list[np.ndarray],
@@ -81,7 +104,8 @@ def possibly_occupied_from_m(
 ) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Per camera (U, S), maps (H, W) in m: U the depth from which each ray counts as
     possibly occupied in the C-obstacle test (arm far side >= U - margin), S where the
-    possibly occupied space really starts (for the Cartesian distance).
+    possibly occupied space really starts (for the Cartesian distance); without memory
+    and body model (occupied_intervals_m).
 
     clear: clear_until_m per camera; person_m: the seen people's depth (+inf elsewhere);
     arm: the unseen pixels' masks (the arm's, and the dropped-out ones); exempt_m: (near
@@ -90,49 +114,77 @@ def possibly_occupied_from_m(
     tolerance_m: how far in front of another camera's surface a point must lie to count as
     seen free by it; clear_slack_m: dilate_min of each clear map, if the caller has it.
     """
+    rays = occupied_intervals_m(
+        cameras, clear, person_m, arm, exempt_m, centre_m, radius_m, margin_m, tolerance_m, clear_slack_m
+    )
+    return rays.u, rays.start
+
+
+def occupied_intervals_m(
+    cameras: list[PinholeCamera],
+    clear: list[np.ndarray],
+    person_m: list[np.ndarray],
+    arm: list[np.ndarray],
+    exempt_m: list[tuple[np.ndarray, np.ndarray]],
+    centre_m: np.ndarray,
+    radius_m: float,
+    margin_m: float,
+    tolerance_m: float,
+    clear_slack_m: list[np.ndarray] | None = None,
+    memory_free: Callable[[np.ndarray], np.ndarray] | None = None,
+    thickness_m: float | None = None,
+) -> OccupiedRays:
+    """possibly_occupied_from_m's maps, with the two rules: memory_free(points (N, 3)) ->
+    bool (N,) says which points no person can reach until the frame is replaced (None: no
+    memory); thickness_m (> 0; None: no body model) bounds a seen person's grey area."""
+    if thickness_m is not None and not thickness_m > 0.0:
+        raise ValueError(f"thickness_m {thickness_m} must be > 0 (or None for no body model)")
     # one pixel of slack: nothing falls between samples
     free_for = [dilate_min(c) for c in clear] if clear_slack_m is None else clear_slack_m
     people_for = [dilate_min(p) for p in person_m]
-    us, ss = [], []
+    us, ss, ends, agains = [], [], [], []
     for c in range(len(cameras)):
         u, s = clear[c].copy(), clear[c].copy()
+        end = np.full(u.shape, np.inf)
+        flat_clear = clear[c].reshape(-1)
         rays = np.flatnonzero(arm[c].reshape(-1) & np.isfinite(u.reshape(-1)))
+        args = (cameras, free_for, people_for, centre_m, radius_m, margin_m, tolerance_m, memory_free)
         if rays.size:
             zone = (exempt_m[c][0].reshape(-1)[rays], exempt_m[c][1].reshape(-1)[rays])
-            u.reshape(-1)[rays], s.reshape(-1)[rays] = _shadow_starts(
-                c,
-                cameras,
-                rays,
-                clear[c].reshape(-1)[rays],
-                zone,
-                free_for,
-                people_for,
-                centre_m,
-                radius_m,
-                margin_m,
-                tolerance_m,
-            )
+            u.reshape(-1)[rays], s.reshape(-1)[rays] = _shadow_starts(c, rays, flat_clear[rays], zone, *args)
+        again = u.copy()
+        if thickness_m is not None:
+            seen = np.asarray(person_m[c], dtype=np.float64).reshape(-1)
+            body = np.flatnonzero(~arm[c].reshape(-1) & np.isfinite(seen) & (seen == flat_clear))
+            if body.size:
+                beyond = flat_clear[body] + thickness_m
+                end.reshape(-1)[body] = beyond
+                zone = (exempt_m[c][0].reshape(-1)[body], exempt_m[c][1].reshape(-1)[body])
+                again.reshape(-1)[body] = _shadow_starts(c, body, beyond, zone, *args)[0]
         us.append(u)
         ss.append(s)
-    return us, ss
+        ends.append(end)
+        agains.append(again)
+    return OccupiedRays(us, ss, ends, agains)
 
 
 def _shadow_starts(
     c: int,
-    cameras: list[PinholeCamera],
     rays: np.ndarray,
     t0: np.ndarray,
     zone: tuple[np.ndarray, np.ndarray],
+    cameras: list[PinholeCamera],
     free_for: list[np.ndarray],
     people_for: list[np.ndarray],
     centre_m: np.ndarray,
     radius_m: float,
     margin_m: float,
     tolerance_m: float,
+    memory_free: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(U, S) (R,) of camera c's unseen rays: from the last sample seen free before the
-    first one no other camera saw free and not exempt; U moved beyond the exempt zone by
-    the margin unless a person was seen there."""
+    """(U, S) (R,) of camera c's unseen rays from t0 on: from the last sample seen free
+    before the first one no other camera saw free, not remembered free (memory_free) and
+    not exempt; U moved beyond the exempt zone by the margin unless a person was seen there."""
     cam = cameras[c]
     origin = np.asarray(cam.position_m, float)
     dirs = cam.ray_directions()[rays]
@@ -146,6 +198,8 @@ def _shadow_starts(
             mark_seen_free(depth, pix, free_for[j].reshape(-1), tolerance_m, free)
             # a person seen at the point, not behind it
             mark_seen_person(depth, pix, people_for[j].reshape(-1), PERSON_BAND * tolerance_m, person)
+    if memory_free is not None:
+        free |= memory_free(pts) & ~person
     return first_unseen(t, free.reshape(t.shape), person.reshape(t.shape), *zone, margin_m, SHADOW_CLEARANCE_M)
 
 
@@ -195,10 +249,5 @@ def _camera_sphere_exit(camera: PinholeCamera, centre_m: tuple, radius_m: float)
 def camera_sphere_exit(camera: PinholeCamera, centre_m: np.ndarray, radius_m: float, rays: np.ndarray) -> np.ndarray:
     """Ray parameter (R,) where the pixel rays `rays` (flat indices (R,)) of `camera` leave
     the sphere (-inf if they miss): read from a table of every pixel's, made once per camera
-    and sphere, where that gives the bits of casting the rays themselves
-    (raycast.rows_cast_alike), else cast."""
-    if not rows_cast_alike(len(rays)):
-        return ray_sphere_exit(
-            np.asarray(camera.position_m, float), camera.ray_directions()[rays], np.asarray(centre_m, float), radius_m
-        )
+    and sphere."""
     return _camera_sphere_exit(camera, tuple(float(x) for x in np.asarray(centre_m, float)), float(radius_m))[rays]

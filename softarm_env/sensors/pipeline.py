@@ -1,6 +1,9 @@
 """The sensing pipeline of one env: cameras -> O_DM frames -> C-obstacle and distances.
 
 Camera frames are due at the cameras' own rates; between frames the last C-obstacle holds.
+A delivered frame was captured `latency_frames` periods earlier (fewer just after a
+reset): its capture time is what the reachability memory (perception.memory) and
+`frame_time_s` use.
 
 Owns the pybullet-side cameras and the numpy perception objects; builds or loads the
 cached depth tables at construction.
@@ -9,6 +12,7 @@ cached depth tables at construction.
 from __future__ import annotations
 
 import contextlib
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +22,8 @@ from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_
 from ..perception.depth_table import arm_sides_m, inflation_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
 from ..perception.kernels import cell_sides_m
-from ..perception.visibility import clear_until_m, dilate_min, possibly_occupied_from_m, ray_sphere_interval
+from ..perception.memory import ReachabilityMemory
+from ..perception.visibility import clear_until_m, dilate_min, occupied_intervals_m, ray_sphere_interval
 from ..robot.kinematics import ArmKinematics
 from ..sim import PhysicsClient
 from .camera import DepthCamera, DepthFrame
@@ -31,7 +36,7 @@ class Percept:
     near: NeighbourhoodResult  # cells within the neighbourhood radius of q (d_min not filled)
     d_min_m: float  # depth-space distance estimate at q's cell (m)
     cartesian_distance_m: float  # back-projected distance estimate (m)
-    frame_time_s: float  # capture time of the frames in use (s)
+    frame_time_s: float  # capture time of the frames in use (s; the oldest camera's), not their delivery
 
     def info(self) -> dict:
         """The env's info keys for this percept."""
@@ -42,6 +47,8 @@ class Percept:
             "frame_time_s": self.frame_time_s,
         }
 
+
+MEMORY_PAD_M = 0.1  # the memory's voxel cube reaches this far beyond the arm's reach sphere
 
 # info keys without perception
 NO_PERCEPT_INFO = {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0, "frame_time_s": np.nan}
@@ -64,7 +71,7 @@ class SensingPipeline:
         self.sim = sim
         self.keep_depth_frames = keep_depth_frames
         self.kin = kin
-        self.cameras = [DepthCamera(sim, c) for c in cfg.cameras]
+        self.cameras = [DepthCamera(sim, c, cfg.renderer, kin) for c in cfg.cameras]
         self.grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.asarray(cfg.grid_resolution_rad))
         shoulder = kin.points(np.zeros(3))["shoulder"]
         self._reach = (shoulder, kin.upper_arm_m + kin.forearm_m + float(kin.radius_m.max()) + UNKNOWN_SEARCH_M)
@@ -100,7 +107,24 @@ class SensingPipeline:
         self._frame_q_rad = [np.zeros(3) for _ in blank]  # the arm's configuration in each camera's frame
         self._unknown_points = np.empty((0, 3))
         self._unknown_spacing_m = 0.0
-        self.frame_time_s = 0.0
+        self.frame_time_s = 0.0  # capture time of the frames in use (the oldest camera's)
+        # capture times of the frames in each camera's latency buffer (the oldest is delivered)
+        self._capture_times_s = [deque(maxlen=c.latency_frames + 1) for c in cfg.cameras]
+        self._delivered_s = [0.0] * len(self.cameras)  # capture time of each camera's frame in use
+        self.memory = (
+            ReachabilityMemory(
+                [c.model for c in self.cameras],
+                self._reach[0],
+                kin.reach_sphere()[1] + MEMORY_PAD_M,
+                cfg.memory_voxel_m,
+                cfg.person_speed_m_per_s,
+                cfg.margin_m,
+            )
+            if cfg.memory
+            else None
+        )
+        self.ends_m = [np.full(f.shape, np.inf) for f in blank]  # E per camera (body model)
+        self.agains_m = [f.copy() for f in blank]  # U2 per camera (body model)
 
     def _check_sees_the_arm(self, i: int, camera, max_range_m: float) -> None:
         """ConfigError before any table is built if no pixel ray of camera i meets the
@@ -125,6 +149,11 @@ class SensingPipeline:
         for cam, seed in zip(self.cameras, rng.integers(0, 2**63 - 1, size=len(self.cameras))):
             cam.reset(np.random.default_rng(int(seed)))
         self._next_frame_s = [0.0] * len(self.cameras)
+        for times in self._capture_times_s:
+            times.clear()
+        self._delivered_s = [0.0] * len(self.cameras)
+        if self.memory is not None:
+            self.memory.reset()
 
     def maybe_capture(self, t_s: float, obstacle_ids: list[int], arm_id: int, q_rad: np.ndarray) -> bool:
         """Capture the cameras whose next frame is due at time t_s (the arm, body arm_id,
@@ -137,12 +166,20 @@ class SensingPipeline:
         with scope:
             for i in due:
                 self._take(i, self.cameras[i].capture(obstacle_ids, arm_id, q_rad))
+                self._capture_times_s[i].append(float(t_s))
+                self._delivered_s[i] = self._capture_times_s[i][0]
                 period = self.frame_period_s[i]
                 self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
+        self.frame_time_s = min(self._delivered_s)
+        memory_free = None
+        if self.memory is not None:
+            # the maps are in use until the cameras' next deliveries
+            self.memory.update(self.frame_time_s, self.clear_until_m, max(self._next_frame_s) - self.frame_time_s)
+            memory_free = self.memory.free_until_use
         # what one camera cannot see behind the arm, another may have seen free
         models = [c.model for c in self.cameras]
         slack = [dilate_min(c) for c in self.clear_until_m]
-        self.occupied_from_m, self._unknown_start_m = possibly_occupied_from_m(
+        rays = occupied_intervals_m(
             models,
             self.clear_until_m,
             self._person_m,
@@ -152,8 +189,15 @@ class SensingPipeline:
             margin_m=self.cfg.margin_m,
             tolerance_m=self.cfg.margin_m,
             clear_slack_m=slack,
+            memory_free=memory_free,
+            thickness_m=self.cfg.body_thickness_m if self.cfg.body_model else None,
         )
-        self.cobstacle.set_frames(self.occupied_from_m)
+        self.occupied_from_m, self._unknown_start_m = rays.u, rays.start
+        self.ends_m, self.agains_m = rays.end, rays.again
+        if self.cfg.body_model:
+            self.cobstacle.set_frames(self.occupied_from_m, self.ends_m, self.agains_m)
+        else:
+            self.cobstacle.set_frames(self.occupied_from_m)
         self._unknown_points, self._unknown_spacing_m = unknown_points(
             models,
             self._unknown_start_m,
@@ -163,8 +207,9 @@ class SensingPipeline:
             exempt=[self._inside_grown_arm(q) for q in self._frame_q_rad],
             tolerance_m=self.cfg.margin_m,
             clear_slack_m=slack,
+            gaps_m=list(zip(self.ends_m, self.agains_m)) if self.cfg.body_model else None,
+            memory_free=memory_free,
         )
-        self.frame_time_s = t_s
         return True
 
     def _inside_grown_arm(self, q_rad: np.ndarray):

@@ -1,0 +1,145 @@
+"""Memory bounded by reachability: unseen space stays free only where no person could have
+got since it was last seen free (numpy, loops in perception.memory_kernels).
+
+The human-reachable-set idea of safety shields, applied to depth space. The workspace
+around the arm is cut into cubic voxels. A voxel is *free at t* when it is certain that no
+person is anywhere in it at time t:
+- seen free: some camera's frame captured at t sees the whole voxel in front of its
+  clear-until depth (perception.visibility.clear_until_m) less a tolerance, the voxel's
+  image widened to every pixel sample it can cover;
+- or remembered: every voxel within v_max (t - t_prev) of it (a box of
+  k = ceil(v_max (t - t_prev) / voxel) voxels each way) was free at the previous frame t_prev.
+  A person moves at most v_max, so nobody can have entered it since. Space outside the
+  voxel grid is never free.
+v_max is `perception.person_speed_m_per_s`, 2.0 m/s by default: the hand and arm speed that
+ISO 13855 uses for safety distances.
+
+The frame is used until the next one replaces it, `use_for_s` after its capture (the
+camera's latency plus one frame period), so what the C-obstacle may call free is the
+voxels free at t whose box of ceil(v_max use_for_s / voxel) voxels each way was free at t:
+`free_until_use(points)`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .camera_model import PinholeCamera
+from .kernels import min_filter_3x3
+from .memory_kernels import erode_box, voxels_seen_free
+
+MAX_SLACK_PX = 3  # a voxel whose image spans more pixels than this either way is not "seen" by that camera
+FOOTPRINT_SAFETY = 1.1  # an off-axis voxel's image is a little larger than on the axis
+
+
+def box_steps(speed_m_per_s: float, dt_s: float, voxel_m: float) -> int:
+    """Voxels each way a person at speed_m_per_s can cross in dt_s (ceil; 0 for dt_s 0)."""
+    if dt_s < 0.0:
+        raise ValueError(f"dt_s {dt_s} is negative: frames must arrive in time order")
+    return int(math.ceil(speed_m_per_s * dt_s / voxel_m - 1e-9))
+
+
+class ReachabilityMemory:
+    """Voxels of a cube around the arm's reach, each free or not at the last frame's time."""
+
+    def __init__(
+        self,
+        cameras: list[PinholeCamera],
+        centre_m: np.ndarray,
+        half_size_m: float,
+        voxel_m: float,
+        person_speed_m_per_s: float,
+        tolerance_m: float,
+    ) -> None:
+        if not person_speed_m_per_s > 0.0:
+            raise ValueError(f"person_speed_m_per_s {person_speed_m_per_s} must be > 0")
+        if not voxel_m > 0.0:
+            raise ValueError(f"voxel_m {voxel_m} must be > 0")
+        if not half_size_m > 0.0:
+            raise ValueError(f"half_size_m {half_size_m} must be > 0")
+        self.cameras = list(cameras)
+        self.voxel_m = float(voxel_m)
+        self.speed_m_per_s = float(person_speed_m_per_s)
+        n = int(math.ceil(2.0 * half_size_m / voxel_m))
+        self.shape = (n, n, n)
+        self.origin_m = np.asarray(centre_m, float) - 0.5 * n * voxel_m  # the grid's lower corner
+        idx = np.indices(self.shape).reshape(3, -1).T
+        self.centres_m = self.origin_m + (idx + 0.5) * voxel_m  # (N, 3)
+        half_diag = 0.5 * math.sqrt(3.0) * voxel_m
+        # per camera: pixel (flat, offset into the concatenated maps) of each voxel's centre and
+        # its far depth; -1 where the camera cannot see the whole voxel
+        pix, far, self._slack_px, offset = [], [], [], 0
+        for cam in self.cameras:
+            depth, p = cam.pixel_of(self.centres_m)
+            near = depth - half_diag
+            footprint = cam.pixel_footprint_m(1.0) * np.maximum(near, 1e-9)  # pixel side at the voxel's nearest depth
+            reach_px = np.floor(FOOTPRINT_SAFETY * half_diag / footprint + 0.5)
+            row, col = p // cam.width_px, p % cam.width_px  # the voxel's image lies inside the frame
+            inside = (row >= reach_px) & (row < cam.height_px - reach_px) & (col >= reach_px) & (col < cam.width_px - reach_px)
+            ok = (p >= 0) & inside & (near > cam.near_m) & (reach_px <= MAX_SLACK_PX)
+            self._slack_px.append(max(1, int(reach_px[ok].max())) if ok.any() else 1)
+            pix.append(np.where(ok, p + offset, -1))
+            far.append(depth + half_diag + tolerance_m)
+            offset += cam.n_pixels
+        self._pix = np.ascontiguousarray(np.stack(pix), dtype=np.int64)
+        self._far_m = np.ascontiguousarray(np.stack(far), dtype=np.float64)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything: nothing is free."""
+        self.free = np.zeros(self.shape, dtype=bool)  # free at time_s
+        self.usable = np.zeros(self.shape, dtype=bool)  # free until time_s + use_for_s
+        self.time_s = -math.inf
+
+    def slack_maps(self, clear_m: list[np.ndarray]) -> np.ndarray:
+        """The cameras' clear-until maps, each min-filtered over the pixels a voxel's image
+        can cover, concatenated (flat)."""
+        out = []
+        for c, slack in zip(clear_m, self._slack_px):
+            m = np.asarray(c, dtype=np.float64)
+            for _ in range(slack):
+                m = min_filter_3x3(m)
+            out.append(m.reshape(-1))
+        return np.concatenate(out)
+
+    def seen_free(self, clear_m: list[np.ndarray]) -> np.ndarray:
+        """Voxels (shape) some camera sees wholly free in these clear-until maps."""
+        if len(clear_m) != len(self.cameras):
+            raise ValueError(f"got {len(clear_m)} clear maps for {len(self.cameras)} cameras")
+        return voxels_seen_free(self._pix, self._far_m, self.slack_maps(clear_m)).reshape(self.shape)
+
+    def update(self, time_s: float, clear_m: list[np.ndarray], use_for_s: float) -> None:
+        """The frames captured at time_s (s): their clear-until maps, one per camera; the
+        frame will be in use until time_s + use_for_s."""
+        if not math.isfinite(time_s):
+            raise ValueError(f"time_s {time_s} is not finite")
+        if use_for_s < 0.0:
+            raise ValueError(f"use_for_s {use_for_s} is negative")
+        seen = self.seen_free(clear_m)
+        if math.isfinite(self.time_s):
+            kept = erode_box(self.free, box_steps(self.speed_m_per_s, time_s - self.time_s, self.voxel_m))
+            seen |= kept
+        self.free = seen
+        self.usable = erode_box(self.free, box_steps(self.speed_m_per_s, use_for_s, self.voxel_m))
+        self.time_s = float(time_s)
+
+    def voxel_of(self, points_m: np.ndarray) -> np.ndarray:
+        """Flat voxel index (N,) of points (N, 3); -1 outside the grid."""
+        ijk = np.floor((np.asarray(points_m, float) - self.origin_m) / self.voxel_m)
+        n = self.shape[0]
+        inside = np.all((ijk >= 0) & (ijk < n), axis=1)
+        ijk = np.where(inside[:, None], ijk, 0).astype(np.int64)
+        return np.where(inside, (ijk[:, 0] * n + ijk[:, 1]) * n + ijk[:, 2], -1)
+
+    def free_until_use(self, points_m: np.ndarray) -> np.ndarray:
+        """bool (N,): each point is sure to be free of people from the last frame's capture
+        until the frame is replaced."""
+        v = self.voxel_of(points_m)
+        return (v >= 0) & self.usable.reshape(-1)[np.maximum(v, 0)]
+
+    def free_now(self, points_m: np.ndarray) -> np.ndarray:
+        """bool (N,): each point is sure to be free of people at the last frame's capture time."""
+        v = self.voxel_of(points_m)
+        return (v >= 0) & self.free.reshape(-1)[np.maximum(v, 0)]
