@@ -49,6 +49,23 @@ class Primitive(NamedTuple):
     half_extents_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
+class PrimitiveScene(NamedTuple):
+    """Primitives (N,) as sensors.analytic draws them: kind codes, body ids, centres (N, 3)
+    in m, orientations (N, 4) as quaternions (x, y, z, w) turning local z onto a capsule's
+    axis, dims (N, 3) in m (capsule: radius, half length; sphere: radius; box: half extents)."""
+
+    kinds: np.ndarray
+    bodies: np.ndarray
+    centres_m: np.ndarray
+    quaternions_xyzw: np.ndarray
+    dims_m: np.ndarray
+
+
+# kind codes of sensors.analytic (capsule, sphere, box), the floor's visual box
+_KIND = {"capsule": 0, "sphere": 1, "box": 3}
+FLOOR_HALF_EXTENTS_M = (3.0, 3.0, 0.001)
+
+
 class _BulletClient(BulletClient):
     """BulletClient that connects without an options string (with one, pybullet prints
     'argv[0]=' on stdout at every connect)."""
@@ -85,6 +102,14 @@ class PhysicsClient:
         self._set_motors = c.setJointMotorControlArray
         self._get_contacts = c.getContactPoints
         self._reset_base = c.resetBasePositionAndOrientation
+        # the static primitive bodies and their last poses, for renderers that draw them
+        # without asking pybullet (sensors.analytic): body -> Primitive, body -> (position, quaternion)
+        self._primitives: dict[int, Primitive] = {}
+        self._poses: dict[int, tuple[Sequence[float], Sequence[float]]] = {}
+        self._scene_version = 0  # bumped by every pose or body change
+        self._scene_cache: tuple[int, bool, PrimitiveScene] | None = None
+        self.floor_visible = True  # what renders should show (floor_hidden clears it)
+        self._floor_shown = True  # what pybullet's visual shape shows now
         self.floor_id = self._add_floor()
 
     @property
@@ -103,7 +128,10 @@ class PhysicsClient:
         c = self.client
         shape = c.createCollisionShape(pb.GEOM_PLANE)
         visual = c.createVisualShape(
-            pb.GEOM_BOX, halfExtents=[3.0, 3.0, 0.001], visualFramePosition=[0.0, 0.0, -0.001], rgbaColor=list(FLOOR_RGBA)
+            pb.GEOM_BOX,
+            halfExtents=list(FLOOR_HALF_EXTENTS_M),
+            visualFramePosition=[0.0, 0.0, -FLOOR_HALF_EXTENTS_M[2]],
+            rgbaColor=list(FLOOR_RGBA),
         )
         return c.createMultiBody(0.0, shape, visual)
 
@@ -132,6 +160,9 @@ class PhysicsClient:
         else:
             raise ValueError(f"primitive shape {primitive.shape!r} is not capsule, sphere or box")
         body = c.createMultiBody(0.0, col, vis, basePosition=list(position_m))
+        self._primitives[body] = primitive
+        self._poses[body] = (list(position_m), [0.0, 0.0, 0.0, 1.0])
+        self._scene_version += 1
         c.changeDynamics(
             body,
             -1,
@@ -212,7 +243,47 @@ class PhysicsClient:
         return min((p[8] for p in points), default=max_distance_m)
 
     def set_base_pose(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:
+        """Move a body's base (the lists are kept, for the primitive scene: do not modify them)."""
         self._reset_base(body, position_m, quaternion_xyzw)
+        self._poses[body] = (position_m, quaternion_xyzw)
+        self._scene_version += 1
+
+    def remove_body(self, body: int) -> None:
+        self.client.removeBody(body)
+        self._primitives.pop(body, None)
+        self._poses.pop(body, None)
+        self._scene_version += 1
+
+    def primitive_scene(self) -> PrimitiveScene:
+        """The static primitive bodies made by create_static_body at their last poses, and
+        the floor's box while floor_visible (kept until a pose or body changes)."""
+        cache = self._scene_cache
+        if cache is not None and cache[0] == self._scene_version and cache[1] == self.floor_visible:
+            return cache[2]
+        bodies = list(self._primitives)
+        prims = [self._primitives[b] for b in bodies]
+        poses = [self._poses[b] for b in bodies]
+        centres = np.array([p[0] for p in poses], dtype=float).reshape(-1, 3)
+        quats = np.array([p[1] for p in poses], dtype=float).reshape(-1, 4)
+        dims = np.array(
+            [(p.radius_m, 0.5 * p.length_m, 0.0) if p.shape != "box" else p.half_extents_m for p in prims], dtype=float
+        ).reshape(-1, 3)
+        kinds = [_KIND[p.shape] for p in prims]
+        if self.floor_visible:
+            bodies.append(self.floor_id)
+            kinds.append(_KIND["box"])
+            centres = np.vstack([centres, [0.0, 0.0, -FLOOR_HALF_EXTENTS_M[2]]])
+            quats = np.vstack([quats, [0.0, 0.0, 0.0, 1.0]])
+            dims = np.vstack([dims, FLOOR_HALF_EXTENTS_M])
+        scene = PrimitiveScene(
+            np.array(kinds, dtype=np.int64),
+            np.array(bodies, dtype=np.int64),
+            centres,
+            quats,
+            dims,
+        )
+        self._scene_cache = (self._scene_version, self.floor_visible, scene)
+        return scene
 
     def step(self) -> None:
         self._step()
@@ -230,6 +301,7 @@ class PhysicsClient:
 
     def render_depth(self, width_px: int, height_px: int, view: tuple, projection: tuple) -> DepthImage:
         """TinyRenderer z-buffer and segmentation mask (no shadows)."""
+        self._show_floor(self.floor_visible)
         _, _, _, zbuf, seg = self.client.getCameraImage(
             width_px, height_px, view, projection, renderer=pb.ER_TINY_RENDERER, shadow=0
         )
@@ -238,18 +310,29 @@ class PhysicsClient:
 
     def render_rgb(self, width_px: int, height_px: int, view: tuple, projection: tuple) -> np.ndarray:
         """RGB image (H, W, 3) uint8."""
+        self._show_floor(self.floor_visible)
         _, _, rgba, _, _ = self.client.getCameraImage(width_px, height_px, view, projection, renderer=pb.ER_TINY_RENDERER)
         return np.reshape(np.asarray(rgba, dtype=np.uint8), (height_px, width_px, 4))[..., :3].copy()
+
+    def _show_floor(self, shown: bool) -> None:
+        """Make pybullet's floor visual shape visible or transparent, if it is not already."""
+        if shown != self._floor_shown:
+            self.client.changeVisualShape(self.floor_id, -1, rgbaColor=list(FLOOR_RGBA if shown else INVISIBLE_RGBA))
+            self._floor_shown = shown
 
     @contextlib.contextmanager
     def floor_hidden(self) -> Iterator[None]:
         """Renders inside leave the floor out (TinyRenderer skips transparent shapes;
-        the floor is most of a depth render's cost and never hides anything above it)."""
-        self.client.changeVisualShape(self.floor_id, -1, rgbaColor=list(INVISIBLE_RGBA))
+        the floor is most of a depth render's cost and never hides anything above it).
+        pybullet's floor is made transparent only if TinyRenderer renders inside."""
+        before = self.floor_visible
+        self.floor_visible = False
         try:
             yield
         finally:
-            self.client.changeVisualShape(self.floor_id, -1, rgbaColor=list(FLOOR_RGBA))
+            self.floor_visible = before
+            if before and self.connected:
+                self._show_floor(True)
 
     # ------------------------------------------------------------------ lifetime
     @property
