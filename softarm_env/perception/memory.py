@@ -113,15 +113,21 @@ class ReachabilityMemory:
     def update(self, time_s: float, clear_m: list[np.ndarray], use_for_s: float) -> None:
         """The frames captured at time_s (s): their clear-until maps, one per camera; the
         frame will be in use until time_s + use_for_s."""
+        self.advance(time_s, self.seen_free(clear_m), use_for_s)
+
+    def advance(self, time_s: float, seen: np.ndarray, use_for_s: float) -> None:
+        """update() from the voxels (bool, shape) seen wholly free at time_s (s)."""
         if not math.isfinite(time_s):
             raise ValueError(f"time_s {time_s} is not finite")
         if use_for_s < 0.0:
             raise ValueError(f"use_for_s {use_for_s} is negative")
-        seen = self.seen_free(clear_m)
+        seen = np.asarray(seen, dtype=bool)
+        if seen.shape != self.shape:
+            raise ValueError(f"seen has shape {seen.shape}; the voxel grid is {self.shape}")
+        free = seen.copy()
         if math.isfinite(self.time_s):
-            kept = erode_box(self.free, box_steps(self.speed_m_per_s, time_s - self.time_s, self.voxel_m))
-            seen |= kept
-        self.free = seen
+            free |= erode_box(self.free, box_steps(self.speed_m_per_s, time_s - self.time_s, self.voxel_m))
+        self.free = free
         self.usable = erode_box(self.free, box_steps(self.speed_m_per_s, use_for_s, self.voxel_m))
         self.time_s = float(time_s)
 

@@ -1,0 +1,186 @@
+"""The reachability memory (perception/memory.py) and the interval C-obstacle test: compiled
+loops against their numpy references, the memory never calls free a point a person at
+v_max could have reached, and the rules switched off give the old maps."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from softarm_env.config import ConfigError, EnvConfig, load_config
+from softarm_env.perception import CSpaceGrid
+from softarm_env.perception.cobstacle import CObstacleMap
+from softarm_env.perception.depth_table import build_table
+from softarm_env.perception.memory import ReachabilityMemory, box_steps
+from softarm_env.perception.memory_kernels import (
+    erode_box,
+    erode_box_reference,
+    fill_membership_intervals,
+    membership_intervals_reference,
+    voxels_seen_free,
+    voxels_seen_free_reference,
+)
+from softarm_env.robot import ArmKinematics
+from softarm_env.sensors.camera import pinhole_from_config
+
+FRAME_S = 1.0 / 30.0
+USE_FOR_S = 2 * FRAME_S  # one frame of latency, then one period in use
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    shape=st.tuples(st.integers(1, 9), st.integers(1, 9), st.integers(1, 9)),
+    k=st.integers(0, 4),
+    p_free=st.floats(0.5, 1.0),
+    seed=st.integers(0, 2**31),
+)
+def test_erode_box_matches_reference(shape, k, p_free, seed):
+    free = np.random.default_rng(seed).random(shape) < p_free
+    np.testing.assert_array_equal(erode_box(free, k), erode_box_reference(free, k))
+
+
+@settings(max_examples=60, deadline=None)
+@given(n_cams=st.integers(1, 3), n=st.integers(0, 200), seed=st.integers(0, 2**31))
+def test_voxels_seen_free_matches_reference(n_cams, n, seed):
+    rng = np.random.default_rng(seed)
+    clear = np.where(rng.random(50) < 0.2, np.inf, rng.random(50) * 3.0)
+    pix = rng.integers(-1, 50, (n_cams, n))
+    far = rng.random((n_cams, n)) * 3.0
+    np.testing.assert_array_equal(voxels_seen_free(pix, far, clear), voxels_seen_free_reference(pix, far, clear))
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31), n_cells=st.integers(1, 30))
+def test_interval_membership_matches_reference(seed, n_cells):
+    rng = np.random.default_rng(seed)
+    counts = rng.integers(0, 6, n_cells)
+    offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    e, p = int(offsets[-1]), 20
+    pixel = rng.integers(0, p, e).astype(np.uint16)
+    front = rng.integers(1000, 3000, e).astype(np.uint16)
+    back = (front + rng.integers(0, 200, e)).astype(np.uint16)
+    lo = (rng.random(p) * 2.0 + 1.0).astype(np.float32)
+    hi = np.where(rng.random(p) < 0.3, np.inf, lo + 0.35).astype(np.float32)
+    again = np.where(np.isfinite(hi), hi + rng.random(p), lo).astype(np.float32)
+    cells = rng.permutation(n_cells).astype(np.int64)
+    memo = np.full(n_cells, -1, dtype=np.int8)
+    fill_membership_intervals(offsets, pixel, front, back, lo, hi, again, cells, memo)
+    np.testing.assert_array_equal(
+        memo[cells] == 1, membership_intervals_reference(offsets, pixel, front, back, lo, hi, again, cells)
+    )
+
+
+def test_box_steps_and_bad_values():
+    assert box_steps(2.0, FRAME_S, 0.05) == 2  # 6.7 cm: two 5 cm voxels
+    assert box_steps(2.0, 0.0, 0.05) == 0
+    assert box_steps(2.0, 0.025, 0.05) == 1  # exactly one voxel
+    with pytest.raises(ValueError, match="negative"):
+        box_steps(2.0, -0.01, 0.05)
+    cam = pinhole_from_config(EnvConfig().perception.cameras[0])
+    with pytest.raises(ValueError, match="person_speed_m_per_s 0"):
+        ReachabilityMemory([cam], np.zeros(3), 0.5, 0.05, 0.0, 0.05)
+    mem = ReachabilityMemory([cam], np.zeros(3), 0.5, 0.05, 2.0, 0.05)
+    with pytest.raises(ValueError, match="shape"):
+        mem.advance(0.0, np.zeros((2, 2, 2), bool), USE_FOR_S)
+    with pytest.raises(ValueError, match="2 clear maps for 1 cameras"):
+        mem.update(0.0, [np.zeros((48, 64))] * 2, USE_FOR_S)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"), [("person_speed_m_per_s", 0.0), ("person_speed_m_per_s", -2.0), ("body_thickness_m", 0.0)]
+)
+def test_config_rejects_non_positive_speed_and_thickness(key, value):
+    with pytest.raises(ConfigError, match=key):
+        load_config(None, {"perception": {key: value}})
+
+
+def _memory() -> ReachabilityMemory:
+    cam = pinhole_from_config(EnvConfig().perception.cameras[0])
+    return ReachabilityMemory([cam], np.array([0.0, 0.0, 0.3]), 0.82, 0.05, 2.0, 0.05)
+
+
+def _hand_points(centre: np.ndarray, radius_m: float) -> np.ndarray:
+    """The hand, a ball: its centre and 98 points of its surface."""
+    rng = np.random.default_rng(0)
+    d = rng.standard_normal((98, 3))
+    return np.vstack([centre, centre + radius_m * d / np.linalg.norm(d, axis=1, keepdims=True)])
+
+
+def _run_hand_into_shadow(speed_m_per_s: float) -> tuple[int, int, int]:
+    """A hand (a 5 cm ball) moving along +x at speed_m_per_s into a box the cameras stop
+    seeing after 5 frames (the arm's shadow), in a world otherwise seen free. Returns the
+    number of frames the memory called a point of the hand free at the frame's time, and
+    until the frame is replaced, and how many shadow voxels it ever kept free."""
+    mem = _memory()
+    c = mem.centres_m
+    shadow = (c[:, 0] > 0.0) & (c[:, 0] < 0.35) & (np.abs(c[:, 1]) < 0.2) & (c[:, 2] > 0.15) & (c[:, 2] < 0.55)
+    radius, start = 0.05, np.array([-0.45, 0.0, 0.35])
+    half = 0.5 * np.sqrt(3.0) * mem.voxel_m
+    wrong_now = wrong_use = kept = 0
+    for k in range(40):
+        t = k * FRAME_S
+        hand = start + np.array([speed_m_per_s * t, 0.0, 0.0])
+        # truthful frames: voxels the hand touches are not seen free, nor the shadow after frame 5
+        touched = np.linalg.norm(c - hand, axis=1) <= radius + half
+        seen = ~touched & ~(shadow & (k >= 5))
+        mem.advance(t, seen.reshape(mem.shape), USE_FOR_S)
+        wrong_now += bool(mem.free_now(_hand_points(hand, radius)).any())
+        later = [hand + np.array([speed_m_per_s * s, 0.0, 0.0]) for s in np.linspace(0.0, USE_FOR_S, 5)]
+        wrong_use += bool(np.any([mem.free_until_use(_hand_points(h, radius)).any() for h in later]))
+        kept = max(kept, int((mem.free.reshape(-1) & shadow).sum()))
+    return wrong_now, wrong_use, kept
+
+
+@pytest.mark.parametrize("fraction", [0.5, 0.9, 0.999])
+def test_memory_never_frees_where_a_hand_at_v_max_could_be(fraction):
+    wrong_now, wrong_use, kept = _run_hand_into_shadow(fraction * 2.0)
+    assert wrong_now == 0 and wrong_use == 0
+    assert kept > 0  # the shadow was remembered free where the hand could not yet be
+
+
+def test_memory_test_catches_a_hand_faster_than_assumed():
+    """The check above can fail: a hand at 2.5 v_max gets into space the memory calls free."""
+    wrong_now, wrong_use, _ = _run_hand_into_shadow(5.0)
+    assert wrong_use > 0
+
+
+def test_an_enclosed_pocket_stays_free_and_an_open_one_erodes():
+    """Unseen space enclosed by seen-free space stays free for good; unseen space next to
+    unknown space is given up at v_max."""
+    mem = _memory()
+    c = mem.centres_m
+    pocket = np.linalg.norm(c - np.array([0.0, 0.0, 0.3]), axis=1) < 0.2
+    unknown = c[:, 0] > 0.45  # never seen
+    for k in range(30):
+        seen = ~unknown & ~(pocket & (k >= 1))
+        mem.advance(k * FRAME_S, seen.reshape(mem.shape), USE_FOR_S)
+    assert mem.free.reshape(-1)[pocket].all()
+    near_unknown = ~unknown & (c[:, 0] > 0.35)
+    assert mem.free.reshape(-1)[near_unknown].all()  # seen
+    mem.advance(30 * FRAME_S, (~unknown & ~near_unknown).reshape(mem.shape), USE_FOR_S)
+    # 10 cm of the newly hidden slab touch unknown space: two voxels' worth is given up
+    lost = near_unknown & ~mem.free.reshape(-1)
+    assert lost.any() and (c[lost, 0] > 0.35 - 1e-9).all()
+    assert mem.free.reshape(-1)[pocket].all()
+
+
+def test_interval_test_with_open_intervals_is_the_old_test():
+    """ends = +inf and agains = U give the membership of U alone (the rules off)."""
+    rng = np.random.default_rng(3)
+    cfg = EnvConfig()
+    kin = ArmKinematics(cfg.arm)
+    cam = pinhole_from_config(cfg.perception.cameras[0])
+    grid = CSpaceGrid(kin.lower_limit_rad, kin.upper_limit_rad, np.full(3, 0.35))
+    table = build_table(kin, cam, grid, 0.06, progress=False)
+    u = np.where(rng.random(cam.n_pixels) < 0.1, rng.uniform(1.5, 2.5, cam.n_pixels), np.inf)
+    old, new = CObstacleMap([table], 0.05), CObstacleMap([table], 0.05)
+    old.set_frames([u])
+    new.set_frames([u], [np.where(np.isfinite(u), 1e9, np.inf)], [u])  # a finite end far away: the interval path
+    np.testing.assert_array_equal(old.full_map(), new.full_map())
+    cells = np.arange(grid.n_cells)
+    np.testing.assert_array_equal(old.query_cells(cells).in_obstacle, new.query_cells(cells).in_obstacle)
+    # a bounded body: only cells reaching into [U, U + 0.1] or beyond U + 0.5 stay
+    bounded = CObstacleMap([table], 0.05)
+    bounded.set_frames([u], [u + 0.1], [u + 0.5])
+    assert not (bounded.full_map() & ~old.full_map()).any()
+    np.testing.assert_array_equal(bounded.full_map(), bounded.query_cells(cells).in_obstacle)
