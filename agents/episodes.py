@@ -129,7 +129,7 @@ MAX_RANDOM_EPISODES = 500_000  # random seeds per split before they would reach 
 EPISODE_S = 8.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, order=True)
 class Case:
     scenario: str  # "random" or a named scenario
     seed: int

@@ -16,6 +16,8 @@ TINY_TRAIN = {
     "vec_env": "dummy",
     "eval_freq_steps": 64,
     "eval_episodes": 1,
+    "eval_per_named": 0,
+    "eval_episode_s": 0.3,
     "checkpoint_freq_steps": 64,
     "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},
     "env": {"perception": {"enabled": False}, "task": {"time_limit_s": 0.3}},

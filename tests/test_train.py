@@ -22,6 +22,8 @@ def tiny(**changes) -> TrainConfig:
         "env": TINY_ENV,
         "eval_freq_steps": 64,
         "eval_episodes": 2,
+        "eval_per_named": 0,
+        "eval_episode_s": 0.3,
         "checkpoint_freq_steps": 64,
         "progress_bar": False,
         "normalize": True,
@@ -110,13 +112,14 @@ def test_model_selection_prefers_low_impulse_at_the_baselines_success_then_succe
     from agents.training import selection_key
 
     def key(success, impulse, time_s):
-        return selection_key({"success_rate": success, "mean_impulse_ns": impulse, "mean_time_s": time_s}, 0.8, 0.05)
+        return selection_key({"success": success, "impulse_ns": impulse, "time_to_target_s": time_s}, 0.8, 0.05)
 
     assert key(0.75, 9.0, 5.0) > key(0.70, 0.0, 1.0)  # both short of the baseline: success decides
     assert key(0.75, 9.0, 5.0) < key(0.75, 1.0, 5.0)  # both within the tolerance: lower impulse
     assert key(0.75, 1.0, 5.0) > key(1.0, 2.0, 1.0)  # at the baseline's success: impulse first
     assert key(0.9, 0.0, 3.0) > key(0.8, 0.01, 1.0)  # impulse tie: higher success
     assert key(0.8, 0.0, 2.0) > key(0.8, 0.0, 2.5)  # then the shorter time
+    assert key(0.8, 0.0, 9.0) > key(0.8, 0.0, float("nan"))  # no success at all: no time to target
 
 
 def test_the_zoo_hyperparameters_are_the_training_defaults():
