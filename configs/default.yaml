@@ -319,3 +319,4 @@ observation:
   include_depth_image: false
   cforce_limit_nm: 100.0
   joint_angle_slack_rad: 0.2
+  info_level: full

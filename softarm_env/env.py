@@ -55,6 +55,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.metadata = {**type(self).metadata, "render_fps": round(1.0 / cfg.sim.control_dt_s)}
         self.dt = cfg.sim.control_dt_s
         self.max_episode_steps = cfg.max_episode_steps
+        self._full_info = cfg.observation.info_level == "full"
 
         self.sim = PhysicsClient(
             cfg.sim.physics_dt_s, cfg.sim.gravity_m_per_s2, cfg.sim.solver_iterations, gui=(render_mode == "human")
@@ -208,16 +209,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         )
         info: dict[str, Any] = {
             **impact,
-            "base_action": base_action.copy(),
-            "final_action": command.copy(),
-            "cforce_nm": base.cforce_nm.copy(),
-            "base_torque_nm": base.torque_nm.copy(),
-            "base_stiffness_fraction": base.stiffness_fraction.copy(),
-            "torque_command_nm": alloc.torque_nm,
-            "stiffness_command_nm_per_rad": alloc.stiffness_nm_per_rad,
-            "torque_saturated": alloc.torque_saturated,
-            "stiffness_nm_per_rad": self.robot.vsa.stiffness_nm_per_rad.copy(),
-            "pressures_pa": np.stack([self.robot.vsa.p1_pa, self.robot.vsa.p2_pa]),
+            **(self._command_info(base_action, command, base, alloc) if self._full_info else {}),
             **self._percept_info(),
             **terms,
             "is_success": success,
@@ -233,6 +225,22 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         return self._observation(), float(sum(terms.values())), terminated, reason is not None, info
 
     # ------------------------------------------------------------------ parts of a step
+    def _command_info(self, base_action: np.ndarray, command: np.ndarray, base: Command, alloc) -> dict[str, Any]:
+        """The step's commands and actuator state: the info keys observation.info_level
+        "minimal" leaves out."""
+        return {
+            "base_action": base_action.copy(),
+            "final_action": command.copy(),
+            "cforce_nm": base.cforce_nm.copy(),
+            "base_torque_nm": base.torque_nm.copy(),
+            "base_stiffness_fraction": base.stiffness_fraction.copy(),
+            "torque_command_nm": alloc.torque_nm,
+            "stiffness_command_nm_per_rad": alloc.stiffness_nm_per_rad,
+            "torque_saturated": alloc.torque_saturated,
+            "stiffness_nm_per_rad": self.robot.vsa.stiffness_nm_per_rad.copy(),
+            "pressures_pa": np.stack([self.robot.vsa.p1_pa, self.robot.vsa.p2_pa]),
+        }
+
     def _perceive_and_plan(self) -> None:
         """Capture due camera frames, evaluate the C-obstacle near q, and compute the
         baseline controller's command for the present state."""
