@@ -1,5 +1,6 @@
-"""Compiled per-pixel loops of the simulated depth camera (numba, cached on disk); the same
-operations in the same order as the numpy expressions they replaced (bit for bit)."""
+"""Compiled per-pixel loops of the simulated depth camera (numba, cached on disk), each
+with the numpy expression it computes beside it (`*_reference`, tested against it in
+tests/test_camera_kernels.py)."""
 
 from __future__ import annotations
 
@@ -63,3 +64,36 @@ def noisy_depth(
                 v = np.inf
             out[r, c] = np.nan if uniform[r, c] < dropout_probability else v
     return out
+
+
+# ------------------------------------------------------------------ numpy references
+def metric_depth_reference(
+    zbuffer: np.ndarray, far_times_near_m2: float, far_minus_near_m: float, far_m: float, max_range_m: float
+) -> np.ndarray:
+    """numpy reference of `metric_depth`."""
+    z = np.asarray(zbuffer, dtype=float)
+    with np.errstate(divide="ignore"):
+        d = far_times_near_m2 / (far_m - far_minus_near_m * z)
+    return np.where((z >= 1.0) | (d > max_range_m), np.inf, d)
+
+
+def segment_masks_reference(segmentation: np.ndarray, person_ids: np.ndarray, arm_id: int) -> tuple[np.ndarray, np.ndarray]:
+    """numpy reference of `segment_masks`."""
+    return np.isin(segmentation, person_ids), segmentation == arm_id
+
+
+def noisy_depth_reference(
+    depth_m: np.ndarray,
+    normal: np.ndarray,
+    uniform: np.ndarray,
+    std_base_m: float,
+    std_per_m2: float,
+    max_range_m: float,
+    dropout_probability: float,
+) -> np.ndarray:
+    """numpy reference of `noisy_depth`."""
+    finite = np.isfinite(depth_m)
+    with np.errstate(invalid="ignore"):
+        v = depth_m + normal * np.where(finite, std_base_m + std_per_m2 * depth_m**2, 0.0)
+    v = np.where((v > max_range_m) | ~finite, np.inf, v)
+    return np.where(uniform < dropout_probability, np.nan, v)
