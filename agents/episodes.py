@@ -278,7 +278,7 @@ def paired_table(results: dict[str, Sequence[dict]], baseline: str) -> str:
     return "\n".join(lines)
 
 
-def summary_table(results: dict[str, Sequence[dict]], metrics: Sequence[str] = METRICS[:6]) -> str:
+def summary_table(results: dict[str, Sequence[dict]], metrics: Sequence[str] = METRICS[:7]) -> str:
     """Markdown: per policy, each metric's mean ± 95 % t half-width over episodes."""
     header = ["policy", "episodes"] + [LABELS[m] for m in metrics]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]

@@ -123,7 +123,7 @@ def class_table(results: dict[str, list[dict]], baseline: str = "baseline") -> s
         wins = [str(sum(results[n][i]["success"] for i in index)) for n in others]
         lines.append(f"| {kind} | {counts[kind]} | {counts[kind] / len(failed):.2f} | " + " | ".join(wins) + " |")
     wins = [str(sum(results[n][i]["success"] for i in failed)) for n in others]
-    lines.append(f"| all failures | {len(failed)} | 1.00 | " + " | ".join(wins) + " |")
+    lines.append(f"| all failures | {len(failed)} | {'1.00' if failed else '–'} | " + " | ".join(wins) + " |")
     return "\n".join(lines)
 
 

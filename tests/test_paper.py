@@ -13,6 +13,7 @@ def crash():
     return {m: evaluate.run("crash", "md", m)["impact"] for m in ("max", "min", "v_vst", "cf_vstb")}
 
 
+@pytest.mark.slow
 def test_table_one_orderings_in_the_crash(crash):
     peak = {m: r["peak_force_n"] for m, r in crash.items()}
     impulse = {m: r["impulse_after_impact_ns"] for m, r in crash.items()}
@@ -25,6 +26,7 @@ def test_table_one_orderings_in_the_crash(crash):
     assert impulse["cf_vstb"] < 0.3 * impulse["max"]
 
 
+@pytest.mark.slow
 def test_table_one_markdown_has_ratios_to_max(crash):
     rows = [
         {"method": m, "crash_peak_n": r["peak_force_n"], "crash_impulse_3s_ns": r["impulse_after_impact_ns"]}
@@ -38,6 +40,7 @@ def test_table_one_markdown_has_ratios_to_max(crash):
     assert min_row.split(" | ")[4] == f"{ratio:.2f}" and min_row.split(" | ")[3] == "0.71"  # ours, the paper's
 
 
+@pytest.mark.slow
 def test_v_vst_is_stiff_when_slow_and_soft_when_fast():
     step = evaluate.run("step_response", "md", "v_vst")
     fraction = step["stiffness_fraction"].min(axis=1)
@@ -47,6 +50,7 @@ def test_v_vst_is_stiff_when_slow_and_soft_when_fast():
     assert step["error_rad"].mean() > stiff["error_rad"].mean()  # softer tracks worse
 
 
+@pytest.mark.slow
 def test_fig12_a_quasi_static_hand_is_avoided_and_a_fast_one_hits(tmp_path):
     slow, fast = (hand_entering(case, tmp_path / "scene.yaml") for case in FIG12_CASES.values())
     assert slow["impact"]["peak_force_n"] == 0.0 and slow["reached_s"] is not None
@@ -55,18 +59,23 @@ def test_fig12_a_quasi_static_hand_is_avoided_and_a_fast_one_hits(tmp_path):
     assert fast["withdrawals"] >= 1 and slow["withdrawals"] == 0  # the hit hand pulled back
 
 
+@pytest.mark.slow
 def test_cf_vst_keeps_max_free_motion_performance():
     cf, stiff = (evaluate.run("step_response", "md", m)["error_rad"] for m in ("cf_vsta", "max"))
     np.testing.assert_array_equal(cf, stiff)  # nothing near: CF-VST is MAX
 
 
+@pytest.mark.slow
 def test_fig11_finds_a_local_minimum_of_the_c_force_field():
     import gymnasium as gym
 
     env = gym.make(
         "SoftArmHRC-v0", config={"people": {"scenario": "static_hand"}, "task": {"time_limit_s": 8.0}}, render_mode="rgb_array"
     )
-    s = stuck_episode(env, 3)
+    s = stuck_episode(env, 10)
+    occupied = stuck_episode(env, 3)
     env.close()
     assert s is not None and s["kind"] == "local minimum"
     assert np.linalg.norm(s["cforce_nm"]) > 0.5 and s["distance_to_target_rad"] > 0.3
+    # seed 3's target lies inside the hand: no controller could reach it
+    assert occupied is not None and occupied["kind"] == "target occupied" and occupied["target_clearance_m"] < 0.0

@@ -24,6 +24,7 @@ from ..config import BodyPartConfig, ConfigError, PerceptionConfig
 from ..perception import CSpaceGrid, NeighbourhoodResult
 from ..robot.kinematics import MOVING_LINK_INDICES, ArmKinematics
 from ..robot.robot import ArmBody
+from ..sensors.pipeline import Percept
 from ..sim import PhysicsClient
 from .people import People
 
@@ -197,24 +198,6 @@ class _FullMap:
         return self.owner.distance_at_cells(np.arange(g.n_cells)) <= self.owner.cfg.margin_m
 
 
-@dataclass(frozen=True)
-class GroundTruthPercept:
-    """A Percept (sensors.pipeline) of the ground truth: the same fields and info keys."""
-
-    near: NeighbourhoodResult
-    d_min_m: float  # true distance (m) of the arm at q's cell centre to the people
-    cartesian_distance_m: float  # true distance (m) of the arm at q to the people
-    frame_time_s: float
-
-    def info(self) -> dict:
-        return {
-            "d_min_m": self.d_min_m,
-            "cartesian_distance_m": self.cartesian_distance_m,
-            "c_obstacle_cells_near": int(self.near.in_obstacle.sum()),
-            "frame_time_s": self.frame_time_s,
-        }
-
-
 class GroundTruthPerception:
     """Privileged perception: the people's true geometry, updated at every control step,
     no camera, no occlusion, no latency (see module docstring)."""
@@ -269,7 +252,7 @@ class GroundTruthPerception:
             self._memo[cells[todo]] = d[todo]
         return d
 
-    def percept(self, q: np.ndarray) -> GroundTruthPercept:
+    def percept(self, q: np.ndarray) -> Percept:
         """The cells within the neighbourhood radius of q's cell centre, marked C-obstacle
         when within the margin of a person, with their true distances."""
         cell = self.grid.nearest_cell(q)
@@ -278,7 +261,7 @@ class GroundTruthPerception:
         near = NeighbourhoodResult(cells=cells, in_obstacle=d <= self.cfg.margin_m, d_min_m=d)
         at_q = float(arm_people_distance_m(self.kin, q, self.people, self.max_range_m)[0])
         at_cell = float(self.distance_at_cells(np.array([cell]))[0])
-        return GroundTruthPercept(near=near, d_min_m=at_cell, cartesian_distance_m=at_q, frame_time_s=self.frame_time_s)
+        return Percept(near=near, d_min_m=at_cell, cartesian_distance_m=at_q, frame_time_s=self.frame_time_s)
 
 
 # ---------------------------------------------------------------------------- pybullet reference (slow)
