@@ -381,7 +381,7 @@ def summarise_sweep(cfg: SweepConfig, trials_dir: Path) -> list[dict]:
             "wall_s_per_trial": float(np.mean([r["wall_s"] for r in results])),
         }
         for m in METRICS:
-            x = np.array([r[m] for r in results], dtype=float)
+            x = np.array([r.get(m, math.nan) for r in results], dtype=float)  # older trials lack newer metrics
             x = x[np.isfinite(x)]
             t = T95[len(x) - 2] if 2 <= len(x) <= 31 else 1.96
             row[m] = (
