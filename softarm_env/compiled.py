@@ -1,5 +1,8 @@
 """The one way the package compiles a loop: numba's njit, its machine code cached on disk.
 
+Floating point follows numpy's (IEEE) rules: a division by zero gives inf or NaN, as in the
+numpy references beside each kernel, rather than raising (numba's `error_model="numpy"`).
+
 numba keeps the cache next to the source (`__pycache__`) or, where that cannot be written,
 in the user's cache folder (or `$NUMBA_CACHE_DIR`). Where neither can be written it refuses
 to cache at all; the loop is then compiled once per process instead (a few seconds at the
@@ -17,8 +20,8 @@ F = TypeVar("F", bound=Callable)
 
 
 def compiled(fn: F) -> F:
-    """njit(fn), nogil, cached on disk when a cache folder can be written."""
+    """njit(fn), nogil, numpy's error model, cached on disk when a cache folder can be written."""
     try:
-        return njit(cache=True, nogil=True)(fn)
+        return njit(cache=True, nogil=True, error_model="numpy")(fn)
     except RuntimeError:  # "cannot cache function ...: no locator available"
-        return njit(nogil=True)(fn)
+        return njit(nogil=True, error_model="numpy")(fn)

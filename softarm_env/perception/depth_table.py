@@ -28,7 +28,7 @@ from tqdm import tqdm
 from ..robot.kinematics import MOVING_CAPSULES, ArmKinematics
 from .camera_model import PinholeCamera
 from .grid import CSpaceGrid
-from .raycast import ray_capsule_interval, rows_cast_alike
+from .raycast import ray_capsule_interval
 
 FORMAT_VERSION = 1
 _ARRAYS = ("cell_offsets", "pixel", "front_mm", "back_mm", "full_view", "pixel_offsets", "pm_cell", "pm_back_mm")
@@ -206,12 +206,11 @@ def arm_sides_m(
     pixels if None).
 
     fixed_sides_m: this function's result for every pixel with moving=False at the same
-    growth, if the caller keeps it; its pixels are then read, not cast again, where that
-    gives the same bits (raycast.rows_cast_alike)."""
+    growth, if the caller keeps it; its pixels are then read, not cast again."""
     caps = kin.capsules(np.asarray(q_rad, float)[None])
     rays = camera.ray_directions() if pixels is None else camera.ray_directions()[pixels]
     origin = np.asarray(camera.position_m, float)
-    read_fixed = fixed_sides_m is not None and rows_cast_alike(len(rays))
+    read_fixed = fixed_sides_m is not None
     if read_fixed:
         front, back = ((side.copy() if pixels is None else side[pixels]) for side in fixed_sides_m)
     else:

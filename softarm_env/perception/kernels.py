@@ -1,17 +1,14 @@
 """Compiled loops of the per-step and per-frame perception work (numba, cached on disk).
 
-Each kernel does, element for element, the same IEEE operations in the same order as the
-numpy expression it replaced, so its results are bit for bit those of that expression
-(episodes recorded before the kernels replay unchanged: tests/test_structure.py). Where
-numpy would call BLAS (`@`), whose operation order depends on the CPU, the product stays
-in numpy and is passed in. Notes on orders that matter:
-- a sum of three terms over a row is (x0 + x1) + x2 (numpy's add.reduce, np.linalg.norm);
-- np.einsum's three-term dot product is (x0 + x2) + x1;
-- float32 stays float32 (NEP 50: a Python float next to a float32 array is a float32).
-These orders are those of the x86-64 numpy 2.x wheels measured here (numpy 2.4.6): on a
-numpy built otherwise (another SIMD baseline, aarch64) numpy's own bits differ, as they do
-across BLAS builds, and these loops need not follow them. Inputs are finite here; where a
-NaN could only come from a NaN input, a loop may drop it where numpy would keep it.
+Each loop is written the plain way, and the numpy expression it computes stands beside it
+at the end of the module (`<kernel>_reference`): the definition that tests/test_kernels.py
+checks the loop against, on random inputs with the edge cases (no cells or points, one
+ray, points on a capsule's axis, rays along it, non-finite depths). Loop and reference
+agree to rounding, not bit for bit: they need not add in the same order.
+
+Matrix products with many rows (`@`) stay in numpy, whose BLAS is faster than a loop;
+their results are passed in. float32 stays float32 where the tables store float32 (the
+frames and the depth table's millimetres).
 """
 
 from __future__ import annotations
@@ -70,7 +67,7 @@ def _capsule_prep(p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, np.ndarra
     axis = p1 - p0
     den = np.empty(axis.shape[0])
     for s in range(axis.shape[0]):
-        den[s] = max((axis[s, 0] * axis[s, 0] + axis[s, 1] * axis[s, 1]) + axis[s, 2] * axis[s, 2], 1e-12)
+        den[s] = max(axis[s, 0] * axis[s, 0] + axis[s, 1] * axis[s, 1] + axis[s, 2] * axis[s, 2], 1e-12)
     return axis, den
 
 
@@ -79,10 +76,10 @@ def _gap(p0: np.ndarray, axis: np.ndarray, den: np.ndarray, radius_m: np.ndarray
     best = np.inf
     for s in range(axis.shape[0]):
         r0, r1, r2 = x - p0[s, 0], y - p0[s, 1], z - p0[s, 2]
-        t = ((r0 * axis[s, 0] + r2 * axis[s, 2]) + r1 * axis[s, 1]) / den[s]
+        t = (r0 * axis[s, 0] + r1 * axis[s, 1] + r2 * axis[s, 2]) / den[s]
         t = min(max(t, 0.0), 1.0)
         d0, d1, d2 = r0 - t * axis[s, 0], r1 - t * axis[s, 1], r2 - t * axis[s, 2]
-        g = np.sqrt((d0 * d0 + d1 * d1) + d2 * d2) - radius_m[s]
+        g = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) - radius_m[s]
         if s == 0 or g < best:
             best = g
     return best
@@ -120,15 +117,15 @@ def capsule_axes(origin: np.ndarray, p0: np.ndarray, p1: np.ndarray):
     mu, mm, mm1, length = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     for k in range(n):
         a0, a1, a2 = p1[k, 0] - p0[k, 0], p1[k, 1] - p0[k, 1], p1[k, 2] - p0[k, 2]
-        ls = max(np.sqrt((a0 * a0 + a1 * a1) + a2 * a2), 1e-12)
+        ls = max(np.sqrt(a0 * a0 + a1 * a1 + a2 * a2), 1e-12)
         length[k] = ls
         u[k, 0], u[k, 1], u[k, 2] = a0 / ls, a1 / ls, a2 / ls
         for j in range(3):
             m[k, j] = origin[j] - p0[k, j]
             m1[k, j] = origin[j] - p1[k, j]
-        mu[k] = (m[k, 0] * u[k, 0] + m[k, 1] * u[k, 1]) + m[k, 2] * u[k, 2]
-        mm[k] = (m[k, 0] * m[k, 0] + m[k, 1] * m[k, 1]) + m[k, 2] * m[k, 2]
-        mm1[k] = (m1[k, 0] * m1[k, 0] + m1[k, 1] * m1[k, 1]) + m1[k, 2] * m1[k, 2]
+        mu[k] = m[k, 0] * u[k, 0] + m[k, 1] * u[k, 1] + m[k, 2] * u[k, 2]
+        mm[k] = m[k, 0] * m[k, 0] + m[k, 1] * m[k, 1] + m[k, 2] * m[k, 2]
+        mm1[k] = m1[k, 0] * m1[k, 0] + m1[k, 1] * m1[k, 1] + m1[k, 2] * m1[k, 2]
     return u, m, m1, mu, mm, mm1, length
 
 
@@ -150,7 +147,7 @@ def capsule_intervals(
     n_caps, n_rays = du.shape
     dd = np.empty(n_rays)
     for p in range(n_rays):
-        dd[p] = (dirs[p, 0] * dirs[p, 0] + dirs[p, 1] * dirs[p, 1]) + dirs[p, 2] * dirs[p, 2]
+        dd[p] = dirs[p, 0] * dirs[p, 0] + dirs[p, 1] * dirs[p, 1] + dirs[p, 2] * dirs[p, 2]
     rr = radius_m * radius_m
     front = np.full((n_caps, n_rays), np.inf)
     back = np.full((n_caps, n_rays), -np.inf)
@@ -387,9 +384,8 @@ def grid_cells_within(
     radius_sq_rad2: float,
 ) -> np.ndarray:
     """Flat indices (sorted) of the grid cells centre_index + stencil (M, 3) that lie on the
-    grid and whose centre lower + index * step is within sqrt(radius_sq_rad2) of q
-    (CSpaceGrid.neighbourhood; the square comes from Python's **, libm's pow, which is not
-    always numba's x * x)."""
+    grid of `shape` (3,) and whose centre lower + index * step is within sqrt(radius_sq_rad2)
+    of q (CSpaceGrid.neighbourhood)."""
     out = np.empty(stencil.shape[0], dtype=np.int64)
     n = 0
     rr = radius_sq_rad2
@@ -400,7 +396,7 @@ def grid_cells_within(
         d0 = (lower_rad[0] + i0 * step_rad[0]) - q_rad[0]
         d1 = (lower_rad[1] + i1 * step_rad[1]) - q_rad[1]
         d2 = (lower_rad[2] + i2 * step_rad[2]) - q_rad[2]
-        if (d0 * d0 + d1 * d1) + d2 * d2 <= rr:
+        if d0 * d0 + d1 * d1 + d2 * d2 <= rr:
             out[n] = (i0 * shape[1] + i1) * shape[2] + i2
             n += 1
     return np.sort(out[:n])
@@ -443,3 +439,217 @@ def combined_d_min(memo: np.ndarray, full_view: np.ndarray, empty: np.ndarray, c
                 seen, best_seen = True, max(best_seen, d)
         out[k] = best_seen if seen else smallest
     return out
+
+
+# ---------------------------------------------------------------- numpy references
+# What each loop above computes, in numpy (vectorised; for the tests, not for speed).
+
+
+def fill_membership_reference(
+    cell_offsets: np.ndarray,
+    pixel: np.ndarray,
+    back_mm: np.ndarray,
+    threshold_m: np.ndarray,
+    cells: np.ndarray,
+    memo: np.ndarray,
+) -> np.ndarray:
+    out = memo.copy()
+    for c in cells:
+        if out[c] < 0:
+            k = slice(cell_offsets[c], cell_offsets[c + 1])
+            out[c] = np.any(back_mm[k].astype(np.float32) * MM_TO_M_F32 >= threshold_m[pixel[k]])
+    return out
+
+
+def fill_d_min_reference(
+    cell_offsets: np.ndarray, pixel: np.ndarray, front_mm: np.ndarray, frame_m: np.ndarray, cells: np.ndarray, memo: np.ndarray
+) -> np.ndarray:
+    out = memo.copy()
+    for c in cells:
+        if np.isnan(out[c]):
+            k = slice(cell_offsets[c], cell_offsets[c + 1])
+            gaps = frame_m[pixel[k]] - front_mm[k].astype(np.float32) * MM_TO_M_F32
+            out[c] = np.fmin.reduce(gaps, initial=np.float32(np.inf))  # NaN pixels do not count
+    return out
+
+
+def capsule_gaps_m_reference(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray) -> np.ndarray:
+    axis = p1 - p0  # (S, 3)
+    rel = points[:, None, :] - p0[None]  # (N, S, 3)
+    t = np.clip(np.sum(rel * axis, axis=2) / np.maximum(np.sum(axis * axis, axis=1), 1e-12), 0.0, 1.0)
+    gaps = np.linalg.norm(rel - t[..., None] * axis, axis=2) - radius_m
+    return gaps.min(axis=1, initial=np.inf)
+
+
+def capsule_axes_reference(origin: np.ndarray, p0: np.ndarray, p1: np.ndarray):
+    axis = p1 - p0
+    length = np.maximum(np.linalg.norm(axis, axis=1), 1e-12)
+    u, m, m1 = axis / length[:, None], origin - p0, origin - p1
+    return u, m, m1, np.sum(m * u, axis=1), np.sum(m * m, axis=1), np.sum(m1 * m1, axis=1), length
+
+
+def ray_capsule_interval_reference(
+    origin: np.ndarray, dirs: np.ndarray, p0: np.ndarray, p1: np.ndarray, radius_m: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Entry and exit ray parameters (C, P) of rays origin + t dirs (P, 3) through the
+    capsules p0 -> p1 (C, 3): the smallest and largest crossing of the cylinder's side
+    (within its length) and of the two end spheres; +inf / -inf where a ray misses."""
+    u, m, m1, mu, mm, mm1, length = capsule_axes_reference(origin, p0, p1)
+    dd = np.sum(dirs * dirs, axis=1)[None]  # (1, P)
+    du, md, m1d = u @ dirs.T, m @ dirs.T, m1 @ dirs.T  # (C, P)
+    rr = radius_m * radius_m
+    crossings = []  # (t, valid) pairs, each (C, P)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = dd - du * du  # the side: |(m + t d) - ((m + t d).u) u|^2 = r^2
+        b = md - mu[:, None] * du
+        disc = b * b - a * (mm - mu * mu - rr)[:, None]
+        for sign in (-1.0, 1.0):
+            t = (-b + sign * np.sqrt(disc)) / a
+            along = (mu[:, None] + t * du) / length[:, None]
+            crossings.append((t, (disc >= 0) & (a > 1e-12) & (along >= 0) & (along <= 1)))
+        for bs, cs in ((md, mm - rr), (m1d, mm1 - rr)):  # the end spheres: |m + t d|^2 = r^2
+            disc = bs * bs - dd * cs[:, None]
+            for sign in (-1.0, 1.0):
+                crossings.append(((-bs + sign * np.sqrt(disc)) / dd, disc >= 0))
+    front = np.min([np.where(ok, t, np.inf) for t, ok in crossings], axis=0)
+    back = np.max([np.where(ok, t, -np.inf) for t, ok in crossings], axis=0)
+    return front, back
+
+
+def image_coords_reference(
+    depth: np.ndarray, right: np.ndarray, up: np.ndarray, x_scale: float, y_scale: float, width_px: int, height_px: int
+) -> tuple[np.ndarray, np.ndarray]:
+    with np.errstate(invalid="ignore", divide="ignore"):
+        x, y = right / depth / x_scale, up / depth / y_scale
+    return (1.0 - y) * 0.5 * height_px - 1.0, (x + 1.0) * 0.5 * width_px
+
+
+def pixels_of_reference(
+    depth: np.ndarray,
+    right: np.ndarray,
+    up: np.ndarray,
+    x_scale: float,
+    y_scale: float,
+    width_px: int,
+    height_px: int,
+    near_m: float,
+) -> np.ndarray:
+    row, col = image_coords_reference(depth, right, up, x_scale, y_scale, width_px, height_px)
+    r, c = np.rint(row), np.rint(col)
+    with np.errstate(invalid="ignore"):
+        inside = (depth > near_m) & (r >= 0) & (r < height_px) & (c >= 0) & (c < width_px)
+    return np.where(inside, np.where(inside, r, 0) * width_px + np.where(inside, c, 0), -1).astype(np.int64)
+
+
+def ray_samples_reference(
+    origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.ndarray, fractions: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    with np.errstate(invalid="ignore"):
+        t = t0[:, None] + (t_end - t0)[:, None] * fractions[None]
+        return t, (origin + t[..., None] * dirs[:, None, :]).reshape(-1, 3)
+
+
+def mark_seen_free_reference(depth: np.ndarray, pix: np.ndarray, clear_m: np.ndarray, tolerance_m: float) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        return (pix >= 0) & (depth < clear_m[np.maximum(pix, 0)] - tolerance_m)
+
+
+def mark_seen_person_reference(depth: np.ndarray, pix: np.ndarray, person_m: np.ndarray, band_m: float) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        return (pix >= 0) & (np.abs(depth - person_m[np.maximum(pix, 0)]) <= band_m)
+
+
+def first_unseen_reference(
+    t: np.ndarray,
+    free: np.ndarray,
+    person: np.ndarray,
+    zone_near: np.ndarray,
+    zone_far: np.ndarray,
+    margin_m: float,
+    clearance_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    rows = np.arange(len(t))
+    in_zone = (t >= zone_near[:, None]) & (t <= zone_far[:, None])
+    blocking = ~free & ~(in_zone & ~person)
+    any_blocking = blocking.any(axis=1)
+    first = np.argmax(blocking, axis=1)
+    d = np.where(any_blocking, t[rows, np.maximum(first - 1, 0)], np.inf)
+    as_is = (any_blocking & person[rows, first]) | ~np.isfinite(zone_far)
+    start = np.where(as_is, d, np.maximum(d, zone_far + clearance_m))
+    return np.where(as_is, d, np.maximum(d, zone_far + margin_m + clearance_m)), start
+
+
+def min_filter_3x3_reference(u: np.ndarray) -> np.ndarray:
+    padded = np.pad(u, 1, constant_values=np.inf)
+    h, w = u.shape
+    windows = np.stack([padded[r : r + h, c : c + w] for r in range(3) for c in range(3)])
+    return np.min(windows, axis=0)  # np.min spreads NaN
+
+
+def clear_until_reference(
+    depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, arm_back_m: np.ndarray, fill_from_neighbours: bool
+) -> np.ndarray:
+    dropped = np.isnan(depth_m)
+    out = np.full(depth_m.shape, np.inf)
+    on_arm = arm & ~(person & ~dropped)
+    out[on_arm] = np.where(np.isfinite(arm_back_m), arm_back_m, np.where(dropped, 0.0, depth_m))[on_arm]
+    out[person & ~dropped] = depth_m[person & ~dropped]
+    lost = dropped & ~arm  # a dropped pixel is no seen person
+    valid = np.where(lost, np.nan, out)
+    if fill_from_neighbours:  # NaN (lost) neighbours do not count: np.fmin ignores them
+        padded = np.pad(valid, 1, constant_values=np.nan)
+        h, w = out.shape
+        best = np.full(out.shape, np.nan)
+        for r in range(3):
+            for c in range(3):
+                if (r, c) != (1, 1):
+                    best = np.fmin(best, padded[r : r + h, c : c + w])
+    else:
+        best = np.full(out.shape, np.nan)
+    out[lost] = np.where(np.isnan(best[lost]), 0.0, best[lost])
+    return out
+
+
+def cell_sides_m_reference(
+    cell_offsets: np.ndarray,
+    pixel: np.ndarray,
+    front_mm: np.ndarray,
+    back_mm: np.ndarray,
+    cell: int,
+    near_floor_m: np.ndarray,
+    far_floor_m: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    k = slice(cell_offsets[cell], cell_offsets[cell + 1])
+    near, far = near_floor_m.copy(), far_floor_m.copy()
+    np.minimum.at(near, pixel[k], front_mm[k] * 1e-3)
+    np.maximum.at(far, pixel[k], back_mm[k] * 1e-3)
+    return near, far
+
+
+def grid_cells_within_reference(
+    centre_index: np.ndarray,
+    stencil: np.ndarray,
+    shape: np.ndarray,
+    lower_rad: np.ndarray,
+    step_rad: np.ndarray,
+    q_rad: np.ndarray,
+    radius_sq_rad2: float,
+) -> np.ndarray:
+    index = centre_index[None] + stencil
+    on_grid = np.all((index >= 0) & (index < shape), axis=1)
+    index = index[on_grid]
+    near = np.sum((lower_rad + index * step_rad - q_rad) ** 2, axis=1) <= radius_sq_rad2
+    return np.sort(np.ravel_multi_index(tuple(index[near].T), tuple(shape)) if near.any() else np.empty(0, np.int64))
+
+
+def combined_membership_reference(memo: np.ndarray, full_view: np.ndarray, empty: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    says_free = full_view[:, cells] & (empty[:, None] | (memo[:, cells] == 0))
+    return ~says_free.any(axis=0)
+
+
+def combined_d_min_reference(memo: np.ndarray, full_view: np.ndarray, empty: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    d = np.where(empty[:, None], np.inf, memo[:, cells])
+    if len(memo) == 1:
+        return d[0]
+    seen = full_view[:, cells]
+    return np.where(seen.any(axis=0), np.max(np.where(seen, d, -np.inf), axis=0), d.min(axis=0))

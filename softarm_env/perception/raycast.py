@@ -1,9 +1,6 @@
-"""Exact ray-capsule intersection, vectorised over configurations and pixels; and when a
-table of every pixel's cast may stand in for a cast of some of them."""
+"""Exact ray-capsule intersection, vectorised over configurations and pixels."""
 
 from __future__ import annotations
-
-import functools
 
 import numpy as np
 
@@ -27,27 +24,3 @@ def ray_capsule_interval(
         np.ascontiguousarray(p1, dtype=np.float64),
     )
     return capsule_intervals(d, u @ d.T, m @ d.T, m1 @ d.T, mu, mm, mm1, length, float(radius))
-
-
-def rows_cast_alike(n_rays: int) -> bool:
-    """Whether a cast of n_rays of a camera's rays gives each ray the bits it has in a cast
-    of all of them, so that a table of every pixel may be read instead. numpy's matrix
-    products (BLAS) give a row the same bits whichever other rows they compute with it on
-    the BLAS builds measured, except a product of one row, which numpy computes by another
-    path; whether this process's BLAS does so is checked once, on random products of the
-    shapes the casts use."""
-    return n_rays != 1 and _blas_rows_independent()
-
-
-@functools.cache
-def _blas_rows_independent() -> bool:
-    rng = np.random.default_rng(0)
-    rays, one, vector = rng.normal(size=(4096, 3)), rng.normal(size=(1, 3)), rng.normal(size=3)
-    all_rows, all_dots = one @ rays.T, rays @ vector
-    for size in (2, 3, 5, 8, 17, 64, 301, 2048):
-        pick = np.sort(rng.choice(len(rays), size, replace=False))
-        if (one @ rays[pick].T).tobytes() != all_rows[:, pick].tobytes() or (rays[pick] @ vector).tobytes() != all_dots[
-            pick
-        ].tobytes():
-            return False
-    return True

@@ -277,8 +277,6 @@ class People:
             np.cos(half_yaw),
             upper,
             fore,
-            upper**2,
-            upper**2 - fore**2,
             cfg["hand"].length_m + cfg["hand"].radius_m,
             lay.torso_below_shoulder_m,
             lay.torso_sideways_m,

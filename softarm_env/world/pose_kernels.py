@@ -1,9 +1,14 @@
-"""Compiled pose arithmetic of the people's body parts (numba, cached on disk).
+"""Compiled pose arithmetic of the people's body parts (numba, cached on disk), with the
+numpy definition of what it computes beside it (`person_part_poses_reference`,
+`quat_z_to_rows_reference`; tests/test_kernels.py checks one against the other).
 
-The operations and their order are those of the numpy expressions they replaced (a
-three- or four-term sum over a row is ((x0 + x1) + x2) + x3, as numpy's add.reduce), so the
-poses are bit for bit the same. Trigonometry (the torso's yaw) stays in numpy, whose SIMD
-sin/cos need not match libm's.
+An arm is two limbs of fixed lengths, shoulder -> elbow -> wrist. The wrist is placed on
+the line from the shoulder towards its target, at the target's distance clamped to what
+the limbs can reach; the elbow lies on the circle of points at the limbs' lengths from
+both, at the point lowest below the reach line (the arm hangs): offset from that line
+along "down less its component along the reach". For a vertical reach no direction is
+lower than another; the elbow then points along the person's facing direction (or +x
+when no facing is given). Lengths in m.
 """
 
 from __future__ import annotations
@@ -14,24 +19,28 @@ from ..compiled import compiled
 
 # the parts person_part_poses returns, in this order
 PART_ORDER = ("upper_arm", "forearm", "hand", "torso", "head")
+MIN_LENGTH_M = 1e-9  # a reach shorter than this has no direction: the arm reaches down
+VERTICAL_REACH = 1e-3  # |down less its part along the reach| below this: a vertical reach
+REACH_SLACK_M = 1e-6  # the wrist stays this much inside the limbs' reach (and outside their overlap)
 
 
 @compiled
 def _norm3(x: float, y: float, z: float) -> float:
-    return np.sqrt((x * x + y * y) + z * z)
+    return np.sqrt(x * x + y * y + z * z)
 
 
 @compiled
 def _quat_z_to(dx: float, dy: float, dz: float, out: np.ndarray) -> None:
-    """out (4,) = quaternion (x, y, z, w) turning the local z axis onto direction d."""
+    """out (4,) = quaternion (x, y, z, w) turning the local z axis onto direction d (the
+    half-turn about x for d = -z)."""
     n = max(_norm3(dx, dy, dz), 1e-12)
     x, y, z = dx / n, dy / n, dz / n
     w = 1.0 + z
     if w < 1e-9:
         out[0], out[1], out[2], out[3] = 1.0, 0.0, 0.0, 0.0
         return
-    m = max(np.sqrt((((-y) * (-y) + x * x) + 0.0 * 0.0) + w * w), 1e-12)
-    out[0], out[1], out[2], out[3] = (-y) / m, x / m, 0.0 / m, w / m
+    m = np.sqrt(y * y + x * x + w * w)
+    out[0], out[1], out[2], out[3] = -y / m, x / m, 0.0, w / m
 
 
 @compiled
@@ -47,34 +56,36 @@ def quat_z_to_rows(directions: np.ndarray) -> np.ndarray:
 def _arm_chain(
     shoulder: np.ndarray,
     wrist: np.ndarray,
+    facing_x: float,
+    facing_y: float,
     upper_arm_m: float,
     forearm_m: float,
-    upper_arm_sq_m2: float,
-    sq_difference_m2: float,
     elbow_out: np.ndarray,
     wrist_out: np.ndarray,
 ) -> None:
-    """Elbow and wrist (3,) of an arm reaching from shoulder towards wrist (3,), the elbow
-    hanging down; a wrist beyond reach is pulled back within reach. The squares come from
-    Python (upper_arm**2, upper_arm**2 - forearm**2): Python's ** is libm's pow, numba's is
-    x * x, and the two differ in the last bit for about 0.1 % of doubles."""
+    """Elbow and wrist (3,) of an arm reaching from shoulder towards wrist (3,): see the
+    module's docstring; (facing_x, facing_y) the horizontal facing direction."""
     v0, v1, v2 = wrist[0] - shoulder[0], wrist[1] - shoulder[1], wrist[2] - shoulder[2]
     dist = _norm3(v0, v1, v2)
-    s = max(dist, 1e-9)
-    u0, u1, u2 = v0 / s, v1 / s, v2 / s
-    dist = min(max(dist, abs(upper_arm_m - forearm_m) + 1e-6), upper_arm_m + forearm_m - 1e-6)
-    a = (sq_difference_m2 + dist * dist) / (2 * dist)
-    h = np.sqrt(max(upper_arm_sq_m2 - a * a, 0.0))
-    d0, d1, d2 = 0.0 - u2 * u0, 0.0 - u2 * u1, -1.0 - u2 * u2  # straight down, less its part along u
-    n = _norm3(d0, d1, d2)
-    if n > 1e-9:
-        m = max(n, 1e-12)
-        d0, d1, d2 = d0 / m, d1 / m, d2 / m
+    if dist < MIN_LENGTH_M:
+        u0, u1, u2 = 0.0, 0.0, -1.0
     else:
-        d0, d1, d2 = 1.0, 0.0, 0.0
-    elbow_out[0] = (shoulder[0] + a * u0) + h * d0
-    elbow_out[1] = (shoulder[1] + a * u1) + h * d1
-    elbow_out[2] = (shoulder[2] + a * u2) + h * d2
+        u0, u1, u2 = v0 / dist, v1 / dist, v2 / dist
+    dist = min(max(dist, abs(upper_arm_m - forearm_m) + REACH_SLACK_M), upper_arm_m + forearm_m - REACH_SLACK_M)
+    a = (upper_arm_m * upper_arm_m - forearm_m * forearm_m + dist * dist) / (2.0 * dist)
+    h = np.sqrt(max(upper_arm_m * upper_arm_m - a * a, 0.0))
+    # down (0, 0, -1) less its component along u: (0, 0, -1) + u_z u
+    d0, d1, d2 = u2 * u0, u2 * u1, -1.0 + u2 * u2
+    n = _norm3(d0, d1, d2)
+    if n < VERTICAL_REACH:  # the facing direction (or +x) less its component along u
+        r0, r1 = (facing_x, facing_y) if facing_x * facing_x + facing_y * facing_y > 0.25 else (1.0, 0.0)
+        along = r0 * u0 + r1 * u1
+        d0, d1, d2 = r0 - along * u0, r1 - along * u1, -along * u2
+        n = _norm3(d0, d1, d2)
+    d0, d1, d2 = d0 / n, d1 / n, d2 / n
+    elbow_out[0] = shoulder[0] + a * u0 + h * d0
+    elbow_out[1] = shoulder[1] + a * u1 + h * d1
+    elbow_out[2] = shoulder[2] + a * u2 + h * d2
     wrist_out[0], wrist_out[1], wrist_out[2] = shoulder[0] + dist * u0, shoulder[1] + dist * u1, shoulder[2] + dist * u2
 
 
@@ -87,8 +98,6 @@ def person_part_poses(
     cos_half_yaw: np.ndarray,
     upper_arm_m: float,
     forearm_m: float,
-    upper_arm_sq_m2: float,
-    sq_difference_m2: float,
     hand_len_m: float,
     below_m: float,
     sideways_m: float,
@@ -97,14 +106,16 @@ def person_part_poses(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Positions (T, 5, 3) and quaternions (T, 5, 4) of PART_ORDER at T times, from the
     shoulder and the wrist target (T, 3), the horizontal facing direction (T, 2) and the
-    torso's half yaw's sine and cosine (T,); lengths and layout offsets in m, the squares as
-    for _arm_chain."""
+    torso's half yaw's sine and cosine (T,); lengths and layout offsets in m. The hand's
+    centre lies half of hand_len_m beyond the wrist along the forearm; the torso below the
+    shoulder, beside it and behind it (facing); the head above the torso."""
     n = shoulder.shape[0]
     pos, quat = np.empty((n, 5, 3)), np.empty((n, 5, 4))
     elbow, reached = np.empty(3), np.empty(3)
     for t in range(n):
         s = shoulder[t]
-        _arm_chain(s, wrist[t], upper_arm_m, forearm_m, upper_arm_sq_m2, sq_difference_m2, elbow, reached)
+        a0, a1 = facing[t, 0], facing[t, 1]
+        _arm_chain(s, wrist[t], a0, a1, upper_arm_m, forearm_m, elbow, reached)
         f0, f1, f2 = reached[0] - elbow[0], reached[1] - elbow[1], reached[2] - elbow[2]
         m = max(_norm3(f0, f1, f2), 1e-12)
         f0, f1, f2 = f0 / m, f1 / m, f2 / m
@@ -114,14 +125,94 @@ def person_part_poses(
             pos[t, 1, k] = 0.5 * (elbow[k] + reached[k])
         pos[t, 2, 0], pos[t, 2, 1], pos[t, 2, 2] = reached[0] + half * f0, reached[1] + half * f1, reached[2] + half * f2
         _quat_z_to(elbow[0] - s[0], elbow[1] - s[1], elbow[2] - s[2], quat[t, 0])
-        _quat_z_to(reached[0] - elbow[0], reached[1] - elbow[1], reached[2] - elbow[2], quat[t, 1])
+        _quat_z_to(f0, f1, f2, quat[t, 1])
         _quat_z_to(f0, f1, f2, quat[t, 2])
-        a0, a1 = facing[t, 0], facing[t, 1]
         # torso: below the shoulder, beside it (side = (-a1, a0, 0)) and behind it (facing)
-        pos[t, 3, 0] = ((s[0] + 0.0) - sideways_m * (-a1)) - behind_m * a0
-        pos[t, 3, 1] = ((s[1] + 0.0) - sideways_m * a0) - behind_m * a1
-        pos[t, 3, 2] = ((s[2] + (-below_m)) - sideways_m * 0.0) - behind_m * 0.0
-        pos[t, 4, 0], pos[t, 4, 1], pos[t, 4, 2] = pos[t, 3, 0] + 0.0, pos[t, 3, 1] + 0.0, pos[t, 3, 2] + head_above_m
+        pos[t, 3, 0] = s[0] + sideways_m * a1 - behind_m * a0
+        pos[t, 3, 1] = s[1] - sideways_m * a0 - behind_m * a1
+        pos[t, 3, 2] = s[2] - below_m
+        pos[t, 4, 0], pos[t, 4, 1], pos[t, 4, 2] = pos[t, 3, 0], pos[t, 3, 1], pos[t, 3, 2] + head_above_m
         quat[t, 3, 0], quat[t, 3, 1], quat[t, 3, 2], quat[t, 3, 3] = 0.0, 0.0, sin_half_yaw[t], cos_half_yaw[t]
         quat[t, 4, 0], quat[t, 4, 1], quat[t, 4, 2], quat[t, 4, 3] = 0.0, 0.0, 0.0, 1.0
+    return pos, quat
+
+
+# ---------------------------------------------------------------- numpy references
+
+
+def _unit_rows(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def quat_z_to_rows_reference(directions: np.ndarray) -> np.ndarray:
+    """numpy definition of quat_z_to_rows: the shortest-arc rotation from z onto each
+    direction, (-d_y, d_x, 0, 1 + d_z) normalised, the half-turn about x for -z."""
+    d = directions / np.maximum(np.linalg.norm(directions, axis=1, keepdims=True), 1e-12)
+    q = np.stack([-d[:, 1], d[:, 0], np.zeros(len(d)), 1.0 + d[:, 2]], axis=1)
+    flipped = q[:, 3] < 1e-9
+    q[flipped] = [1.0, 0.0, 0.0, 0.0]
+    return _unit_rows(q)
+
+
+def arm_chain_reference(
+    shoulder: np.ndarray, wrist: np.ndarray, facing: np.ndarray, upper_arm_m: float, forearm_m: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """numpy definition of the elbow and wrist (T, 3) of person_part_poses."""
+    v = wrist - shoulder
+    dist = np.linalg.norm(v, axis=1)
+    u = np.where((dist < MIN_LENGTH_M)[:, None], [0.0, 0.0, -1.0], v / np.maximum(dist, MIN_LENGTH_M)[:, None])
+    dist = np.clip(dist, abs(upper_arm_m - forearm_m) + REACH_SLACK_M, upper_arm_m + forearm_m - REACH_SLACK_M)
+    a = (upper_arm_m**2 - forearm_m**2 + dist**2) / (2 * dist)
+    h = np.sqrt(np.maximum(upper_arm_m**2 - a**2, 0.0))
+    down = np.array([0.0, 0.0, -1.0])
+    d = down - (u @ down)[:, None] * u
+    fallback = np.where((np.sum(facing**2, axis=1) > 0.25)[:, None], np.c_[facing, np.zeros(len(u))], [1.0, 0.0, 0.0])
+    fallback = fallback - np.sum(fallback * u, axis=1, keepdims=True) * u
+    d = np.where((np.linalg.norm(d, axis=1) < VERTICAL_REACH)[:, None], fallback, d)
+    elbow = shoulder + a[:, None] * u + h[:, None] * _unit_rows(d)
+    return elbow, shoulder + dist[:, None] * u
+
+
+def person_part_poses_reference(
+    shoulder: np.ndarray,
+    wrist: np.ndarray,
+    facing: np.ndarray,
+    sin_half_yaw: np.ndarray,
+    cos_half_yaw: np.ndarray,
+    upper_arm_m: float,
+    forearm_m: float,
+    hand_len_m: float,
+    below_m: float,
+    sideways_m: float,
+    behind_m: float,
+    head_above_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """numpy definition of person_part_poses."""
+    elbow, reached = arm_chain_reference(shoulder, wrist, facing, upper_arm_m, forearm_m)
+    fore = _unit_rows(reached - elbow)
+    zeros = np.zeros(len(shoulder))
+    side = np.stack([-facing[:, 1], facing[:, 0], zeros], axis=1)
+    behind = np.stack([facing[:, 0], facing[:, 1], zeros], axis=1)
+    torso = shoulder - [0.0, 0.0, below_m] - sideways_m * side - behind_m * behind
+    pos = np.stack(
+        [
+            (shoulder + elbow) / 2,
+            (elbow + reached) / 2,
+            reached + 0.5 * hand_len_m * fore,
+            torso,
+            torso + [0, 0, head_above_m],
+        ],
+        axis=1,
+    )
+    ones = np.ones(len(shoulder))
+    quat = np.stack(
+        [
+            quat_z_to_rows_reference(elbow - shoulder),
+            quat_z_to_rows_reference(fore),
+            quat_z_to_rows_reference(fore),
+            np.stack([zeros, zeros, sin_half_yaw, cos_half_yaw], axis=1),
+            np.stack([zeros, zeros, zeros, ones], axis=1),
+        ],
+        axis=1,
+    )
     return pos, quat
