@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from agents import BaselinePolicy, arimoto_overrides
 from softarm_env.config import EnvConfig
@@ -28,6 +29,7 @@ def test_pd_law():
     np.testing.assert_allclose(tau, [1.0, 3.0, -4.0])
 
 
+@pytest.mark.slow
 def test_step_response_settles_at_reachable_targets(make_env):
     env = make_env(overrides=arimoto_overrides())
     policy = BaselinePolicy(env)

@@ -116,6 +116,7 @@ def _make_scenario_env_fn(seconds=3.0):
     return lambda: Monitor(gym.make("softarm_env:SoftArmHRC-v0", config=cfg))  # imports the package in the worker
 
 
+@pytest.mark.slow
 def test_baseline_policy_over_a_subproc_vec_env_matches_single_envs():
     """evaluate_policy of the baseline over a SubprocVecEnv of 2 envs (seeds 0 and 1) gives
     the mean of the same two episodes run one env at a time."""
@@ -137,6 +138,7 @@ def test_baseline_policy_over_a_subproc_vec_env_matches_single_envs():
     assert singles[0] != singles[1]  # the two seeds are different episodes
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cforce", ["static", "md", "pd", "cog"])
 def test_baseline_reaches_target_around_a_static_hand(make_env, cforce):
     env = make_scenario_env(
@@ -155,6 +157,7 @@ def test_without_cforce_the_arm_hits_the_static_hand(make_env):
     assert person_force.max() > 0.0
 
 
+@pytest.mark.slow
 def test_a_slow_hand_is_avoided(make_env):
     env = make_scenario_env(make_env, "hand_approach_slow", HOLD, HOLD, 5.0, hold=True, cforce="md", stiffness="cf_vsta")
     info, person_force = run(env, BaselinePolicy(env))
@@ -168,6 +171,7 @@ def _impact(make_env, scenario, start, target, seconds, stiffness):
     return info["episode_impact"]
 
 
+@pytest.mark.slow
 def test_fast_hand_cf_vst_lowers_impulse_against_max(make_env):
     res = {s: _impact(make_env, "hand_approach_fast", HOLD, HOLD, 4.0, s) for s in ("max", "cf_vsta", "cf_vstb")}
     assert res["max"]["first_impact_time_s"] is not None
@@ -181,6 +185,7 @@ def test_fast_hand_cf_vst_lowers_impulse_against_max(make_env):
     assert set(res["max"]["peak_force_by_part_n"]) <= {"hand", "forearm"}
 
 
+@pytest.mark.slow
 def test_clamp_cf_vst_lowers_impulse_and_v_vst_clamps_like_max(make_env):
     start, target = [0.0, 0.6, 0.0], [0.0, -0.2, 0.0]
     res = {s: _impact(make_env, "hand_clamp", start, target, 4.0, s) for s in ("max", "v_vst", "cf_vsta")}
@@ -199,6 +204,7 @@ def test_cost_counts_steps_over_the_force_limit(make_env):
     assert max(info["episode_impact"]["peak_limit_ratio_by_part"].values()) > 1.0
 
 
+@pytest.mark.slow
 def test_crash_cf_vst_lowers_peak_force_and_v_vst_presses_like_max(make_env):
     """The paper's VST crash test: the C-force only sets the stiffness (not the torque), so
     the arm sweeps into a hand held across its path."""

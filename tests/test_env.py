@@ -74,6 +74,7 @@ def test_two_envs_do_not_disturb_each_other(make_env):
     assert not a.unwrapped.perception.tables[0].pixel.flags.writeable
 
 
+@pytest.mark.slow
 def test_close_twice_and_no_client_leak():
     before = connected_clients()
     env = gym.make("SoftArmHRC-v0")
@@ -87,6 +88,7 @@ def test_close_twice_and_no_client_leak():
     assert connected_clients() == before
 
 
+@pytest.mark.slow
 def test_thousand_random_steps_finite_and_reward_terms_sum(make_env):
     env = make_env()
     env.action_space.seed(0)
@@ -164,6 +166,7 @@ def test_time_limit_truncates(make_env):
     assert truncated and info["truncation_reason"] == "time_limit"
 
 
+@pytest.mark.slow
 def test_raising_the_time_limit_alone_gives_the_longer_episode():
     """The env owns its time limit: no TimeLimit wrapper from the registry cuts it short."""
     env = gym.make("SoftArmHRC-v0", config={"task": {"time_limit_s": 8.0, "terminate_on_success": False}})

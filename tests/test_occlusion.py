@@ -14,6 +14,7 @@ from softarm_env.sensors.camera import pinhole_from_config
 COARSE = {"grid_resolution_rad": [0.1745, 0.1745, 0.1745]}  # 10 degrees: the same rules, faster truth
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("setup", list(camera_setups()))
 def test_recall_of_hidden_people_is_at_least_99_percent(setup):
     env = make_env(camera_setups()[setup], **COARSE)

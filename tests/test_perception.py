@@ -153,6 +153,7 @@ def _frames_and_truth(cams, arm, cells, truth_people, seen_people):
     return frames, geometric_distance(arm, truth_people.body_ids, cells, 0.2) <= MARGIN
 
 
+@pytest.mark.slow
 def test_depth_cobstacle_contains_the_geometric_one(worlds, grid):
     """Recall >= 0.99 of the geometric C-obstacle (distance <= margin) over many poses,
     cells on its boundary (a grid neighbour outside it) excused; precision reported; two
@@ -196,6 +197,7 @@ def test_depth_cobstacle_contains_the_geometric_one(worlds, grid):
     assert precision[2] >= precision[1]
 
 
+@pytest.mark.slow
 def test_neighbourhood_query_agrees_with_full_map(worlds, grid):
     sim, arm, view = worlds
     cam = DepthCamera(view, CAMERAS[0])

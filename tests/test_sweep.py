@@ -24,6 +24,7 @@ TINY_TRAIN = {
 }
 
 
+@pytest.mark.slow
 def test_a_two_trial_sweep_runs_writes_its_table_and_resumes(tmp_path):
     train_path = tmp_path / "train.yaml"
     train_path.write_text(yaml.safe_dump(TINY_TRAIN))

@@ -32,6 +32,7 @@ def tiny(**changes) -> TrainConfig:
     return load_train_config(None, {**base, **changes})
 
 
+@pytest.mark.slow
 def test_train_evaluate_and_resume(tmp_path):
     run = tmp_path / "run"
     prepare_run_dir(run, overwrite=False, resume=False)

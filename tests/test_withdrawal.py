@@ -2,6 +2,7 @@
 rest does not withdraw."""
 
 import numpy as np
+import pytest
 
 from softarm_env.world.people import MotionClock
 
@@ -38,6 +39,7 @@ def _run(make_env, withdrawal: bool, steps: int = 250):
     return impulse, first_contact, np.array(hand_x), base.people.withdrawals
 
 
+@pytest.mark.slow
 def test_a_hand_that_hits_the_arm_pulls_back_and_the_impulse_stays_bounded(make_env):
     impulse_on, contact_on, hand_on, n_on = _run(make_env, True)
     impulse_off, contact_off, hand_off, n_off = _run(make_env, False)
