@@ -19,6 +19,7 @@ the env's insides.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import platform
 import sys
 from pathlib import Path
@@ -61,7 +62,12 @@ CASES = {
 
 def record(name: str) -> dict[str, np.ndarray]:
     """The case's observations, rewards, flags and INFO_KEYS, each as '<name>/<key>'."""
-    config, seed, steps, kind = CASES[name]
+    return run(name, *CASES[name])
+
+
+def run(name: str, config: dict, seed: int, steps: int, kind: str) -> dict[str, np.ndarray]:
+    """An episode of `steps` steps from reset(seed) with random (seeded) or zero actions, as
+    record gives it."""
     env = gym.make("SoftArmHRC-v0", config=config)
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
@@ -80,6 +86,17 @@ def record(name: str) -> dict[str, np.ndarray]:
             rows["obs"].append(obs)
     env.close()
     return {f"{name}/{k}": np.asarray(v) for k, v in rows.items()}
+
+
+def digest(data: dict[str, np.ndarray]) -> str:
+    """SHA-256 of the arrays' names, dtypes, shapes and bytes (signs of zero and NaN
+    payloads included)."""
+    h = hashlib.sha256()
+    for key in sorted(data):
+        value = np.ascontiguousarray(data[key])
+        h.update(f"{key}|{value.dtype.str}|{value.shape}|".encode())
+        h.update(value.tobytes())
+    return h.hexdigest()
 
 
 def record_all() -> dict[str, np.ndarray]:
