@@ -5,6 +5,7 @@ the baseline fails, classified.
 
     python -m agents.headroom --episodes 200 --out results/headroom
     python -m agents.headroom --episodes 200 --out results/headroom --resume      # after an interruption
+    python -m agents.headroom --episodes 200 --out results/headroom --workers 2   # episodes in 2 processes
 
 Rows (agents.suite policy specs): `baseline` (C-force + CF-VST from the depth maps),
 `baseline:none:max` (no C-force, full stiffness: no avoidance) and `privileged`
@@ -15,7 +16,8 @@ a person in the way, time limit while slow, limit cycle, local minimum, physics 
 
 Writes `headroom.md` (the tables), `headroom.json` (summaries, paired differences,
 classes) and `episodes_<policy>.jsonl` (one line per finished episode, which --resume
-reads back; a resume from another git revision or env config is refused). An existing
+reads back; a resume with another env config is refused, one from other code is said, and
+every row names the git revision it ran on). An existing
 --out is never overwritten unless --overwrite is given.
 """
 
@@ -29,6 +31,7 @@ from collections import Counter
 from pathlib import Path
 
 import gymnasium as gym
+from tqdm import tqdm
 
 import softarm_env  # noqa: F401
 from softarm_env.config import ConfigError, config_to_dict, load_config
@@ -73,38 +76,75 @@ def _revision() -> str:
 
 
 def _load_done(path: Path, meta: dict) -> list[dict]:
-    """The episodes a previous run of the same revision and config finished (resume)."""
+    """The episodes a previous run with the same env config finished (resume). Another
+    env config is refused; another code revision is said (each row names its revision)."""
     if not path.is_file():
         return []
     lines = path.read_text().splitlines()
     saved = json.loads(lines[0]) if lines else {}
-    if saved != meta:
-        raise SystemExit(
-            f"--resume: {path} was written by another revision or env config ({saved.get('revision')}, here "
-            f"{meta['revision']}); pass --overwrite to start anew"
-        )
-    return [json.loads(line) for line in lines[1:]]
+    if saved.get("env_config") != meta["env_config"]:
+        raise SystemExit(f"--resume: {path} was written for another env config; pass --overwrite to start anew")
+    rows = []
+    for line in lines[1:]:
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:  # a line cut off by an interruption: that episode runs again
+            continue
+    older = sum(r.get("revision") != meta["revision"] for r in rows)
+    if older:
+        print(f"note: {older} episodes of {path} come from other code revisions (headroom.json lists them)")
+    return rows
 
 
-def run_policy(name: str, spec: str, env_cfg, suite_cases: list[Case], out: Path, meta: dict, resume: bool) -> list[dict]:
-    """The policy's rows on every case (finished ones read back when resuming), each with
-    its end class; every finished episode is appended to episodes_<name>.jsonl."""
-    policy, cfg = load_policy(spec, env_cfg)
-    path = out / f"episodes_{_slug(name)}.jsonl"
-    done = {case_of(r): r for r in (_load_done(path, meta) if resume else [])}
-    todo = [c for c in suite_cases if c not in done]
-    if not path.is_file() or not resume:
-        path.write_text(json.dumps(meta) + "\n")
+CHUNK = 15  # episodes per task when the work is spread over processes
+
+
+def run_chunk(name: str, spec: str, env_cfg: dict, chunk: list[Case], path: Path, revision: str, progress: bool = True) -> int:
+    """Run `chunk` of the policy's cases, classify each end and append each row to `path`
+    as it finishes (one write per line, so processes can share the file); returns the count."""
+    policy, cfg = load_policy(spec, load_config(env_cfg))
     recorder = PathRecorder()
 
     def classify(env: gym.Env, row: dict) -> None:
-        row.update(classify_end(env, recorder.path_rad, row["success"], row["end"]))
+        row.update(classify_end(env, recorder.path_rad, row["success"], row["end"]), revision=revision)
         with path.open("a") as fh:
             fh.write(json.dumps(row) + "\n")
 
-    for row in evaluate(policy, cfg, todo, name, EPISODE_S, hook=recorder, after=classify) if todo else []:
-        done[case_of(row)] = row
-    return [done[c] for c in suite_cases]
+    evaluate(policy, cfg, chunk, name, EPISODE_S, hook=recorder, after=classify, progress=progress)
+    return len(chunk)
+
+
+def _run_task(task: tuple) -> int:
+    return run_chunk(*task, progress=False)
+
+
+def run_all(env_cfg, suite_cases: list[Case], out: Path, meta: dict, resume: bool, workers: int) -> dict[str, list[dict]]:
+    """Every policy's rows on every case, in case order: the episodes not yet in
+    episodes_<policy>.jsonl (all, unless resuming) run in `workers` processes."""
+    env_dict = config_to_dict(env_cfg)
+    tasks, paths = [], {}
+    for name, spec in POLICIES.items():
+        load_policy(spec, env_cfg)  # a bad spec fails before any episode
+        path = paths[name] = out / f"episodes_{_slug(name)}.jsonl"
+        done = {case_of(r) for r in (_load_done(path, meta) if resume else [])}
+        if not path.is_file() or not resume:
+            path.write_text(json.dumps(meta) + "\n")
+        todo = [c for c in suite_cases if c not in done]
+        tasks += [(name, spec, env_dict, todo[i : i + CHUNK], path, meta["revision"]) for i in range(0, len(todo), CHUNK)]
+    if workers == 1:
+        for task in tasks:
+            run_chunk(*task)
+    else:
+        import multiprocessing as mp
+
+        with mp.get_context("spawn").Pool(workers) as pool, tqdm(total=sum(len(t[3]) for t in tasks), desc="episodes") as bar:
+            for n in pool.imap_unordered(_run_task, tasks):
+                bar.update(n)
+    results = {}
+    for name, path in paths.items():
+        rows = {case_of(r): r for r in _load_done(path, meta)}
+        results[name] = [rows[c] for c in suite_cases]
+    return results
 
 
 def class_table(results: dict[str, list[dict]], baseline: str = "baseline") -> str:
@@ -170,12 +210,15 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--per-named", type=int, default=3, help="episodes per named scenario")
     parser.add_argument("--env-config", default=None, help="env config YAML (default: the defaults)")
     parser.add_argument("--out", type=Path, default=Path("results") / "headroom")
+    parser.add_argument("--workers", type=int, default=1, help="processes running episodes (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
     parser.add_argument("--overwrite", action="store_true", help="start anew in an existing --out")
     args = parser.parse_args(argv)
     for flag, value in (("--episodes", args.episodes), ("--per-named", args.per_named)):
         if value < 0:
             raise SystemExit(f"{flag} {value}: must be 0 or more")
+    if args.workers < 1:
+        raise SystemExit(f"--workers {args.workers}: must be 1 or more")
     if args.resume and args.overwrite:
         raise SystemExit("--resume and --overwrite: choose one")
     episode_files = tuple(f"episodes_{_slug(n)}.jsonl" for n in POLICIES)
@@ -188,13 +231,12 @@ def main(argv: list[str] | None = None) -> dict:
     if not suite_cases:
         raise SystemExit("--episodes 0 and --per-named 0: the suite would have no episodes")
     args.out.mkdir(parents=True, exist_ok=True)
-    meta = {"revision": _revision(), "env_config": config_to_dict(env_cfg)}
-    results = {
-        name: run_policy(name, spec, env_cfg, suite_cases, args.out, meta, args.resume) for name, spec in POLICIES.items()
-    }
+    meta = json.loads(json.dumps({"revision": _revision(), "env_config": config_to_dict(env_cfg)}))  # as read back
+    results = run_all(env_cfg, suite_cases, args.out, meta, args.resume, args.workers)
     md, data = report(results, args.episodes, args.per_named)
     (args.out / "headroom.md").write_text(md)
-    (args.out / "headroom.json").write_text(json.dumps({**data, "revision": meta["revision"]}, indent=1, default=float))
+    revisions = sorted({r["revision"] for rows in results.values() for r in rows})
+    (args.out / "headroom.json").write_text(json.dumps({**data, "revisions": revisions}, indent=1, default=float))
     print(md)
     print(f"wrote {args.out}/headroom.md, headroom.json, episodes_*.jsonl")
     print(f"reproduce: python -m agents.headroom {' '.join(sys.argv[1:] if argv is None else argv)}")
