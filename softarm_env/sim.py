@@ -107,6 +107,7 @@ class PhysicsClient:
         self._primitives: dict[int, Primitive] = {}
         self._poses: dict[int, tuple[Sequence[float], Sequence[float]]] = {}
         self._scene_version = 0  # bumped by every pose or body change
+        self._n_bodies = -1  # pybullet's body count when the record was last checked
         self._scene_cache: tuple[int, bool, PrimitiveScene] | None = None
         self.floor_visible = True  # what renders should show (floor_hidden clears it)
         self._floor_shown = True  # what pybullet's visual shape shows now
@@ -254,9 +255,23 @@ class PhysicsClient:
         self._poses.pop(body, None)
         self._scene_version += 1
 
+    def _forget_removed_bodies(self) -> None:
+        """Drop the record of bodies removed through the client directly (pybullet reuses
+        their ids), checked whenever pybullet's body count has changed."""
+        c = self.client
+        n = c.getNumBodies()
+        if n == self._n_bodies:
+            return
+        self._n_bodies = n
+        live = {c.getBodyUniqueId(i) for i in range(n)}
+        for body in [b for b in self._primitives if b not in live]:
+            del self._primitives[body], self._poses[body]
+            self._scene_version += 1
+
     def primitive_scene(self) -> PrimitiveScene:
         """The static primitive bodies made by create_static_body at their last poses, and
         the floor's box while floor_visible (kept until a pose or body changes)."""
+        self._forget_removed_bodies()
         cache = self._scene_cache
         if cache is not None and cache[0] == self._scene_version and cache[1] == self.floor_visible:
             return cache[2]

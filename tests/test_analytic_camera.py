@@ -149,6 +149,16 @@ def test_the_sim_records_static_bodies_and_poses_for_the_scene():
         assert sim.primitive_scene().bodies.tolist() == [ball, sim.floor_id]
         sim.remove_body(ball)
         assert sim.primitive_scene().bodies.tolist() == [sim.floor_id]
+        # a body removed through the client directly is forgotten too, also if its id is reused
+        ball = sim.create_static_body(Primitive("sphere", radius_m=0.1), (0.1, 0.2, 0.3), (1, 1, 1, 1), 1e4, 10.0, 0.5)
+        assert sim.primitive_scene().bodies.tolist() == [ball, sim.floor_id]
+        sim.client.removeBody(ball)
+        assert sim.primitive_scene().bodies.tolist() == [sim.floor_id]
+        box = sim.create_static_body(
+            Primitive("box", half_extents_m=(0.1, 0.1, 0.1)), (0.0, 0.0, 1.0), (1, 1, 1, 1), 1e4, 10, 0.5
+        )
+        scene = sim.primitive_scene()
+        assert scene.bodies.tolist() == [box, sim.floor_id] and scene.kinds[0] == analytic.BOX
     finally:
         sim.close()
 
