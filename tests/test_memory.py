@@ -17,6 +17,8 @@ from softarm_env.perception.memory_kernels import (
     erode_box_reference,
     fill_membership_intervals,
     membership_intervals_reference,
+    voxels_hold,
+    voxels_hold_reference,
     voxels_seen_free,
     voxels_seen_free_reference,
 )
@@ -47,6 +49,19 @@ def test_voxels_seen_free_matches_reference(n_cams, n, seed):
     pix = rng.integers(-1, 50, (n_cams, n))
     far = rng.random((n_cams, n)) * 3.0
     np.testing.assert_array_equal(voxels_seen_free(pix, far, clear), voxels_seen_free_reference(pix, far, clear))
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.integers(1, 8), n_points=st.integers(0, 100), seed=st.integers(0, 2**31))
+def test_voxels_hold_matches_reference(n, n_points, seed):
+    rng = np.random.default_rng(seed)
+    origin = rng.uniform(-1.0, 1.0, 3)
+    flags = rng.random(n**3) < 0.5
+    points = origin + rng.uniform(-0.1, 0.06 * n + 0.1, (n_points, 3))
+    points[: n_points // 4] = origin + 0.05 * rng.integers(-1, n + 1, (n_points // 4, 3))  # on voxel faces
+    np.testing.assert_array_equal(
+        voxels_hold(points, origin, 0.05, n, flags), voxels_hold_reference(points, origin, 0.05, n, flags)
+    )
 
 
 @settings(max_examples=60, deadline=None)

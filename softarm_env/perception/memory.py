@@ -27,8 +27,8 @@ import math
 import numpy as np
 
 from .camera_model import PinholeCamera
-from .kernels import min_filter_3x3
-from .memory_kernels import erode_box, voxels_seen_free
+from .kernels import capsule_gaps_m, min_filter_3x3
+from .memory_kernels import erode_box, voxels_hold, voxels_seen_free
 
 MAX_SLACK_PX = 3  # a voxel whose image spans more pixels than this either way is not "seen" by that camera
 FOOTPRINT_SAFETY = 1.1  # an off-axis voxel's image is a little larger than on the axis
@@ -110,10 +110,37 @@ class ReachabilityMemory:
             raise ValueError(f"got {len(clear_m)} clear maps for {len(self.cameras)} cameras")
         return voxels_seen_free(self._pix, self._far_m, self.slack_maps(clear_m)).reshape(self.shape)
 
-    def update(self, time_s: float, clear_m: list[np.ndarray], use_for_s: float) -> None:
+    def update(self, time_s: float, clear_m: list[np.ndarray], use_for_s: float, also_free: np.ndarray | None = None) -> None:
         """The frames captured at time_s (s): their clear-until maps, one per camera; the
-        frame will be in use until time_s + use_for_s."""
-        self.advance(time_s, self.seen_free(clear_m), use_for_s)
+        frame will be in use until time_s + use_for_s; also_free: voxels (bool, shape) to
+        count as free at time_s besides those seen (the present arm's grown shape, which the
+        C-obstacle's exempt zone also counts as free)."""
+        seen = self.seen_free(clear_m)
+        if also_free is not None:
+            seen |= also_free
+        self.advance(time_s, seen, use_for_s)
+
+    def inside_capsules(self, p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, grow_m: float) -> np.ndarray:
+        """Voxels (bool, shape) wholly within grow_m of the capsules p0 -> p1 (S, 3), radii (S,)."""
+        half_diag = 0.5 * math.sqrt(3.0) * self.voxel_m
+        out = np.zeros(self.shape, dtype=bool)
+        if grow_m <= half_diag - float(np.max(radius_m)):
+            return out
+        reach = float(np.max(radius_m)) + grow_m
+        lo = np.minimum(p0, p1).min(axis=0) - reach
+        hi = np.maximum(p0, p1).max(axis=0) + reach
+        n = self.shape[0]
+        i0 = np.clip(np.floor((lo - self.origin_m) / self.voxel_m).astype(int), 0, n)
+        i1 = np.clip(np.ceil((hi - self.origin_m) / self.voxel_m).astype(int), 0, n)
+        if np.any(i1 <= i0):
+            return out
+        block = np.indices(tuple(i1 - i0)).reshape(3, -1).T + i0
+        centres = self.origin_m + (block + 0.5) * self.voxel_m
+        f64 = [np.ascontiguousarray(a, dtype=np.float64) for a in (p0, p1, radius_m)]
+        inside = capsule_gaps_m(*f64, centres) < grow_m - half_diag
+        b = block[inside]
+        out[b[:, 0], b[:, 1], b[:, 2]] = True
+        return out
 
     def advance(self, time_s: float, seen: np.ndarray, use_for_s: float) -> None:
         """update() from the voxels (bool, shape) seen wholly free at time_s (s)."""
@@ -131,21 +158,15 @@ class ReachabilityMemory:
         self.usable = erode_box(self.free, box_steps(self.speed_m_per_s, use_for_s, self.voxel_m))
         self.time_s = float(time_s)
 
-    def voxel_of(self, points_m: np.ndarray) -> np.ndarray:
-        """Flat voxel index (N,) of points (N, 3); -1 outside the grid."""
-        ijk = np.floor((np.asarray(points_m, float) - self.origin_m) / self.voxel_m)
-        n = self.shape[0]
-        inside = np.all((ijk >= 0) & (ijk < n), axis=1)
-        ijk = np.where(inside[:, None], ijk, 0).astype(np.int64)
-        return np.where(inside, (ijk[:, 0] * n + ijk[:, 1]) * n + ijk[:, 2], -1)
-
     def free_until_use(self, points_m: np.ndarray) -> np.ndarray:
-        """bool (N,): each point is sure to be free of people from the last frame's capture
-        until the frame is replaced."""
-        v = self.voxel_of(points_m)
-        return (v >= 0) & self.usable.reshape(-1)[np.maximum(v, 0)]
+        """bool (N,): each point (N, 3) is sure to be free of people from the last frame's
+        capture until the frame is replaced (outside the grid: not)."""
+        return self._hold(points_m, self.usable)
 
     def free_now(self, points_m: np.ndarray) -> np.ndarray:
         """bool (N,): each point is sure to be free of people at the last frame's capture time."""
-        v = self.voxel_of(points_m)
-        return (v >= 0) & self.free.reshape(-1)[np.maximum(v, 0)]
+        return self._hold(points_m, self.free)
+
+    def _hold(self, points_m: np.ndarray, flags: np.ndarray) -> np.ndarray:
+        pts = np.ascontiguousarray(points_m, dtype=np.float64).reshape(-1, 3)
+        return voxels_hold(pts, self.origin_m, self.voxel_m, self.shape[0], flags.reshape(-1))

@@ -37,28 +37,60 @@ def voxels_seen_free_reference(pix: np.ndarray, far_m: np.ndarray, clear_m: np.n
 
 
 @compiled
-def _erode_first_axis(free: np.ndarray, k: int) -> np.ndarray:
-    """out[i, j, l] = every voxel within k of i along the first axis exists and is free."""
-    n, ny, nz = free.shape
-    out = np.zeros((n, ny, nz), dtype=np.bool_)
-    prefix = np.zeros(n + 1, dtype=np.int64)
-    for j in range(ny):
-        for m in range(nz):
-            for i in range(n):
-                prefix[i + 1] = prefix[i] + (1 if free[i, j, m] else 0)
-            for i in range(k, n - k):
-                out[i, j, m] = prefix[i + k + 1] - prefix[i - k] == 2 * k + 1
+def voxels_hold(points: np.ndarray, origin: np.ndarray, voxel_m: float, n: int, flags: np.ndarray) -> np.ndarray:
+    """bool (N,): the flag (flat (n^3,)) of the voxel each point (N, 3) lies in, of a cubic
+    grid of n^3 voxels of side voxel_m from corner origin (3,); False outside the grid."""
+    out = np.zeros(points.shape[0], dtype=np.bool_)
+    for i in range(points.shape[0]):
+        a = np.floor((points[i, 0] - origin[0]) / voxel_m)
+        b = np.floor((points[i, 1] - origin[1]) / voxel_m)
+        c = np.floor((points[i, 2] - origin[2]) / voxel_m)
+        if 0 <= a < n and 0 <= b < n and 0 <= c < n:
+            out[i] = flags[(np.int64(a) * n + np.int64(b)) * n + np.int64(c)]
     return out
+
+
+def voxels_hold_reference(points: np.ndarray, origin: np.ndarray, voxel_m: float, n: int, flags: np.ndarray) -> np.ndarray:
+    """numpy reference of voxels_hold."""
+    ijk = np.floor((np.asarray(points, float) - origin) / voxel_m)
+    inside = np.all((ijk >= 0) & (ijk < n), axis=1)
+    ijk = np.where(inside[:, None], ijk, 0).astype(np.int64)
+    return inside & flags[(ijk[:, 0] * n + ijk[:, 1]) * n + ijk[:, 2]]
 
 
 @compiled
 def erode_box(free: np.ndarray, k: int) -> np.ndarray:
-    """Voxels (nx, ny, nz) whose whole (2k+1)^3 box is free, outside the grid not free."""
+    """Voxels (nx, ny, nz) whose whole (2k+1)^3 box is free, outside the grid not free: a
+    window count of free voxels along each axis in turn (a voxel stays iff all 2k+1 are)."""
     if k <= 0:
         return free.copy()
-    a = _erode_first_axis(free, k)
-    b = _erode_first_axis(np.ascontiguousarray(a.transpose(1, 0, 2)), k).transpose(1, 0, 2)
-    return _erode_first_axis(np.ascontiguousarray(b.transpose(2, 1, 0)), k).transpose(2, 1, 0).copy()
+    nx, ny, nz = free.shape
+    w = 2 * k + 1
+    a = np.zeros((nx, ny, nz), dtype=np.bool_)
+    for j in range(ny):
+        for m in range(nz):
+            run = 0  # free voxels in a row ending at i
+            for i in range(nx):
+                run = run + 1 if free[i, j, m] else 0
+                if run >= w:
+                    a[i - k, j, m] = True
+    b = np.zeros((nx, ny, nz), dtype=np.bool_)
+    for i in range(nx):
+        for m in range(nz):
+            run = 0
+            for j in range(ny):
+                run = run + 1 if a[i, j, m] else 0
+                if run >= w:
+                    b[i, j - k, m] = True
+    out = np.zeros((nx, ny, nz), dtype=np.bool_)
+    for i in range(nx):
+        for j in range(ny):
+            run = 0
+            for m in range(nz):
+                run = run + 1 if b[i, j, m] else 0
+                if run >= w:
+                    out[i, j, m - k] = True
+    return out
 
 
 def erode_box_reference(free: np.ndarray, k: int) -> np.ndarray:

@@ -58,6 +58,8 @@ SHADOW_CLEARANCE_M = 1e-3  # the exempt zone's own far side lies just outside it
 SHADOW_SAMPLES = 48
 PERSON_BAND = 2.0  # a point within this many tolerances of a seen person's surface is "seen person"
 _SHADOW_FRACTIONS = np.linspace(0.0, 1.0, SHADOW_SAMPLES)
+BODY_SAMPLES = 24  # beyond a body, within the arm's reach sphere only (about 6 cm apart at most)
+_BODY_FRACTIONS = np.linspace(0.0, 1.0, BODY_SAMPLES)
 
 
 def clear_until_m(
@@ -133,12 +135,17 @@ def occupied_intervals_m(
     clear_slack_m: list[np.ndarray] | None = None,
     memory_free: Callable[[np.ndarray], np.ndarray] | None = None,
     thickness_m: float | None = None,
+    arm_sphere: tuple[np.ndarray, float] | None = None,
 ) -> OccupiedRays:
     """possibly_occupied_from_m's maps, with the two rules: memory_free(points (N, 3)) ->
     bool (N,) says which points no person can reach until the frame is replaced (None: no
-    memory); thickness_m (> 0; None: no body model) bounds a seen person's grey area."""
+    memory); thickness_m (> 0; None: no body model) bounds a seen person's grey area.
+    arm_sphere (centre (3,), radius m): a sphere holding the arm in every configuration
+    (default: the one given); a body ray is sampled beyond the body only inside it, and
+    is free beyond it (U2 = +inf where the body ends outside it: no arm is there)."""
     if thickness_m is not None and not thickness_m > 0.0:
         raise ValueError(f"thickness_m {thickness_m} must be > 0 (or None for no body model)")
+    arm_centre, arm_radius = (centre_m, radius_m) if arm_sphere is None else arm_sphere
     # one pixel of slack: nothing falls between samples
     free_for = [dilate_min(c) for c in clear] if clear_slack_m is None else clear_slack_m
     people_for = [dilate_min(p) for p in person_m]
@@ -156,11 +163,15 @@ def occupied_intervals_m(
         if thickness_m is not None:
             seen = np.asarray(person_m[c], dtype=np.float64).reshape(-1)
             body = np.flatnonzero(~arm[c].reshape(-1) & np.isfinite(seen) & (seen == flat_clear))
+            beyond = flat_clear[body] + thickness_m
+            end.reshape(-1)[body] = beyond
+            again.reshape(-1)[body] = np.inf  # where the body ends beyond the sphere, nothing else matters
+            inside = beyond < camera_sphere_exit(cameras[c], arm_centre, arm_radius, body)
+            body, beyond = body[inside], beyond[inside]
             if body.size:
-                beyond = flat_clear[body] + thickness_m
-                end.reshape(-1)[body] = beyond
                 zone = (exempt_m[c][0].reshape(-1)[body], exempt_m[c][1].reshape(-1)[body])
-                again.reshape(-1)[body] = _shadow_starts(c, body, beyond, zone, *args)[0]
+                body_args = (cameras, free_for, people_for, arm_centre, arm_radius, margin_m, tolerance_m, memory_free)
+                again.reshape(-1)[body] = _shadow_starts(c, body, beyond, zone, *body_args, fractions=_BODY_FRACTIONS)[0]
         us.append(u)
         ss.append(s)
         ends.append(end)
@@ -181,15 +192,17 @@ def _shadow_starts(
     margin_m: float,
     tolerance_m: float,
     memory_free: Callable[[np.ndarray], np.ndarray] | None = None,
+    fractions: np.ndarray = _SHADOW_FRACTIONS,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(U, S) (R,) of camera c's unseen rays from t0 on: from the last sample seen free
+    """(U, S) (R,) of camera c's unseen rays from t0 on (sampled at `fractions` of the way
+    to the sphere's exit): from the last sample seen free
     before the first one no other camera saw free, not remembered free (memory_free) and
     not exempt; U moved beyond the exempt zone by the margin unless a person was seen there."""
     cam = cameras[c]
     origin = np.asarray(cam.position_m, float)
     dirs = cam.ray_directions()[rays]
     t_end = np.maximum(camera_sphere_exit(cam, centre_m, radius_m, rays), t0)
-    t, pts = ray_samples(origin, dirs, t0, t_end, _SHADOW_FRACTIONS)  # (R, S), (R * S, 3)
+    t, pts = ray_samples(origin, dirs, t0, t_end, fractions)  # (R, S), (R * S, 3)
     free = np.zeros(t.size, dtype=bool)
     person = np.zeros(t.size, dtype=bool)
     for j, other in enumerate(cameras):

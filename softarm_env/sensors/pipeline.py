@@ -23,7 +23,13 @@ from ..perception.depth_table import arm_sides_m, inflation_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
 from ..perception.kernels import cell_sides_m
 from ..perception.memory import ReachabilityMemory
-from ..perception.visibility import clear_until_m, dilate_min, occupied_intervals_m, ray_sphere_interval
+from ..perception.visibility import (
+    camera_sphere_exit,
+    clear_until_m,
+    dilate_min,
+    occupied_intervals_m,
+    ray_sphere_interval,
+)
 from ..robot.kinematics import ArmKinematics
 from ..sim import PhysicsClient
 from .camera import DepthCamera, DepthFrame
@@ -174,7 +180,9 @@ class SensingPipeline:
         memory_free = None
         if self.memory is not None:
             # the maps are in use until the cameras' next deliveries
-            self.memory.update(self.frame_time_s, self.clear_until_m, max(self._next_frame_s) - self.frame_time_s)
+            self.memory.update(
+                self.frame_time_s, self.clear_until_m, max(self._next_frame_s) - self.frame_time_s, self._arm_voxels()
+            )
             memory_free = self.memory.free_until_use
         # what one camera cannot see behind the arm, another may have seen free
         models = [c.model for c in self.cameras]
@@ -191,6 +199,7 @@ class SensingPipeline:
             clear_slack_m=slack,
             memory_free=memory_free,
             thickness_m=self.cfg.body_thickness_m if self.cfg.body_model else None,
+            arm_sphere=self.kin.reach_sphere(),
         )
         self.occupied_from_m, self._unknown_start_m = rays.u, rays.start
         self.ends_m, self.agains_m = rays.end, rays.again
@@ -207,10 +216,31 @@ class SensingPipeline:
             exempt=[self._inside_grown_arm(q) for q in self._frame_q_rad],
             tolerance_m=self.cfg.margin_m,
             clear_slack_m=slack,
-            gaps_m=list(zip(self.ends_m, self.agains_m)) if self.cfg.body_model else None,
+            gaps_m=self._distance_gaps_m() if self.cfg.body_model else None,
             memory_free=memory_free,
         )
         return True
+
+    def _arm_voxels(self) -> np.ndarray:
+        """The memory's voxels inside the whole arm (fixed parts too), grown as for the exempt
+        zone, in each camera's frame: free then, as the C-obstacle's exempt zone assumes."""
+        grow = min(self._grow_m)
+        out = None
+        for q in {tuple(q) for q in self._frame_q_rad}:
+            caps = self.kin.capsules(np.asarray(q))
+            inside = self.memory.inside_capsules(caps.p0[0], caps.p1[0], caps.radius_m, grow)
+            out = inside if out is None else out | inside
+        return out
+
+    def _distance_gaps_m(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Per camera (E, U2) for the Cartesian distance: the body model's gap, ended where the
+        ray leaves the arm's reach sphere (beyond it the body rays were not sampled)."""
+        centre, radius = self.kin.reach_sphere()
+        gaps = []
+        for cam, end, again in zip(self.cameras, self.ends_m, self.agains_m):
+            exit_t = camera_sphere_exit(cam.model, centre, radius, np.arange(cam.model.n_pixels))
+            gaps.append((end, np.minimum(again, np.maximum(exit_t.reshape(end.shape), end))))
+        return gaps
 
     def _inside_grown_arm(self, q_rad: np.ndarray):
         """points (N, 3) -> bool: within the growth distance of the arm's moving links at q
