@@ -154,3 +154,31 @@ def test_an_episode_strip_is_written_as_a_png(tmp_path):
     cfg.write_text("perception: {enabled: false}\nrender: {width_px: 80, height_px: 60}\n")
     record("baseline", tmp_path / "strip.png", scenario="static_hand", seed=0, every=5, env_config=str(cfg), seconds=0.3)
     assert imageio.imread(tmp_path / "strip.png").shape[:2] == (60, 80 * STRIP_FRAMES)
+
+
+def test_a_run_shorter_than_eval_freq_steps_still_has_a_checked_best_model(tmp_path):
+    run = tmp_path / "short"
+    prepare_run_dir(run, overwrite=False, resume=False)
+    train(tiny(total_timesteps=64, eval_freq_steps=10_000, checkpoint_freq_steps=10_000, normalize=False), run)
+    assert (run / "best_model.zip").is_file()
+    rows = (run / "eval.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    assert header[:3] == ["timesteps", "success", "time_to_target_s"] and "d_success_mean" in header
+    assert len(rows) == 3 and rows[2].split(",")[0] == "64" and rows[2].endswith("yes")  # the end's check
+
+
+def test_model_selection_runs_the_validation_split_not_the_test_suite():
+    from agents.episodes import cases
+    from agents.training import validation_cases
+
+    val = set(validation_cases(load_train_config(ROOT / "configs" / "train" / "default.yaml")))
+    assert len(val) == 40 + 7 and val.isdisjoint(cases("test", 500, 100))
+
+
+def test_an_old_config_with_the_default_eval_seed_loads_and_another_is_refused(tmp_path):
+    old = tmp_path / "train.yaml"
+    old.write_text("eval_seed: 1000000\n")
+    assert load_train_config(old).eval_episodes == 40
+    old.write_text("eval_seed: 7\n")
+    with pytest.raises(ConfigError, match="eval_seed = 7"):
+        load_train_config(old)
