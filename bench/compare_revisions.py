@@ -6,8 +6,12 @@ The base revision's `softarm_env` is exported (git archive) into a temporary fol
 another package name, and both envs run the "everything on" scene (two cameras, a person
 between random waypoints) in turns, the median of the repeats kept: a speed-up measured in
 one run, so machine noise hits both alike. Then `--episodes` episodes of the default random
-scenario distribution (random actions, 300 steps, seeds 0, 1, ...) run under both and are
-compared byte for byte (signs of zero included): speed work must leave every episode as it was.
+scenario distribution (random actions, 300 steps, seeds 0, 1, ...) run under both: how many
+are identical byte for byte, for how many steps each stays within the reference episodes'
+tolerance (tests/reference_episodes.py: RTOL, ATOL), and the mean return of each revision
+with the paired difference's 95 % interval. Speed work alone leaves episodes identical; a
+change of behaviour (or another machine) shows as episodes that part after some steps, and
+is judged on the statistics (docs/numerics.md).
 """
 
 from __future__ import annotations
@@ -24,6 +28,9 @@ from pathlib import Path
 
 import numpy as np
 from steptimer import timed_steps  # bench/, beside this script
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from reference_episodes import ATOL, RTOL  # noqa: E402  (the tolerance the reference episodes use)
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = {"people": {"scenario": "random_waypoints"}}
@@ -56,25 +63,47 @@ def ms_per_step(env_class, steps: int) -> float:
     return elapsed / steps * 1e3
 
 
-def episode(env_class, seed: int, steps: int = 300) -> np.ndarray:
-    """Observations, rewards, flags and the numeric info values of one run, flattened."""
+def episode(env_class, seed: int, steps: int = 300) -> tuple[np.ndarray, np.ndarray]:
+    """Observations (steps + 1, obs size) and rewards (steps,) of one run (random seeded
+    actions, reset after an episode's end)."""
     env = env_class()
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
-    out = [np.ravel(obs)]
+    observations, rewards = [np.ravel(obs)], []
     for _ in range(steps):
-        obs, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
-        out += [np.ravel(obs), [reward, terminated, truncated]]
-        out += [
-            np.ravel(np.asarray(info[k], dtype=float))
-            for k in sorted(info)
-            if isinstance(info[k], (bool, int, float, np.ndarray, np.number))
-        ]
+        obs, reward, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
         if terminated or truncated:
             obs, _ = env.reset()
-            out.append(np.ravel(obs))
+        observations.append(np.ravel(obs))
+        rewards.append(reward)
     env.close()
-    return np.concatenate([np.asarray(x, dtype=float).ravel() for x in out])
+    return np.array(observations, dtype=float), np.array(rewards, dtype=float)
+
+
+def steps_within_tolerance(a: np.ndarray, b: np.ndarray) -> int:
+    """How many leading rows of a and b (same shape) agree within RTOL / ATOL."""
+    if a.shape != b.shape:
+        return 0
+    close = np.isclose(a, b, rtol=RTOL, atol=ATOL, equal_nan=True).all(axis=1)
+    return int(np.argmin(close)) if not close.all() else len(close)
+
+
+def compare_episodes(base_class, current_class, n: int) -> None:
+    """Print how the two revisions' episodes of seeds 0 .. n-1 compare."""
+    identical, within, returns = 0, [], []
+    for seed in range(n):
+        (obs_b, rew_b), (obs_c, rew_c) = episode(base_class, seed), episode(current_class, seed)
+        identical += obs_b.tobytes() == obs_c.tobytes() and rew_b.tobytes() == rew_c.tobytes()
+        within.append(steps_within_tolerance(obs_b, obs_c) if obs_b.shape == obs_c.shape else 0)
+        returns.append((rew_b.sum(), rew_c.sum()))
+    base_r, cur_r = np.array(returns).T
+    diff = cur_r - base_r
+    half = 1.96 * diff.std(ddof=1) / np.sqrt(n) if n > 1 else np.nan
+    print(f"{n} episodes of the default distribution: {identical} identical byte for byte;")
+    print(f"  observations within rtol {RTOL} / atol {ATOL} for {min(within)} steps at least (per seed: {within})")
+    print(
+        f"  mean return base {base_r.mean():.3f}, this checkout {cur_r.mean():.3f}, paired difference {diff.mean():+.3f} +- {half:.3f}"
+    )
 
 
 def main() -> None:
@@ -106,12 +135,8 @@ def main() -> None:
         print(f"{args.base:<24} {base:>8.3f} {1e3 / base:>8.0f}")
         print(f"{'this checkout':<24} {current:>8.3f} {1e3 / current:>8.0f}")
         print(f"speed-up {base / current:.2f}x (median of {args.repeats}, {args.steps} steps each, everything on)")
-        different = [s for s in range(args.episodes) if episode(Base, s).tobytes() != episode(Current, s).tobytes()]
         if args.episodes:
-            print(
-                f"{args.episodes} episodes of the default distribution: "
-                + ("identical byte for byte" if not different else f"DIFFERENT for seeds {different}")
-            )
+            compare_episodes(Base, Current, args.episodes)
     print(f"reproduce: python {' '.join(sys.argv)}")
 
 
