@@ -230,3 +230,45 @@ def test_the_env_runs_on_ground_truth_and_refuses_a_depth_image():
         )
     with pytest.raises(ConfigError, match="source"):
         gym.make("SoftArmHRC-v0", config={"perception": {"source": "lidar"}})
+
+
+# ---------------------------------------------------------------------------- headroom
+def test_the_headroom_table_counts_the_baselines_failures_and_who_wins_them():
+    from agents.headroom import class_table, report
+
+    def ended(seed, success, kind):
+        return {**row(seed, success, 0.0), "kind": "success" if success else kind}
+
+    results = {
+        "baseline": [
+            ended(0, False, "local minimum"),
+            ended(1, False, "limit cycle"),
+            ended(2, True, ""),
+            ended(3, False, "local minimum"),
+        ],
+        "no avoidance": [ended(0, True, ""), ended(1, True, ""), ended(2, True, ""), ended(3, False, "target occupied")],
+        "privileged reference": [
+            ended(0, True, ""),
+            ended(1, False, "limit cycle"),
+            ended(2, True, ""),
+            ended(3, False, "local minimum"),
+        ],
+    }
+    table = class_table(results)
+    assert "| limit cycle | 1 | 0.33 | 1 | 0 |" in table and "| local minimum | 2 | 0.67 | 1 | 1 |" in table
+    assert "| all failures | 3 | 1.00 | 2 | 1 |" in table
+    md, data = report(results, 4, 0)
+    assert data["baseline_failures"] == {"local minimum": 2, "limit cycle": 1}
+    assert data["paired_against_baseline"]["no avoidance"]["success"]["mean"] == pytest.approx(0.5)
+
+
+def test_the_headroom_refuses_a_file_as_out_before_any_episode(tmp_path):
+    from agents.headroom import main
+
+    target = tmp_path / "a_file"
+    target.write_text("a user's notes")
+    with pytest.raises(SystemExit, match="is a file"):
+        main(["--episodes", "1", "--per-named", "0", "--out", str(target)])
+    with pytest.raises(SystemExit, match="--workers 0"):
+        main(["--episodes", "1", "--out", str(tmp_path / "new"), "--workers", "0"])
+    assert target.read_text() == "a user's notes" and not (tmp_path / "new").exists()
