@@ -149,3 +149,68 @@ def measure(env, poses=POSES, seeds=(0, 1)) -> Counts:
             c.claimed += int(found.sum())
         base.sim.client.removeBody(body)
     return c
+
+
+# hands passing behind the arm through its shadow (bench/occlusion.py, tests/test_occlusion.py)
+MOVING_POSES = (POSES[0], POSES[2], POSES[3])  # behind the forearm (cam 0), the upper arm and the tip (cam 1)
+MOVING_TRAVEL_M = 0.3  # the hand passes from this far on one side of its pose to as far on the other
+
+
+@dataclass
+class MovingCounts:
+    """Recall of the C-obstacle in use against the truth at three times: the frame's capture
+    (frame time), its delivery (frame time + latency: when the controller starts using it),
+    and the next delivery (the last moment it is used)."""
+
+    frame: Counts
+    delivery: Counts
+    end_of_use: Counts
+
+
+def measure_moving(env, pose: Pose, speed_m_per_s: float, seed: int = 0, times: tuple[str, ...] = ("frame",)) -> MovingCounts:
+    """A hand passes behind the arm (held at pose.q_rad) through pose's place at
+    speed_m_per_s, sideways to the direction it is hidden along; the env's pipeline takes
+    every camera frame (noise, dropout, latency, memory). `times`: which truths to compute
+    ("frame", "delivery", "end_of_use"; each costs a closest-point check of every cell)."""
+    base = env.unwrapped
+    pipeline, grid, sim = base.perception, base.perception.grid, base.sim
+    cells, margin = grid.cells(), base.config.perception.margin_m
+    env.reset(seed=0, options=None)
+    base.robot.reset(np.asarray(pose.q_rad, float))
+    body = place(env, pose)
+    centre = np.asarray(sim.client.getBasePositionAndOrientation(body)[0])
+    d = _direction(env, _anchor(base.robot.kinematics, np.asarray(pose.q_rad), pose.anchor), pose.direction)
+    side = np.cross(d, [0.0, 0.0, 1.0])
+    side /= np.linalg.norm(side)
+    duration = 2.0 * MOVING_TRAVEL_M / speed_m_per_s
+
+    def at(t: float) -> np.ndarray:
+        return centre + side * (MOVING_TRAVEL_M - speed_m_per_s * min(max(t, 0.0), duration))
+
+    memo: dict[float, np.ndarray] = {}  # one frame's delivery is the next one's capture
+
+    def truth(t: float) -> np.ndarray:
+        key = round(t, 9)
+        if key not in memo:
+            sim.set_base_pose(body, at(t).tolist(), [0.0, 0.0, 0.0, 1.0])
+            memo[key] = geometric_distance(base.robot.body, [body], cells, margin + 1e-3) <= margin
+        return memo[key]
+
+    period = pipeline.frame_period_s[0]
+    out = MovingCounts(Counts(), Counts(), Counts())
+    pipeline.reset(np.random.default_rng(seed))
+    for k in range(int(np.ceil(duration / period)) + 3):
+        t = k * period
+        sim.set_base_pose(body, at(t).tolist(), [0.0, 0.0, 0.0, 1.0])
+        pipeline.maybe_capture(t, [body], base.robot.body.body_id, base.robot.q)
+        found = pipeline.cobstacle.full_map()
+        t_frame = pipeline.frame_time_s
+        for name, when in (("frame", t_frame), ("delivery", t), ("end_of_use", t + period)):
+            if name in times:
+                true = truth(when)
+                c = getattr(out, name)
+                c.true += int(true.sum())
+                c.found += int((found & true).sum())
+                c.claimed += int(found.sum())
+    base.sim.client.removeBody(body)
+    return out

@@ -76,3 +76,21 @@ def test_one_camera_shadow_starts_beyond_the_present_grown_arm():
     assert u[10, 10] == pytest.approx(2.06 + 0.05 + 1e-3)  # the C-obstacle test subtracts the margin
     assert start[10, 10] == pytest.approx(2.06 + 1e-3)  # where unseen space starts
     assert np.isinf(u[0, 0])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed", [1.0, 2.0])
+def test_recall_with_hands_moving_behind_the_arm_at_up_to_v_max(speed):
+    """Hands passing through the arm's shadow at up to v_max (2 m/s), memory and body model
+    on, the default pair of cameras: recall >= 0.99 at the frame's capture time."""
+    from occlusion import MOVING_POSES, measure_moving
+
+    env = make_env(camera_setups()["both (fused)"], **COARSE)
+    try:
+        frame = [measure_moving(env, pose, speed).frame for pose in MOVING_POSES[:2]]
+    finally:
+        env.close()
+    true, found = sum(c.true for c in frame), sum(c.found for c in frame)
+    print(f"{speed} m/s: recall {found / true:.4f} over {true} cell-frames")
+    assert true > 1000
+    assert found / true >= 0.99
