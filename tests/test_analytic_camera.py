@@ -218,3 +218,28 @@ def test_analytic_frames_agree_with_tiny_renderer_off_silhouettes(random_scenes)
     assert agree_all / n_all >= 0.99
     assert agree_interior / n_interior >= 0.995
     assert close / n_depth >= 0.99
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(0, 4), st.integers(0, 5), st.integers(0, 2**32 - 1), st.booleans())
+def test_scene_arrays_match_their_reference(n_seg, n, seed, zero_length):
+    rng = np.random.default_rng(seed)
+    p0 = rng.normal(size=(n_seg, 3))
+    p1 = p0.copy() if zero_length else rng.normal(size=(n_seg, 3))
+    seg_kinds = rng.choice([analytic.CAPSULE, analytic.CYLINDER], size=n_seg).astype(np.int64)
+    quats = rng.normal(size=(n, 4))
+    quats /= np.linalg.norm(quats, axis=1, keepdims=True)
+    args = (
+        seg_kinds,
+        5,
+        p0,
+        p1,
+        rng.uniform(0.01, 0.1, n_seg),
+        rng.integers(0, 4, n).astype(np.int64),
+        rng.integers(0, 9, n).astype(np.int64),
+        rng.normal(size=(n, 3)),
+        quats,
+        rng.uniform(0.01, 0.3, (n, 3)),
+    )
+    for got, want in zip(analytic.scene_arrays(*args), analytic.scene_arrays_reference(*args)):
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15)

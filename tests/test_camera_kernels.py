@@ -63,3 +63,26 @@ def test_noisy_depth_matches_its_reference(depth, seed, base_m, per_m2, max_rang
     np.testing.assert_allclose(got, want, rtol=1e-14)
     assert np.array_equal(np.isnan(got), uniform < dropout)
     assert np.all(np.isinf(got[np.isinf(depth) & (uniform >= dropout)]))
+
+
+def test_dropout_pixels_are_independent_bernoulli_draws():
+    import pytest
+
+    from softarm_env.sensors.camera import dropout_pixels
+
+    rng = np.random.default_rng(0)
+    n, p, trials = 40, 0.3, 4000
+    hits = np.zeros((trials, n), dtype=bool)
+    for k in range(trials):
+        index = dropout_pixels(rng, n, p)
+        assert np.all(np.diff(index) > 0) and (index.size == 0 or (index[0] >= 0 and index[-1] < n))
+        hits[k, index] = True
+    np.testing.assert_allclose(hits.mean(axis=0), p, atol=0.035)  # each pixel: p
+    counts = hits.sum(axis=1)
+    assert counts.var() == pytest.approx(n * p * (1 - p), rel=0.1)  # binomial, not fixed
+    assert np.mean(hits[:, 0] & hits[:, 1]) == pytest.approx(p * p, abs=0.02)  # neighbours independent
+    assert dropout_pixels(rng, n, 0.0).size == 0 and dropout_pixels(rng, n, 1.0).tolist() == list(range(n))
+    a, b = dropout_pixels(np.random.default_rng(5), 3072, 0.005), dropout_pixels(np.random.default_rng(5), 3072, 0.005)
+    np.testing.assert_array_equal(a, b)
+    with pytest.raises(ValueError, match="1.5"):
+        dropout_pixels(rng, n, 1.5)

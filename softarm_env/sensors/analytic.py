@@ -76,6 +76,67 @@ def segment_primitives(p0_m: np.ndarray, p1_m: np.ndarray) -> tuple[np.ndarray, 
     return 0.5 * (p0 + p1), frames, 0.5 * length
 
 
+@compiled
+def scene_arrays(
+    segment_kinds: np.ndarray,
+    segment_body: int,
+    p0_m: np.ndarray,
+    p1_m: np.ndarray,
+    radius_m: np.ndarray,
+    kinds: np.ndarray,
+    bodies: np.ndarray,
+    centres_m: np.ndarray,
+    quaternions_xyzw: np.ndarray,
+    dims_m: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One scene (kinds, bodies, centres, frames, dims) of S segment primitives (capsules or
+    cylinders p0 -> p1 (S, 3) of radii (S,), all of body segment_body) followed by N posed
+    ones (centres (N, 3), unit quaternions (N, 4)); see segment_primitives and
+    frames_from_quaternions."""
+    n_seg, n = segment_kinds.shape[0], kinds.shape[0]
+    out_kinds = np.empty(n_seg + n, dtype=np.int64)
+    out_bodies = np.empty(n_seg + n, dtype=np.int64)
+    out_centres = np.empty((n_seg + n, 3))
+    out_frames = np.zeros((n_seg + n, 3, 3))
+    out_dims = np.zeros((n_seg + n, 3))
+    for i in range(n_seg):
+        out_kinds[i], out_bodies[i] = segment_kinds[i], segment_body
+        ax, ay, az = p1_m[i, 0] - p0_m[i, 0], p1_m[i, 1] - p0_m[i, 1], p1_m[i, 2] - p0_m[i, 2]
+        length = np.sqrt(ax * ax + ay * ay + az * az)
+        for k in range(3):
+            out_centres[i, k] = 0.5 * (p0_m[i, k] + p1_m[i, k])
+        if length > 0.0:
+            out_frames[i, 0, 2], out_frames[i, 1, 2], out_frames[i, 2, 2] = ax / length, ay / length, az / length
+        else:
+            out_frames[i, 2, 2] = 1.0
+        out_dims[i, 0], out_dims[i, 1] = radius_m[i], 0.5 * length
+    frames = frames_from_quaternions(quaternions_xyzw)
+    for j in range(n):
+        i = n_seg + j
+        out_kinds[i], out_bodies[i] = kinds[j], bodies[j]
+        for k in range(3):
+            out_centres[i, k] = centres_m[j, k]
+            out_dims[i, k] = dims_m[j, k]
+            for m in range(3):
+                out_frames[i, k, m] = frames[j, k, m]
+    return out_kinds, out_bodies, out_centres, out_frames, out_dims
+
+
+def scene_arrays_reference(
+    segment_kinds, segment_body, p0_m, p1_m, radius_m, kinds, bodies, centres_m, quaternions_xyzw, dims_m
+):
+    """numpy reference of `scene_arrays`."""
+    seg_centres, seg_frames, half = segment_primitives(p0_m, p1_m)
+    seg_dims = np.stack([np.asarray(radius_m, float), half, np.zeros(len(half))], axis=1)
+    return (
+        np.concatenate([segment_kinds, kinds]).astype(np.int64),
+        np.concatenate([np.full(len(segment_kinds), segment_body), bodies]).astype(np.int64),
+        np.concatenate([seg_centres, centres_m]),
+        np.concatenate([seg_frames, frames_from_quaternions_reference(quaternions_xyzw).reshape(-1, 3, 3)]),
+        np.concatenate([seg_dims, dims_m]),
+    )
+
+
 # ------------------------------------------------------------------ one primitive, a window of pixels
 # Each _fill_* casts the rays of the pixels in rows r0..r1, cols c0..c1 (ray p = r width + c,
 # origin o, |ray|^2 = dd[p]) against one primitive and keeps, per pixel, the nearest

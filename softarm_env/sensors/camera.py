@@ -26,12 +26,29 @@ from ..config import CameraConfig
 from ..perception.camera_model import PinholeCamera
 from ..robot.kinematics import CAPSULE_NAMES, ArmKinematics
 from ..sim import PhysicsClient
-from .analytic import CAPSULE, CYLINDER, AnalyticRenderer, frames_from_quaternions, segment_primitives
+from .analytic import CAPSULE, CYLINDER, AnalyticRenderer, scene_arrays
 from .kernels import metric_depth, noisy_depth, segment_masks
 
 RENDERERS = ("analytic", "tiny_renderer")
 # how the analytic renderer draws the arm's primitives (the URDF's: a cylinder column)
 _ARM_KINDS = np.array([CYLINDER if name == "column" else CAPSULE for name in CAPSULE_NAMES], dtype=np.int64)
+_NO_ARM = (np.empty(0, dtype=np.int64), -1, np.empty((0, 3)), np.empty((0, 3)), np.empty(0))
+
+
+def dropout_pixels(rng: np.random.Generator, n_pixels: int, probability: float) -> np.ndarray:
+    """Flat indices (sorted) of the pixels that drop out, each of n_pixels independently
+    with `probability`: the gaps between dropped pixels of a Bernoulli sequence are geometric,
+    so about n_pixels * probability draws are made instead of n_pixels."""
+    if not 0.0 <= probability <= 1.0:
+        raise ValueError(f"dropout probability {probability} is not in [0, 1]")
+    if probability == 0.0 or n_pixels == 0:
+        return np.empty(0, dtype=np.int64)
+    expected = n_pixels * probability
+    gaps = [rng.geometric(probability, size=int(expected + 6.0 * np.sqrt(expected) + 8))]
+    while gaps[-1].size and int(sum(g.sum() for g in gaps)) < n_pixels:  # rarely: more gaps
+        gaps.append(rng.geometric(probability, size=gaps[0].size))
+    index = np.cumsum(np.concatenate(gaps)) - 1
+    return index[index < n_pixels]
 
 
 def pinhole_from_config(cfg: CameraConfig) -> PinholeCamera:
@@ -88,8 +105,6 @@ class DepthCamera:
         self._analytic = AnalyticRenderer(self.model, cfg.max_range_m)
         self.rng = np.random.default_rng(0)
         self._buffer: deque[DepthFrame] = deque(maxlen=cfg.latency_frames + 1)
-        self._arm_key: tuple[int, bytes] | None = None
-        self._arm_parts: tuple[np.ndarray, ...] = ()
 
     def reset(self, rng: np.random.Generator) -> None:
         self.rng = rng
@@ -115,37 +130,32 @@ class DepthCamera:
 
     def scene_primitives(self, arm_id: int = -1, arm_q_rad: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
         """(kinds, bodies, centres, frames, dims) of what the analytic renderer draws: the
-        sim's static primitive bodies (and floor) and, if given, the arm at arm_q_rad."""
+        arm (body arm_id) at arm_q_rad if both are given, then the sim's static primitive
+        bodies (and the floor)."""
         scene = self.sim.primitive_scene()
-        parts = (scene.kinds, scene.bodies, scene.centres_m, frames_from_quaternions(scene.quaternions_xyzw), scene.dims_m)
-        if arm_id < 0 or arm_q_rad is None:
-            return parts
-        arm = self._arm_primitives(int(arm_id), np.asarray(arm_q_rad, dtype=float))
-        return tuple(np.concatenate([a, b]) for a, b in zip(arm, parts))
-
-    def _arm_primitives(self, arm_id: int, q_rad: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(kinds, bodies, centres, frames, dims) of the arm's column, housing and links at q
-        (the last q's kept: cameras capturing together ask for the same one)."""
-        if self.kinematics is None:
-            raise ValueError("the analytic renderer needs the arm's kinematics to draw the arm (DepthCamera(kinematics=...))")
-        key = (arm_id, q_rad.tobytes())
-        if key != self._arm_key:
-            caps = self.kinematics.capsules(q_rad)
-            centres, frames, half = segment_primitives(caps.p0[0], caps.p1[0])
-            dims = np.zeros((len(half), 3))
-            dims[:, 0], dims[:, 1] = caps.radius_m, half
-            self._arm_parts = (_ARM_KINDS, np.full(len(half), arm_id, dtype=np.int64), centres, frames, dims)
-            self._arm_key = key
-        return self._arm_parts
+        if arm_id >= 0 and arm_q_rad is not None:
+            if self.kinematics is None:
+                raise ValueError(
+                    "the analytic renderer needs the arm's kinematics to draw the arm (DepthCamera(kinematics=...))"
+                )
+            caps = self.kinematics.capsules(np.asarray(arm_q_rad, dtype=float))
+            arm = (_ARM_KINDS, int(arm_id), caps.p0[0], caps.p1[0], caps.radius_m)
+        else:
+            arm = _NO_ARM
+        return scene_arrays(*arm, scene.kinds, scene.bodies, scene.centres_m, scene.quaternions_xyzw, scene.dims_m)
 
     def add_noise(self, depth_m: np.ndarray) -> np.ndarray:
         """Seeded noise of standard deviation noise_std_base_m + noise_std_per_m2 depth^2, range
-        limit (+inf), and dropout (NaN) pixels."""
+        limit (+inf), and dropout (NaN) pixels, each pixel independently with
+        dropout_probability. A pixel's noise does not depend on what the others see (hiding
+        the floor leaves the people's pixels as they were)."""
         cfg = self.cfg
-        normal = self.rng.standard_normal(depth_m.shape)
-        uniform = self.rng.random(depth_m.shape)
+        depth = np.asarray(depth_m, dtype=np.float64)
+        normal = self.rng.standard_normal(depth.shape)
+        uniform = np.ones(depth.shape)  # noisy_depth drops a pixel where uniform < dropout_probability
+        uniform.flat[dropout_pixels(self.rng, depth.size, cfg.dropout_probability)] = 0.0
         return noisy_depth(
-            np.asarray(depth_m, dtype=np.float64),
+            depth,
             normal,
             uniform,
             cfg.noise_std_base_m,
