@@ -24,6 +24,7 @@ every row names the git revision it ran on). An existing
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import subprocess
 import sys
@@ -38,6 +39,7 @@ from softarm_env.config import ConfigError, config_to_dict, load_config
 
 from .episodes import (
     EPISODE_S,
+    NAMED,
     PAIRED_METRICS,
     Case,
     case_of,
@@ -118,33 +120,41 @@ def _run_task(task: tuple) -> int:
     return run_chunk(*task, progress=False)
 
 
-def run_all(env_cfg, suite_cases: list[Case], out: Path, meta: dict, resume: bool, workers: int) -> dict[str, list[dict]]:
-    """Every policy's rows on every case, in case order: the episodes not yet in
-    episodes_<policy>.jsonl (all, unless resuming) run in `workers` processes."""
+def run_all(
+    env_cfg, suite_cases: list[Case], out: Path, meta: dict, resume: bool, workers: int, report_only: bool = False
+) -> dict[str, list[dict]]:
+    """Every policy's rows, in case order: the episodes not yet in episodes_<policy>.jsonl
+    (all, unless resuming) run in `workers` processes, the policies' chunks taken in turn.
+    With report_only nothing runs, and the rows are those of the cases every policy finished."""
     env_dict = config_to_dict(env_cfg)
-    tasks, paths = [], {}
+    per_policy, paths = [], {}
     for name, spec in POLICIES.items():
         load_policy(spec, env_cfg)  # a bad spec fails before any episode
         path = paths[name] = out / f"episodes_{_slug(name)}.jsonl"
+        if report_only:
+            continue
         done = {case_of(r) for r in (_load_done(path, meta) if resume else [])}
         if not path.is_file() or not resume:
             path.write_text(json.dumps(meta) + "\n")
         todo = [c for c in suite_cases if c not in done]
-        tasks += [(name, spec, env_dict, todo[i : i + CHUNK], path, meta["revision"]) for i in range(0, len(todo), CHUNK)]
+        per_policy.append(
+            [(name, spec, env_dict, todo[i : i + CHUNK], path, meta["revision"]) for i in range(0, len(todo), CHUNK)]
+        )
+    tasks = [t for turn in itertools.zip_longest(*per_policy) for t in turn if t is not None]
     if workers == 1:
         for task in tasks:
             run_chunk(*task)
-    else:
+    elif tasks:
         import multiprocessing as mp
 
         with mp.get_context("spawn").Pool(workers) as pool, tqdm(total=sum(len(t[3]) for t in tasks), desc="episodes") as bar:
             for n in pool.imap_unordered(_run_task, tasks):
                 bar.update(n)
-    results = {}
-    for name, path in paths.items():
-        rows = {case_of(r): r for r in _load_done(path, meta)}
-        results[name] = [rows[c] for c in suite_cases]
-    return results
+    rows = {name: {case_of(r): r for r in _load_done(path, meta)} for name, path in paths.items()}
+    common = [c for c in suite_cases if all(c in r for r in rows.values())]
+    if not report_only and len(common) != len(suite_cases):
+        raise RuntimeError(f"{len(suite_cases) - len(common)} episodes are missing from {out} after the run")
+    return {name: [r[c] for c in common] for name, r in rows.items()}
 
 
 def class_table(results: dict[str, list[dict]], baseline: str = "baseline") -> str:
@@ -174,10 +184,11 @@ def own_classes(results: dict[str, list[dict]]) -> dict[str, dict[str, int]]:
 
 def report(results: dict[str, list[dict]], n_random: int, per_named: int) -> tuple[str, dict]:
     """(headroom.md, headroom.json) of the three policies' rows."""
-    n = len(results["baseline"])
+    n, planned = len(results["baseline"]), n_random + per_named * len(NAMED)
+    scope = f"{n} episodes" if n == planned else f"{n} of the {planned} planned episodes (a partial report)"
     md = "\n\n".join(
         [
-            f"# Headroom on the held-out suite ({n} episodes: {n_random} of the training distribution, "
+            f"# Headroom on the held-out suite ({scope}; suite of {n_random} of the training distribution, "
             f"{per_named} per named scenario; test split, {EPISODE_S:g} s each)",
             "## Each policy (mean ± 95 % Student t half-width over episodes)\n\n" + summary_table(results),
             "## Paired against the baseline (policy - baseline per episode: mean [95 % Student t interval])\n\n"
@@ -212,6 +223,9 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--out", type=Path, default=Path("results") / "headroom")
     parser.add_argument("--workers", type=int, default=1, help="processes running episodes (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
+    parser.add_argument(
+        "--report-only", action="store_true", help="run nothing: the tables of the episodes every policy finished so far"
+    )
     parser.add_argument("--overwrite", action="store_true", help="start anew in an existing --out")
     args = parser.parse_args(argv)
     for flag, value in (("--episodes", args.episodes), ("--per-named", args.per_named)):
@@ -222,7 +236,10 @@ def main(argv: list[str] | None = None) -> dict:
     if args.resume and args.overwrite:
         raise SystemExit("--resume and --overwrite: choose one")
     episode_files = tuple(f"episodes_{_slug(n)}.jsonl" for n in POLICIES)
-    check_out(args.out, OUTPUTS + (() if args.resume else episode_files), args.overwrite or args.resume)
+    if args.report_only and (args.resume or args.overwrite):
+        raise SystemExit("--report-only runs nothing; it goes without --resume and --overwrite")
+    keep = args.resume or args.report_only
+    check_out(args.out, OUTPUTS + (() if keep else episode_files), args.overwrite or keep)
     try:
         env_cfg = load_config(args.env_config)
         suite_cases = cases("test", args.episodes, args.per_named)
@@ -232,10 +249,12 @@ def main(argv: list[str] | None = None) -> dict:
         raise SystemExit("--episodes 0 and --per-named 0: the suite would have no episodes")
     args.out.mkdir(parents=True, exist_ok=True)
     meta = json.loads(json.dumps({"revision": _revision(), "env_config": config_to_dict(env_cfg)}))  # as read back
-    results = run_all(env_cfg, suite_cases, args.out, meta, args.resume, args.workers)
+    results = run_all(env_cfg, suite_cases, args.out, meta, args.resume, args.workers, args.report_only)
+    if not results["baseline"]:
+        raise SystemExit(f"--report-only: no episode in {args.out} that every policy finished")
     md, data = report(results, args.episodes, args.per_named)
     (args.out / "headroom.md").write_text(md)
-    revisions = sorted({r["revision"] for rows in results.values() for r in rows})
+    revisions = sorted({r.get("revision", "unrecorded") for rows in results.values() for r in rows})
     (args.out / "headroom.json").write_text(json.dumps({**data, "revisions": revisions}, indent=1, default=float))
     print(md)
     print(f"wrote {args.out}/headroom.md, headroom.json, episodes_*.jsonl")
