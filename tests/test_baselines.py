@@ -48,6 +48,7 @@ def test_checkers_pass_in_both_modes(make_env, mode):
     sb3_check_env(env.unwrapped, warn=True)
 
 
+@pytest.mark.slow
 def test_dict_observation_with_depth_image(make_env):
     env = make_env(config={"observation": {"include_depth_image": True}, "people": {"scenario": "static_hand"}})
     gym_check_env(env.unwrapped, skip_render_check=True)

@@ -41,6 +41,7 @@ def test_same_seed_same_episode_with_a_moving_person_and_camera_noise(make_env):
     assert not all(np.array_equal(x, y) for x, y in zip(ra, other))
 
 
+@pytest.mark.slow
 def test_160x120_cameras_work(make_env, tmp_path):
     cams = [{"width_px": 160, "height_px": 120}]
     env = make_env(

@@ -106,6 +106,7 @@ def _measured_pitch_stiffness(rig, fraction):
     return measured, model
 
 
+@pytest.mark.slow
 def test_static_deflection_gives_model_stiffness_growing_with_pressure(rig):
     measured = []
     for fraction in (0.3, 0.68, 1.0):
