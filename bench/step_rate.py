@@ -30,6 +30,16 @@ from softarm_env.robot import ArmBody
 from softarm_env.sim import PhysicsClient
 
 PEOPLE = {"people": {"scenario": "random_waypoints"}}
+STAGE_ORDER = (  # "  of which": part of the stage above
+    "people's poses for the substeps",
+    "physics substeps (VSA torque, pybullet, contacts)",
+    "  of which the people posed in pybullet",
+    "camera frames (render, noise, O_DM, memory)",
+    "  of which the cameras' renders, noise, masks",
+    "C-obstacle near q + distances",
+    "baseline controller (C-force, VST, Arimoto)",
+    "observation",
+)
 
 
 def make_env(steps: int, timed_stages: bool = False, **make_kwargs):
@@ -151,8 +161,10 @@ def main() -> None:
         )
     print(f"\nper-stage time, everything on ({per_step * 1e3:.3f} ms per step):")
     top = 0.0
-    for name, t in stages.items():
-        t /= n
+    for name in STAGE_ORDER:
+        if name not in stages:
+            continue
+        t = stages[name] / n
         top += 0.0 if name.startswith(" ") else t
         print(f"  {name:<52} {t * 1e3:>7.3f} ms {100 * t / per_step:>5.1f} %")
     rest = per_step - top

@@ -2,11 +2,13 @@
 and with 2 envs in a SubprocVecEnv, next to panda-gym's PandaReach-v3 under the same PPO
 settings when panda-gym is installed. Noisy machine: compare the ratios within one run.
 
-    python bench/train_rate.py [--steps 8192] [--torch-threads N]
+    python bench/train_rate.py [--steps 8192] [--torch-threads N] [--info-level minimal|full]
 
 --torch-threads sets torch's intra-op threads in the learner process (default: torch's own
 choice, one per core); with SubprocVecEnv workers on few cores, 1 keeps the learner's
-spinning threads off the workers' cores.
+spinning threads off the workers' cores. --info-level is SoftArmHRC-v0's
+observation.info_level (default minimal: the keys training reads, fewer to pickle across
+SubprocVecEnv's pipes).
 """
 
 from __future__ import annotations
@@ -44,11 +46,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=8192)
     parser.add_argument("--torch-threads", type=int, default=None)
+    parser.add_argument("--info-level", choices=("minimal", "full"), default="minimal")
     args = parser.parse_args()
     if args.steps < 1 or (args.torch_threads is not None and args.torch_threads < 1):
         parser.error(f"--steps {args.steps} and --torch-threads {args.torch_threads} must be >= 1")
     warnings.simplefilter("ignore")
-    person = {"config": {"people": {"scenario": "random"}}}
+    person = {"config": {"people": {"scenario": "random"}, "observation": {"info_level": args.info_level}}}
     rows = [
         (
             f"SoftArmHRC-v0, random people, {n} env{'s' if n > 1 else ''}",
