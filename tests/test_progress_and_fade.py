@@ -61,7 +61,11 @@ def test_env_observation_gains_the_progress_slots():
 
     env = gym.make(
         "SoftArmHRC-v0",
-        overrides={"observation": {"progress_memory": True}, "perception": {"enabled": False}, "people": {"scenario": "empty"}},
+        overrides={
+            "observation": {"progress_memory": True},
+            "perception": {"enabled": False},
+            "people": {"scenario": "empty"},
+        },
     )
     obs, _ = env.reset(seed=0)
     slices = env.unwrapped.obs_slices
