@@ -8,6 +8,7 @@ delivery).
 
     python bench/occlusion.py [--width 64 --height 48] [--dropout-fill neighbours|unknown]
                               [--static-only | --moving-only] [--speeds 0.5 1 2] [--coarse]
+                              [--rules neither memory body both]
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from occlusion import (  # noqa: E402
     measure_moving,
 )
 
-RULES = {
+RULES = {  # --rules picks by the first word
     "neither (the paper's)": {"memory": False, "body_model": False},
     "memory only": {"memory": True, "body_model": False},
     "body model only": {"memory": False, "body_model": True},
@@ -65,6 +66,8 @@ def moving(args) -> None:
     times = ("frame", "delivery", "end_of_use")
     print(f"\nmoving hands, both cameras; recall/precision at {' | '.join(times)}")
     for rules_name, rules in RULES.items():
+        if rules_name.split()[0] not in args.rules:
+            continue
         env = make_env(cams, dropout_fill=args.dropout_fill, **rules, **extra)
         totals = {t: Counts() for t in times}
         for speed in args.speeds:
@@ -94,6 +97,7 @@ def main() -> None:
     parser.add_argument("--static-only", action="store_true")
     parser.add_argument("--moving-only", action="store_true")
     parser.add_argument("--speeds", type=float, nargs="+", default=[0.5, 1.0, 2.0])
+    parser.add_argument("--rules", nargs="+", default=["neither", "memory", "body", "both"], help="which rule settings")
     parser.add_argument("--coarse", action="store_true", help="a 10 degree grid (the tests'): the same rules, faster truth")
     args = parser.parse_args()
     warnings.simplefilter("ignore")
