@@ -59,7 +59,7 @@ def main() -> None:
     n_pix = {"all": 0, "interior": 0}
     agree = {"all": 0, "interior": 0}
     confusion = np.zeros((4, 4), dtype=np.int64)
-    diffs, person_diffs = [], []
+    diffs: dict[int, list[np.ndarray]] = {PERSON: [], ARM: [], OTHER: []}
     seconds = {"tiny_renderer": 0.0, "analytic": 0.0}
     renders = 0
     for scene in range(args.scenes):
@@ -88,11 +88,11 @@ def main() -> None:
                         agree[key] += int((mask & (c_t == c_a)).sum())
                     np.add.at(confusion, (c_t[interior], c_a[interior]), 1)
                     both = interior & (c_t == c_a) & np.isfinite(d_t) & np.isfinite(d_a)
-                    diffs.append(d_a[both] - d_t[both])
-                    person = both & (c_t == PERSON)
-                    person_diffs.append(d_a[person] - d_t[person])
+                    for cls, found in diffs.items():
+                        where = both & (c_t == cls)
+                        found.append(d_a[where] - d_t[where])
     env.close()
-    diff, pdiff = np.abs(np.concatenate(diffs)), np.abs(np.concatenate(person_diffs))
+    by_class = {CLASS_NAMES[k]: np.abs(np.concatenate(v)) for k, v in diffs.items()}
     print(f"{args.scenes} scenes x 2 cameras x floor on/off = {renders} frame pairs at {args.width}x{args.height}")
     print(
         f"class agreement: all pixels {agree['all'] / n_pix['all']:.4f}, off silhouettes {agree['interior'] / n_pix['interior']:.4f}"
@@ -102,7 +102,7 @@ def main() -> None:
     print(f"{'':>10}" + "".join(f"{n:>10}" for n in CLASS_NAMES))
     for i, name in enumerate(CLASS_NAMES):
         print(f"{name:>10}" + "".join(f"{v:>10d}" for v in confusion[i]))
-    for label, d in (("every surface", diff), ("people", pdiff)):
+    for label, d in (("every surface", np.concatenate(list(by_class.values()))), *by_class.items()):
         if d.size:
             q = np.percentile(d, [50, 90, 99, 99.9]) * 1e3
             print(
