@@ -117,20 +117,18 @@ class SensingPipeline:
         # capture times of the frames in each camera's latency buffer (the oldest is delivered)
         self._capture_times_s = [deque(maxlen=c.latency_frames + 1) for c in cfg.cameras]
         self._delivered_s = [0.0] * len(self.cameras)  # capture time of each camera's frame in use
-        self.memory = (
-            ReachabilityMemory(
-                [c.model for c in self.cameras],
-                self._reach[0],
-                kin.reach_sphere()[1] + MEMORY_PAD_M,
-                cfg.memory_voxel_m,
-                cfg.person_speed_m_per_s,
-                cfg.margin_m,
-            )
-            if cfg.memory
-            else None
-        )
+        self.memory = self._make_memory() if cfg.memory else None
         self.ends_m = [np.full(f.shape, np.inf) for f in blank]  # E per camera (body model)
         self.agains_m = [f.copy() for f in blank]  # U2 per camera (body model)
+
+    def _make_memory(self) -> ReachabilityMemory:
+        """The reachability memory over a cube around the arm's reach sphere."""
+        centre, radius = self.kin.reach_sphere()
+        cfg = self.cfg
+        models = [c.model for c in self.cameras]
+        return ReachabilityMemory(
+            models, centre, radius + MEMORY_PAD_M, cfg.memory_voxel_m, cfg.person_speed_m_per_s, cfg.margin_m
+        )
 
     def _check_sees_the_arm(self, i: int, camera, max_range_m: float) -> None:
         """ConfigError before any table is built if no pixel ray of camera i meets the
