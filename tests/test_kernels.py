@@ -186,10 +186,8 @@ directions = st.one_of(
 def _poses(shoulder, wrist, kernel):
     from softarm_env.world.pose_kernels import person_part_poses, person_part_poses_reference
 
-    facing = -shoulder[:, :2] / np.maximum(np.linalg.norm(shoulder[:, :2], axis=1, keepdims=True), 1e-9)
-    half = np.arctan2(facing[:, 1], facing[:, 0]) / 2
     fn = person_part_poses if kernel else person_part_poses_reference
-    return fn(shoulder, wrist, facing, np.sin(half), np.cos(half), UPPER_ARM_M, FOREARM_M, *LAYOUT_M)
+    return fn(shoulder, wrist, UPPER_ARM_M, FOREARM_M, *LAYOUT_M)
 
 
 @settings(max_examples=60, deadline=None)

@@ -228,12 +228,15 @@ class People:
         if not self.parts:
             self._plan = [[] for _ in times_s]
             return
-        positions, quats = [], []
-        for person, script, clock in zip(self.scenario.people, self.scripts, self.clocks):
-            pos, quat = self._person_poses(person, script.positions(clock.times(times_s)))
-            positions.extend(pos)
-            quats.extend(quat)
-        pos, quat = np.stack(positions, axis=1), np.stack(quats, axis=1)  # (T, P, 3), (T, P, 4)
+        poses = [
+            self._person_poses(person, script.positions(clock.times(times_s)))
+            for person, script, clock in zip(self.scenario.people, self.scripts, self.clocks)
+        ]
+        if len(poses) == 1:
+            pos, quat = poses[0]
+        else:
+            pos = np.concatenate([p for p, _ in poses], axis=1)  # (T, P, 3)
+            quat = np.concatenate([q for _, q in poses], axis=1)  # (T, P, 4)
         last = len(times_s) - 1
         if self.arm_sphere is None:
             near = [True] * len(self.parts)
@@ -242,6 +245,9 @@ class People:
             near = (np.linalg.norm(pos - centre, axis=2) - self._extent_m < radius + NEAR_MARGIN_M).any(axis=0).tolist()
         # per time step, per part: (position list, quaternion list), or None: not posed then
         pos_list, quat_list = pos.tolist(), quat.tolist()
+        if all(near):
+            self._plan = [list(zip(pk, qk)) for pk, qk in zip(pos_list, quat_list)]
+            return
         self._plan = [
             [(p, q) if near_i or k == last else None for p, q, near_i in zip(pk, qk, near)]
             for k, (pk, qk) in enumerate(zip(pos_list, quat_list))
@@ -254,29 +260,20 @@ class People:
             if pose is not None:
                 set_pose(part.body_id, *pose)
 
-    def _person_poses(self, person: PersonConfig, point: np.ndarray):
-        """Positions and quaternions (T, 3) and (T, 4) of the person's parts, in
-        person.parts order, for the moving point at T times (T, 3)."""
-        n = len(point)
-        shoulder = np.repeat(np.asarray(person.shoulder_m, float)[None], n, axis=0)
-        wrist = np.repeat(np.asarray(person.wrist_m, float)[None], n, axis=0)
+    def _person_poses(self, person: PersonConfig, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (T, p, 3) and quaternions (T, p, 4) of the person's p parts, in
+        person.parts order, for the moving point (the wrist or the shoulder) at T times (T, 3)."""
+        point = np.ascontiguousarray(point, dtype=np.float64)
         if person.motion.moves == "hand":
-            wrist = point
-        else:
-            offset = point - shoulder
-            shoulder, wrist = shoulder + offset, wrist + offset
-        facing = -shoulder[:, :2] / np.maximum(np.linalg.norm(shoulder[:, :2], axis=-1, keepdims=True), 1e-9)
-        half_yaw = np.arctan2(facing[:, 1], facing[:, 0]) / 2
+            shoulder, wrist = np.repeat(np.asarray(person.shoulder_m, float)[None], len(point), axis=0), point
+        else:  # the whole body moves with the shoulder
+            shoulder, wrist = point, point + (np.asarray(person.wrist_m, float) - np.asarray(person.shoulder_m, float))
         cfg, lay = self.part_cfg, self.layout
-        upper, fore = cfg["upper_arm"].length_m, cfg["forearm"].length_m
         pos, quat = person_part_poses(
-            np.ascontiguousarray(shoulder),
-            np.ascontiguousarray(wrist, dtype=np.float64),
-            np.ascontiguousarray(facing),
-            np.sin(half_yaw),
-            np.cos(half_yaw),
-            upper,
-            fore,
+            shoulder,
+            wrist,
+            cfg["upper_arm"].length_m,
+            cfg["forearm"].length_m,
             cfg["hand"].length_m + cfg["hand"].radius_m,
             lay.torso_below_shoulder_m,
             lay.torso_sideways_m,
@@ -284,7 +281,7 @@ class People:
             lay.head_above_torso_m,
         )
         index = [PART_ORDER.index(name) for name in person.parts]
-        return [pos[:, i] for i in index], [quat[:, i] for i in index]
+        return pos[:, index], quat[:, index]
 
     def update(self, t_s: float) -> None:
         """Pose every part for time t_s."""

@@ -93,9 +93,6 @@ def _arm_chain(
 def person_part_poses(
     shoulder: np.ndarray,
     wrist: np.ndarray,
-    facing: np.ndarray,
-    sin_half_yaw: np.ndarray,
-    cos_half_yaw: np.ndarray,
     upper_arm_m: float,
     forearm_m: float,
     hand_len_m: float,
@@ -105,16 +102,19 @@ def person_part_poses(
     head_above_m: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Positions (T, 5, 3) and quaternions (T, 5, 4) of PART_ORDER at T times, from the
-    shoulder and the wrist target (T, 3), the horizontal facing direction (T, 2) and the
-    torso's half yaw's sine and cosine (T,); lengths and layout offsets in m. The hand's
-    centre lies half of hand_len_m beyond the wrist along the forearm; the torso below the
-    shoulder, beside it and behind it (facing); the head above the torso."""
+    shoulder and the wrist target (T, 3); lengths and layout offsets in m. The person faces
+    the world's z axis horizontally (facing = -shoulder_xy / |shoulder_xy|; zero at the
+    axis), the torso turned to face it. The hand's centre lies half of hand_len_m beyond the
+    wrist along the forearm; the torso below the shoulder, beside it and behind it
+    (facing); the head above the torso."""
     n = shoulder.shape[0]
     pos, quat = np.empty((n, 5, 3)), np.empty((n, 5, 4))
     elbow, reached = np.empty(3), np.empty(3)
     for t in range(n):
         s = shoulder[t]
-        a0, a1 = facing[t, 0], facing[t, 1]
+        r = max(np.sqrt(s[0] * s[0] + s[1] * s[1]), MIN_LENGTH_M)
+        a0, a1 = -s[0] / r, -s[1] / r
+        half_yaw = 0.5 * np.arctan2(a1, a0)
         _arm_chain(s, wrist[t], a0, a1, upper_arm_m, forearm_m, elbow, reached)
         f0, f1, f2 = reached[0] - elbow[0], reached[1] - elbow[1], reached[2] - elbow[2]
         m = max(_norm3(f0, f1, f2), 1e-12)
@@ -132,7 +132,7 @@ def person_part_poses(
         pos[t, 3, 1] = s[1] - sideways_m * a0 - behind_m * a1
         pos[t, 3, 2] = s[2] - below_m
         pos[t, 4, 0], pos[t, 4, 1], pos[t, 4, 2] = pos[t, 3, 0], pos[t, 3, 1], pos[t, 3, 2] + head_above_m
-        quat[t, 3, 0], quat[t, 3, 1], quat[t, 3, 2], quat[t, 3, 3] = 0.0, 0.0, sin_half_yaw[t], cos_half_yaw[t]
+        quat[t, 3, 0], quat[t, 3, 1], quat[t, 3, 2], quat[t, 3, 3] = 0.0, 0.0, np.sin(half_yaw), np.cos(half_yaw)
         quat[t, 4, 0], quat[t, 4, 1], quat[t, 4, 2], quat[t, 4, 3] = 0.0, 0.0, 0.0, 1.0
     return pos, quat
 
@@ -173,12 +173,14 @@ def arm_chain_reference(
     return elbow, shoulder + dist[:, None] * u
 
 
+def facing_reference(shoulder: np.ndarray) -> np.ndarray:
+    """Horizontal facing directions (T, 2) of people with shoulders (T, 3): towards the z axis."""
+    return -shoulder[:, :2] / np.maximum(np.linalg.norm(shoulder[:, :2], axis=1, keepdims=True), MIN_LENGTH_M)
+
+
 def person_part_poses_reference(
     shoulder: np.ndarray,
     wrist: np.ndarray,
-    facing: np.ndarray,
-    sin_half_yaw: np.ndarray,
-    cos_half_yaw: np.ndarray,
     upper_arm_m: float,
     forearm_m: float,
     hand_len_m: float,
@@ -188,6 +190,8 @@ def person_part_poses_reference(
     head_above_m: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """numpy definition of person_part_poses."""
+    facing = facing_reference(shoulder)
+    half_yaw = np.arctan2(facing[:, 1], facing[:, 0]) / 2
     elbow, reached = arm_chain_reference(shoulder, wrist, facing, upper_arm_m, forearm_m)
     fore = _unit_rows(reached - elbow)
     zeros = np.zeros(len(shoulder))
@@ -210,7 +214,7 @@ def person_part_poses_reference(
             quat_z_to_rows_reference(elbow - shoulder),
             quat_z_to_rows_reference(fore),
             quat_z_to_rows_reference(fore),
-            np.stack([zeros, zeros, sin_half_yaw, cos_half_yaw], axis=1),
+            np.stack([zeros, zeros, np.sin(half_yaw), np.cos(half_yaw)], axis=1),
             np.stack([zeros, zeros, zeros, ones], axis=1),
         ],
         axis=1,
