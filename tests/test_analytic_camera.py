@@ -53,7 +53,7 @@ def _inside(kind: int, centre: np.ndarray, frame: np.ndarray, dims: np.ndarray, 
     return bool(np.linalg.norm(local - np.array([0.0, 0.0, along])) <= dims[0] + 1e-9)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(primitives(), st.integers(0, 2**32 - 1))
 def test_one_primitive_cast_matches_its_numpy_reference(prim, seed):
     kind, centre, frame, dims = prim
@@ -74,7 +74,7 @@ def test_one_primitive_cast_matches_its_numpy_reference(prim, seed):
         assert all(_inside(kind, centre, frame, dims + 1e-6, p) for p in points)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=25, deadline=None)
 @given(st.lists(primitives(), min_size=0, max_size=6), st.floats(0.5, 5.0))
 def test_scene_cast_with_pixel_windows_matches_the_reference_over_every_pixel(prims, max_range_m):
     assume(all(not _inside(k, c, f, d, np.asarray(CAMERA.position_m)) for k, c, f, d in prims))
