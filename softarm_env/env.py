@@ -11,7 +11,6 @@ The env owns its time limit (task.time_limit_s); the registry adds no TimeLimit 
 
 from __future__ import annotations
 
-from functools import partial
 from typing import Any
 
 import gymnasium as gym
@@ -25,11 +24,11 @@ from .impact import ImpactMonitor
 from .observation import PROGRESS_STEP_RAD, BoundsContext, ObservationSpec, Readings, observation_space, slots_for
 from .progress import ProgressMemory
 from .robot import SoftArmRobot
-from .sensors import NO_PERCEPT_INFO, Percept, SensingPipeline
+from .sensors import NO_PERCEPT_INFO, Percept
 from .sim import PhysicsClient
 from .task import PointToPointTask
 from .world import People, load_scenario
-from .world.ground_truth import GroundTruthPerception
+from .world.ground_truth import make_perception
 
 
 class SoftArmHRCEnv(gym.Env, EzPickle):
@@ -72,13 +71,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             cfg.people.withdrawal,
             kin.reach_sphere(),
         )
-        self.perception = (
-            (SensingPipeline if cfg.perception.source == "cameras" else partial(GroundTruthPerception, self.people))(
-                self.sim, cfg.perception, kin, keep_depth_frames=cfg.observation.include_depth_image
-            )
-            if cfg.perception.enabled
-            else None
-        )
+        self.perception = make_perception(self.sim, cfg, kin, self.people) if cfg.perception.enabled else None
         self.max_range_m = max((c.max_range_m for c in cfg.perception.cameras), default=4.0)
         self.codec = ActionCodec(
             self.robot.vsa.max_torque_nm,

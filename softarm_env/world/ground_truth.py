@@ -20,11 +20,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import BodyPartConfig, ConfigError, PerceptionConfig
+from ..config import BodyPartConfig, ConfigError, EnvConfig, PerceptionConfig
 from ..perception import CSpaceGrid, NeighbourhoodResult
 from ..robot.kinematics import MOVING_LINK_INDICES, ArmKinematics
 from ..robot.robot import ArmBody
-from ..sensors.pipeline import Percept
+from ..sensors.pipeline import Percept, SensingPipeline
 from ..sim import PhysicsClient
 from .people import People
 
@@ -262,6 +262,15 @@ class GroundTruthPerception:
         at_q = float(arm_people_distance_m(self.kin, q, self.people, self.max_range_m)[0])
         at_cell = float(self.distance_at_cells(np.array([cell]))[0])
         return Percept(near=near, d_min_m=at_cell, cartesian_distance_m=at_q, frame_time_s=self.frame_time_s)
+
+
+def make_perception(sim: PhysicsClient, cfg: EnvConfig, kin: ArmKinematics, people: People):
+    """The env's perception by `perception.source`: the cameras' SensingPipeline or the
+    ground truth of `people`."""
+    depth = cfg.observation.include_depth_image
+    if cfg.perception.source == "ground_truth":
+        return GroundTruthPerception(people, sim, cfg.perception, kin, keep_depth_frames=depth)
+    return SensingPipeline(sim, cfg.perception, kin, keep_depth_frames=depth)
 
 
 # ---------------------------------------------------------------------------- pybullet reference (slow)
