@@ -78,8 +78,9 @@ def _revision() -> str:
 
 
 def _load_done(path: Path, meta: dict) -> list[dict]:
-    """The episodes a previous run with the same env config finished (resume). Another
-    env config is refused; another code revision is said (each row names its revision)."""
+    """The episodes a previous run with the same env config and code revision finished
+    (resume). Another env config is refused; episodes of another code revision run again,
+    so that every paired difference compares two episodes of the same code."""
     if not path.is_file():
         return []
     lines = path.read_text().splitlines()
@@ -92,10 +93,10 @@ def _load_done(path: Path, meta: dict) -> list[dict]:
             rows.append(json.loads(line))
         except json.JSONDecodeError:  # a line cut off by an interruption: that episode runs again
             continue
-    older = sum(r.get("revision") != meta["revision"] for r in rows)
-    if older:
-        print(f"note: {older} episodes of {path} come from other code revisions (headroom.json lists them)")
-    return rows
+    same = [r for r in rows if r.get("revision") == meta["revision"]]
+    if len(same) < len(rows):
+        print(f"note: {len(rows) - len(same)} episodes of {path} come from another code revision; they run again")
+    return same
 
 
 CHUNK = 15  # episodes per task when the work is spread over processes

@@ -272,3 +272,17 @@ def test_the_headroom_refuses_a_file_as_out_before_any_episode(tmp_path):
     with pytest.raises(SystemExit, match="--workers 0"):
         main(["--episodes", "1", "--out", str(tmp_path / "new"), "--workers", "0"])
     assert target.read_text() == "a user's notes" and not (tmp_path / "new").exists()
+
+
+def test_a_resumed_headroom_reruns_episodes_of_another_code_revision(tmp_path):
+    import json
+
+    from agents.headroom import _load_done
+
+    meta = {"revision": "new", "env_config": {"a": 1}}
+    path = tmp_path / "episodes_baseline.jsonl"
+    rows = [{"seed": 1, "revision": "old"}, {"seed": 2, "revision": "new"}]
+    path.write_text("\n".join(json.dumps(x) for x in [meta, *rows]) + "\n")
+    assert _load_done(path, meta) == [{"seed": 2, "revision": "new"}]
+    with pytest.raises(SystemExit, match="another env config"):
+        _load_done(path, {**meta, "env_config": {"a": 2}})
