@@ -2,7 +2,10 @@
 hand and forearm moving between random waypoints) x camera resolution (64x48, 160x120; two
 cameras, C-obstacle, MD C-force + CF-VST, residual mode), all in one run.
 
-    python bench/scaling.py [--steps 1500] [--out docs/figures/step_time_scaling.png]
+    python bench/scaling.py [--steps 1500] [--rounds 5] [--out docs/figures/step_time_scaling.png]
+
+Every scene's env is made first, then all are timed in turns (--rounds chunks each), so
+that load on a shared machine falls on every scene alike.
 
 Prints a Markdown table (ms per step, and relative to the smallest scene) and writes a PNG.
 The first run at 160x120 builds and caches its two depth tables (about 17 s each here).
@@ -23,6 +26,7 @@ from steptimer import timed_steps  # bench/, beside this script
 import softarm_env  # noqa: F401
 
 PEOPLE = (0, 1, 3, 5)
+ZERO = np.zeros(6, np.float32)
 RESOLUTIONS = ((64, 48), (160, 120))
 
 
@@ -51,7 +55,8 @@ def crowd(n: int) -> dict:
     return {"people": people}
 
 
-def step_time_ms(n_people: int, width: int, height: int, steps: int, scenarios: Path) -> float:
+def make_env(n_people: int, width: int, height: int, scenarios: Path):
+    """The env of one scene (everything on, zero residual), reset and 50 steps in."""
     cameras = [
         {"width_px": width, "height_px": height},
         {"position_m": [1.2, 1.5, 1.3], "width_px": width, "height_px": height},
@@ -63,23 +68,35 @@ def step_time_ms(n_people: int, width: int, height: int, steps: int, scenarios: 
     }
     env = gym.make("SoftArmHRC-v0", config=cfg)
     env.reset(seed=0)
-    zero = np.zeros(6, np.float32)
     for _ in range(50):
-        env.step(zero)
-    ms = 1000.0 * timed_steps(env, [zero] * steps) / steps
-    env.close()
-    return ms
+        env.step(ZERO)
+    return env
+
+
+def step_times_ms(keys: list[tuple[int, int, int]], steps: int, rounds: int, scenarios: Path) -> dict:
+    """ms per step of each scene (n_people, width, height), all timed in turns: `rounds`
+    chunks of steps / rounds steps each, so that a busy spell slows every scene alike."""
+    envs = {key: make_env(*key, scenarios) for key in keys}
+    total = dict.fromkeys(keys, 0.0)
+    chunk = max(steps // rounds, 1)
+    for _ in range(rounds):
+        for key, env in envs.items():
+            total[key] += timed_steps(env, [ZERO] * chunk)
+    for env in envs.values():
+        env.close()
+    return {key: 1000.0 * t / (chunk * rounds) for key, t in total.items()}
 
 
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=1500)
+    parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--out", type=Path, default=Path("results") / "step_time_scaling.png")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         scenarios = Path(tmp) / "crowds.yaml"
         scenarios.write_text(yaml.safe_dump({f"crowd{n}": crowd(n) for n in PEOPLE}))
-        times = {(n, w, h): step_time_ms(n, w, h, args.steps, scenarios) for w, h in RESOLUTIONS for n in PEOPLE}
+        times = step_times_ms([(n, w, h) for w, h in RESOLUTIONS for n in PEOPLE], args.steps, args.rounds, scenarios)
     base = times[(0, *RESOLUTIONS[0])]
     print(
         "| people in view | "
