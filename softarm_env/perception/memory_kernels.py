@@ -67,28 +67,29 @@ def erode_box(free: np.ndarray, k: int) -> np.ndarray:
     nx, ny, nz = free.shape
     w = 2 * k + 1
     a = np.zeros((nx, ny, nz), dtype=np.bool_)
-    for j in range(ny):
-        for m in range(nz):
-            run = 0  # free voxels in a row ending at i
-            for i in range(nx):
-                run = run + 1 if free[i, j, m] else 0
-                if run >= w:
+    run = np.zeros((ny, nz), dtype=np.int64)  # free voxels in a row ending at i, per (j, m)
+    for i in range(nx):
+        for j in range(ny):
+            for m in range(nz):
+                run[j, m] = run[j, m] + 1 if free[i, j, m] else 0
+                if run[j, m] >= w:
                     a[i - k, j, m] = True
     b = np.zeros((nx, ny, nz), dtype=np.bool_)
+    row = np.zeros(nz, dtype=np.int64)
     for i in range(nx):
-        for m in range(nz):
-            run = 0
-            for j in range(ny):
-                run = run + 1 if a[i, j, m] else 0
-                if run >= w:
+        row[:] = 0
+        for j in range(ny):
+            for m in range(nz):
+                row[m] = row[m] + 1 if a[i, j, m] else 0
+                if row[m] >= w:
                     b[i, j - k, m] = True
     out = np.zeros((nx, ny, nz), dtype=np.bool_)
     for i in range(nx):
         for j in range(ny):
-            run = 0
+            count = 0
             for m in range(nz):
-                run = run + 1 if b[i, j, m] else 0
-                if run >= w:
+                count = count + 1 if b[i, j, m] else 0
+                if count >= w:
                     out[i, j, m - k] = True
     return out
 

@@ -30,7 +30,7 @@ from ..perception.visibility import (
     occupied_intervals_m,
     ray_sphere_interval,
 )
-from ..robot.kinematics import ArmKinematics
+from ..robot.kinematics import MOVING_CAPSULES, ArmKinematics
 from ..sim import PhysicsClient
 from .camera import DepthCamera, DepthFrame
 
@@ -118,6 +118,7 @@ class SensingPipeline:
         self._capture_times_s = [deque(maxlen=c.latency_frames + 1) for c in cfg.cameras]
         self._delivered_s = [0.0] * len(self.cameras)  # capture time of each camera's frame in use
         self.memory = self._make_memory() if cfg.memory else None
+        self._fixed_arm_voxels: np.ndarray | None = None  # the memory's voxels inside the fixed parts
         self.ends_m = [np.full(f.shape, np.inf) for f in blank]  # E per camera (body model)
         self.agains_m = [f.copy() for f in blank]  # U2 per camera (body model)
 
@@ -223,11 +224,16 @@ class SensingPipeline:
         """The memory's voxels inside the whole arm (fixed parts too), grown as for the exempt
         zone, in each camera's frame: free then, as the C-obstacle's exempt zone assumes."""
         grow = min(self._grow_m)
-        out = None
+        if self._fixed_arm_voxels is None:  # the column and the yaw housing never move
+            caps = self.kin.capsules(np.zeros(3))
+            fixed = [i for i in range(len(caps.radius_m)) if i not in MOVING_CAPSULES]
+            self._fixed_arm_voxels = self.memory.inside_capsules(
+                caps.p0[0, fixed], caps.p1[0, fixed], caps.radius_m[fixed], grow
+            )
+        out = self._fixed_arm_voxels.copy()
         for q in {tuple(q) for q in self._frame_q_rad}:
-            caps = self.kin.capsules(np.asarray(q))
-            inside = self.memory.inside_capsules(caps.p0[0], caps.p1[0], caps.radius_m, grow)
-            out = inside if out is None else out | inside
+            caps = self.kin.moving_capsules(np.asarray(q))
+            out |= self.memory.inside_capsules(caps.p0[0], caps.p1[0], caps.radius_m, grow)
         return out
 
     def _distance_gaps_m(self) -> list[tuple[np.ndarray, np.ndarray]]:
