@@ -95,8 +95,8 @@ def static_hand_env():
     env.close()
 
 
-FREE_TARGET_RAD = [-1.11, 1.25, -1.1]  # 0.18 m from the hand, its cell and neighbourhood free
-STUCK_AT_RAD = [0.0, 0.6, 0.0]
+FREE_TARGET_RAD = [1.29, 1.01, -0.05]  # 0.36 m from the hand, its cell and neighbourhood free
+STUCK_AT_RAD = [-1.3, 0.49, 0.34]  # as far, its neighbourhood free
 
 
 @pytest.mark.parametrize(
@@ -105,7 +105,7 @@ STUCK_AT_RAD = [0.0, 0.6, 0.0]
         (FREE_TARGET_RAD, "still", "local minimum"),
         (FREE_TARGET_RAD, "oscillating", "limit cycle"),
         (FREE_TARGET_RAD, "approaching", "time limit"),
-        ([0.15, -0.33, 0.67], "still", "target occupied"),  # the arm at the target would cut the hand
+        ([0.07, 0.05, 0.87], "still", "target occupied"),  # the arm at the target would cut the hand
     ],
 )
 def test_fig11_end_classes_on_constructed_paths(static_hand_env, target, path, kind):

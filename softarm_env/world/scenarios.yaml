@@ -10,11 +10,12 @@
 empty:
   people: []
 
-# A forearm and hand held up from below, beside the path of a yaw sweep at q = (., 0.5, 0.3).
+# A forearm and hand held up from below, beside the path of a yaw sweep at q = (., 0.5, 0.3):
+# the (unseen) upper arm horizontal from the shoulder, the forearm upright from z = 0.16 m.
 static_hand:
   people:
     - parts: [hand, forearm]
-      shoulder_m: [0.45, 0.0, 0.05]
+      shoulder_m: [0.73, 0.0, 0.16]
       wrist_m: [0.45, 0.0, 0.42]
       motion: {kind: static}
 
