@@ -199,3 +199,27 @@ def test_interval_test_with_open_intervals_is_the_old_test():
     bounded.set_frames([u], [u + 0.1], [u + 0.5])
     assert not (bounded.full_map() & ~old.full_map()).any()
     np.testing.assert_array_equal(bounded.full_map(), bounded.query_cells(cells).in_obstacle)
+
+
+def test_frames_of_cameras_at_other_rates_enter_at_their_own_times():
+    """A frame older than the memory counts only eroded to the memory's time, and a second
+    frame at the same time adds no staleness: what was free at 0 s is not free at 0.2 s
+    unless seen again (cameras at different rates, review finding)."""
+    mem = _memory()
+    everything = np.ones(mem.shape, dtype=bool)
+    centre_voxel = tuple(s // 2 for s in mem.shape)
+    mem.add(0.0, everything)
+    only_edge = np.zeros(mem.shape, dtype=bool)
+    mem.add(0.2, only_edge)  # a newer frame that sees nothing free: 0.2 s at 2 m/s = 8 voxels eroded
+    assert mem.time_s == 0.2
+    assert mem.free[centre_voxel]  # deep inside the region free at 0 s
+    assert not mem.free[0, 0, 0]  # near the grid's border, where people can come from
+    before = mem.free.copy()
+    mem.add(0.1, everything)  # an older frame of another camera, eroded by 4 voxels to 0.2 s
+    assert mem.time_s == 0.2
+    assert (mem.free >= before).all() and mem.free.sum() > before.sum()
+    assert not mem.free[0, 0, 0] and mem.free[4, 4, 4] and not mem.free[3, 3, 3]
+    mem.use_until(0.3)
+    assert mem.usable.sum() < mem.free.sum()
+    with pytest.raises(ValueError, match="before the memory's time"):
+        mem.use_until(0.1)

@@ -120,6 +120,35 @@ class ReachabilityMemory:
             seen |= also_free
         self.advance(time_s, seen, use_for_s)
 
+    def seen_free_by(self, camera: int, clear_m: np.ndarray) -> np.ndarray:
+        """Voxels (shape) camera `camera` sees wholly free in its clear-until map (H, W)."""
+        maps = [np.full((c.height_px, c.width_px), -np.inf) for c in self.cameras]  # the others see nothing
+        maps[camera] = np.asarray(clear_m, dtype=np.float64).reshape(maps[camera].shape)
+        return self.seen_free(maps)
+
+    def add(self, time_s: float, seen: np.ndarray) -> None:
+        """Voxels (bool, shape) seen wholly free at time_s (s), in any time order: a frame
+        newer than the memory moves it to time_s (what was free erodes by v_max times the
+        gap); an older one's voxels are eroded to the memory's time before they count."""
+        if not math.isfinite(time_s):
+            raise ValueError(f"time_s {time_s} is not finite")
+        seen = np.asarray(seen, dtype=bool)
+        if seen.shape != self.shape:
+            raise ValueError(f"seen has shape {seen.shape}; the voxel grid is {self.shape}")
+        if not math.isfinite(self.time_s):
+            self.free, self.time_s = seen.copy(), float(time_s)
+        elif time_s >= self.time_s:
+            self.free = seen | erode_box(self.free, box_steps(self.speed_m_per_s, time_s - self.time_s, self.voxel_m))
+            self.time_s = float(time_s)
+        else:
+            self.free = self.free | erode_box(seen, box_steps(self.speed_m_per_s, self.time_s - time_s, self.voxel_m))
+
+    def use_until(self, until_s: float) -> None:
+        """The maps made now are in use until until_s (s): `usable` is what stays free until then."""
+        if until_s < self.time_s:
+            raise ValueError(f"until_s {until_s} is before the memory's time {self.time_s}")
+        self.usable = erode_box(self.free, box_steps(self.speed_m_per_s, until_s - self.time_s, self.voxel_m))
+
     def inside_capsules(self, p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, grow_m: float) -> np.ndarray:
         """Voxels (bool, shape) wholly within grow_m of the capsules p0 -> p1 (S, 3), radii (S,)."""
         half_diag = 0.5 * math.sqrt(3.0) * self.voxel_m
@@ -143,20 +172,11 @@ class ReachabilityMemory:
         return out
 
     def advance(self, time_s: float, seen: np.ndarray, use_for_s: float) -> None:
-        """update() from the voxels (bool, shape) seen wholly free at time_s (s)."""
-        if not math.isfinite(time_s):
-            raise ValueError(f"time_s {time_s} is not finite")
+        """add(time_s, seen), then use_until(time_s + use_for_s) (use_for_s >= 0, s)."""
         if use_for_s < 0.0:
             raise ValueError(f"use_for_s {use_for_s} is negative")
-        seen = np.asarray(seen, dtype=bool)
-        if seen.shape != self.shape:
-            raise ValueError(f"seen has shape {seen.shape}; the voxel grid is {self.shape}")
-        free = seen.copy()
-        if math.isfinite(self.time_s):
-            free |= erode_box(self.free, box_steps(self.speed_m_per_s, time_s - self.time_s, self.voxel_m))
-        self.free = free
-        self.usable = erode_box(self.free, box_steps(self.speed_m_per_s, use_for_s, self.voxel_m))
-        self.time_s = float(time_s)
+        self.add(time_s, seen)
+        self.use_until(max(time_s + use_for_s, self.time_s))
 
     def free_until_use(self, points_m: np.ndarray) -> np.ndarray:
         """bool (N,): each point (N, 3) is sure to be free of people from the last frame's

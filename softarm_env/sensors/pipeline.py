@@ -118,6 +118,11 @@ class SensingPipeline:
         self._capture_times_s = [deque(maxlen=c.latency_frames + 1) for c in cfg.cameras]
         self._delivered_s = [0.0] * len(self.cameras)  # capture time of each camera's frame in use
         self.memory = self._make_memory() if cfg.memory else None
+        self._memory_clear_m = [f.copy() for f in blank]  # clear-until maps, static surfaces hiding (m)
+        # the sphere holding the arm as the C-obstacle test sees it (grown, margin counted):
+        # a body ray is sampled beyond the body only inside it
+        centre, radius = kin.reach_sphere()
+        self._body_sphere = (centre, radius + max(self._grow_m) + cfg.margin_m)
         self._fixed_arm_voxels: np.ndarray | None = None  # the memory's voxels inside the fixed parts
         self.ends_m = [np.full(f.shape, np.inf) for f in blank]  # E per camera (body model)
         self.agains_m = [f.copy() for f in blank]  # U2 per camera (body model)
@@ -176,12 +181,16 @@ class SensingPipeline:
                 period = self.frame_period_s[i]
                 self._next_frame_s[i] = (np.floor(t_s / period + 1e-9) + 1.0) * period
         self.frame_time_s = min(self._delivered_s)
+        # the maps made now are in use until the cameras' next deliveries
+        use_for_s = max(self._next_frame_s) - self.frame_time_s
         memory_free = None
         if self.memory is not None:
-            # the maps are in use until the cameras' next deliveries
-            self.memory.update(
-                self.frame_time_s, self.clear_until_m, max(self._next_frame_s) - self.frame_time_s, self._arm_voxels()
-            )
+            # each delivered frame enters the memory at its own capture time (cameras may run
+            # at different rates), with the voxels inside the grown arm it shows
+            for i in due:
+                seen = self.memory.seen_free_by(i, self._memory_clear_m[i]) | self._arm_voxels([self._frame_q_rad[i]])
+                self.memory.add(self._delivered_s[i], seen)
+            self.memory.use_until(self.frame_time_s + use_for_s)
             memory_free = self.memory.free_until_use
         # what one camera cannot see behind the arm, another may have seen free
         models = [c.model for c in self.cameras]
@@ -197,8 +206,9 @@ class SensingPipeline:
             tolerance_m=self.cfg.margin_m,
             clear_slack_m=slack,
             memory_free=memory_free,
-            thickness_m=self.cfg.body_thickness_m if self.cfg.body_model else None,
-            arm_sphere=self.kin.reach_sphere(),
+            # the body may have moved away from the camera by v_max times the time in use
+            thickness_m=self.cfg.body_thickness_m + self.cfg.person_speed_m_per_s * use_for_s if self.cfg.body_model else None,
+            arm_sphere=self._body_sphere,
         )
         self.occupied_from_m, self._unknown_start_m = rays.u, rays.start
         self.ends_m, self.agains_m = rays.end, rays.again
@@ -220,9 +230,10 @@ class SensingPipeline:
         )
         return True
 
-    def _arm_voxels(self) -> np.ndarray:
+    def _arm_voxels(self, frame_q_rad: list[np.ndarray]) -> np.ndarray:
         """The memory's voxels inside the whole arm (fixed parts too), grown as for the exempt
-        zone, in each camera's frame: free then, as the C-obstacle's exempt zone assumes."""
+        zone, at these frames' configurations: free then, as the C-obstacle's exempt zone
+        assumes."""
         grow = min(self._grow_m)
         if self._fixed_arm_voxels is None:  # the column and the yaw housing never move
             caps = self.kin.capsules(np.zeros(3))
@@ -231,15 +242,15 @@ class SensingPipeline:
                 caps.p0[0, fixed], caps.p1[0, fixed], caps.radius_m[fixed], grow
             )
         out = self._fixed_arm_voxels.copy()
-        for q in {tuple(q) for q in self._frame_q_rad}:
+        for q in {tuple(q) for q in frame_q_rad}:
             caps = self.kin.moving_capsules(np.asarray(q))
             out |= self.memory.inside_capsules(caps.p0[0], caps.p1[0], caps.radius_m, grow)
         return out
 
     def _distance_gaps_m(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """Per camera (E, U2) for the Cartesian distance: the body model's gap, ended where the
-        ray leaves the arm's reach sphere (beyond it the body rays were not sampled)."""
-        centre, radius = self.kin.reach_sphere()
+        ray leaves the body rays' sphere (beyond it they were not sampled)."""
+        centre, radius = self._body_sphere
         gaps = []
         for cam, end, again in zip(self.cameras, self.ends_m, self.agains_m):
             exit_t = camera_sphere_exit(cam.model, centre, radius, np.arange(cam.model.n_pixels))
@@ -267,6 +278,9 @@ class SensingPipeline:
             self.kin, cam, frame.arm_q_rad, pixels=np.flatnonzero(frame.arm), fixed_sides_m=self._fixed_sides_m[i]
         )[1].reshape(shape)
         self.clear_until_m[i] = clear_until_m(frame.depth_m, frame.person, frame.arm, arm_back, self.cfg.dropout_fill)
+        # for the memory, a static surface (table, floor) hides what lies behind it
+        static = ~frame.person & ~frame.arm & np.isfinite(frame.depth_m)
+        self._memory_clear_m[i] = np.where(static, frame.depth_m, self.clear_until_m[i])
         self._person_m[i] = frame.obstacle_m
         self._frame_q_rad[i] = frame.arm_q_rad
         self._arm_masks[i] = frame.arm | np.isnan(frame.depth_m)  # unseen: behind the arm, or dropped out
