@@ -119,13 +119,16 @@ class SensingPipeline:
         self._delivered_s = [0.0] * len(self.cameras)  # capture time of each camera's frame in use
         self.memory = self._make_memory() if cfg.memory else None
         self._memory_clear_m = [f.copy() for f in blank]  # clear-until maps, static surfaces hiding (m)
-        # the sphere holding the arm as the C-obstacle test sees it (grown, margin counted):
-        # a body ray is sampled beyond the body only inside it
-        centre, radius = kin.reach_sphere()
-        self._body_sphere = (centre, radius + max(self._grow_m) + cfg.margin_m)
         self._fixed_arm_voxels: np.ndarray | None = None  # the memory's voxels inside the fixed parts
         self.ends_m = [np.full(f.shape, np.inf) for f in blank]  # E per camera (body model)
         self.agains_m = [f.copy() for f in blank]  # U2 per camera (body model)
+
+    @property
+    def _body_sphere(self) -> tuple[np.ndarray, float]:
+        """The sphere (centre (3,), radius m) holding the arm as the C-obstacle test sees it
+        (grown, margin counted): a body ray is sampled beyond the body only inside it."""
+        centre, radius = self.kin.reach_sphere()
+        return centre, radius + max(self._grow_m) + self.cfg.margin_m
 
     def _make_memory(self) -> ReachabilityMemory:
         """The reachability memory over a cube around the arm's reach sphere."""
@@ -183,15 +186,7 @@ class SensingPipeline:
         self.frame_time_s = min(self._delivered_s)
         # the maps made now are in use until the cameras' next deliveries
         use_for_s = max(self._next_frame_s) - self.frame_time_s
-        memory_free = None
-        if self.memory is not None:
-            # each delivered frame enters the memory at its own capture time (cameras may run
-            # at different rates), with the voxels inside the grown arm it shows
-            for i in due:
-                seen = self.memory.seen_free_by(i, self._memory_clear_m[i]) | self._arm_voxels([self._frame_q_rad[i]])
-                self.memory.add(self._delivered_s[i], seen)
-            self.memory.use_until(self.frame_time_s + use_for_s)
-            memory_free = self.memory.free_until_use
+        memory_free = self._remember(due, use_for_s)
         # what one camera cannot see behind the arm, another may have seen free
         models = [c.model for c in self.cameras]
         slack = [dilate_min(c) for c in self.clear_until_m]
@@ -229,6 +224,19 @@ class SensingPipeline:
             memory_free=memory_free,
         )
         return True
+
+    def _remember(self, due: list[int], use_for_s: float):
+        """Put the frames just delivered into the memory, each at its own capture time (cameras
+        may run at different rates) with the voxels inside the grown arm it shows; the maps
+        are in use for use_for_s (s) after the oldest frame's capture. Returns the memory's
+        points (N, 3) -> bool (N,) "free until the frame is replaced", or None without memory."""
+        if self.memory is None:
+            return None
+        for i in due:
+            seen = self.memory.seen_free_by(i, self._memory_clear_m[i]) | self._arm_voxels([self._frame_q_rad[i]])
+            self.memory.add(self._delivered_s[i], seen)
+        self.memory.use_until(self.frame_time_s + use_for_s)
+        return self.memory.free_until_use
 
     def _arm_voxels(self, frame_q_rad: list[np.ndarray]) -> np.ndarray:
         """The memory's voxels inside the whole arm (fixed parts too), grown as for the exempt
