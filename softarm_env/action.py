@@ -109,3 +109,17 @@ class ActionCodec:
 def _clip_unit(x: np.ndarray) -> np.ndarray:
     """np.clip(x, -1, 1) for a finite float array, without np.clip's dispatch overhead."""
     return np.minimum(np.maximum(x, -1.0), 1.0)
+
+
+def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: np.ndarray) -> ActionCodec:
+    """The action codec an EnvConfig describes (the residual's torque fades out from the
+    success tolerance over controller.residual_fade_rad)."""
+    return ActionCodec(
+        max_torque_nm,
+        max_stiffness_nm_per_rad,
+        cfg.arm.min_stiffness_fraction,
+        cfg.controller.action_mode,
+        cfg.controller.residual_scale,
+        fade_start_rad=cfg.task.success_tolerance_rad,
+        fade_length_rad=cfg.controller.residual_fade_rad,
+    )

@@ -363,7 +363,7 @@ class ObservationConfig(Settings):
     progress_memory: bool = False
     # info of a step: "full" (every key) or "minimal" (what training, the suite and the cost
     # convention read: impact and cost, percept, reward terms, success, distance, episode
-    # ends; no command or actuator arrays: softarm_env.env.SoftArmHRCEnv._command_info)
+    # ends; no command or actuator arrays: softarm_env.step_info.command_info)
     info_level: Literal["full", "minimal"] = "full"
 
 

@@ -17,7 +17,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.utils import EzPickle
 
-from .action import ActionCodec
+from .action import codec_from_config
 from .config import ConfigSource, config_to_dict, load_config
 from .control import Command, baseline_from_config
 from .impact import ImpactMonitor
@@ -26,8 +26,9 @@ from .progress import ProgressMemory
 from .robot import SoftArmRobot
 from .sensors import NO_PERCEPT_INFO, Percept
 from .sim import PhysicsClient
+from .step_info import command_info
 from .task import PointToPointTask
-from .world import People, load_scenario
+from .world import People
 from .world.ground_truth import make_perception
 
 
@@ -62,26 +63,10 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.robot = SoftArmRobot(self.sim, cfg.arm, cfg.sim, cfg.task.holdable_torque_fraction)
         kin = self.robot.kinematics
         self.task = PointToPointTask(cfg.task, cfg.reward, kin, self.robot.holdable)
-        self.people = People(
-            self.sim,
-            load_scenario(cfg.people.scenario, cfg.people.scenarios_file, cfg.people.random),
-            cfg.people.body_parts,
-            cfg.people.layout,
-            cfg.sim.lateral_friction,
-            cfg.people.withdrawal,
-            kin.reach_sphere(),
-        )
+        self.people = People.from_config(self.sim, cfg.people, cfg.sim.lateral_friction, kin.reach_sphere())
         self.perception = make_perception(self.sim, cfg, kin, self.people) if cfg.perception.enabled else None
         self.max_range_m = max((c.max_range_m for c in cfg.perception.cameras), default=4.0)
-        self.codec = ActionCodec(
-            self.robot.vsa.max_torque_nm,
-            self.robot.vsa.max_stiffness_nm_per_rad,
-            cfg.arm.min_stiffness_fraction,
-            cfg.controller.action_mode,
-            cfg.controller.residual_scale,
-            fade_start_rad=cfg.task.success_tolerance_rad,
-            fade_length_rad=cfg.controller.residual_fade_rad,
-        )
+        self.codec = codec_from_config(cfg, self.robot.vsa.max_torque_nm, self.robot.vsa.max_stiffness_nm_per_rad)
         self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.dt, self.cell_volume_rad3)
         self.impact = ImpactMonitor(
             cfg.impact,
@@ -97,13 +82,10 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.action_space = self.codec.space
         self.observation_space = observation_space(self.obs_spec, cfg, self.perception is not None, self.max_range_m)
 
-        self._steps = 0
-        self._time_s = 0.0
-        self._distance = 0.0
+        self._steps, self._time_s, self._distance = 0, 0.0, 0.0
         self._percept: Percept | None = None
         self._base = Command(np.zeros(3), np.ones(3), np.zeros(3))
         self._base_action = np.zeros(self.action_space.shape)
-        self._render_view: tuple | None = None
 
     # ------------------------------------------------------------------ accessors
     @property
@@ -151,7 +133,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self._distance = self.task.distance_rad(self.robot.q)
         self.progress.reset(self._distance)
         self._steps, self._time_s = 0, 0.0
-        self.people.reset(self.np_random, self.robot.body.body_id, self._path_points_m(start, _target))
+        self.people.reset(self.np_random, self.robot.body.body_id, self.robot.kinematics.path_points_m(start, _target))
         if self.perception is not None:
             self.perception.reset(self.np_random)
         self.impact.reset()
@@ -195,14 +177,12 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self._distance = distance
         self.progress.update(distance)
         terminated = success and self.config.task.terminate_on_success
-        reason = (
-            "physics_blowup"
-            if blowup
-            else ("time_limit" if not terminated and self._steps >= self.max_episode_steps else None)
-        )
+        reason = "physics_blowup" if blowup else None
+        if reason is None and not terminated and self._steps >= self.max_episode_steps:
+            reason = "time_limit"
         info: dict[str, Any] = {
             **impact,
-            **(self._command_info(base_action, command, base, alloc) if self._full_info else {}),
+            **(command_info(base_action, command, base, alloc, self.robot.vsa) if self._full_info else {}),
             **self._percept_info(),
             **terms,
             "is_success": success,
@@ -218,22 +198,6 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         return self._observation(), float(sum(terms.values())), terminated, reason is not None, info
 
     # ------------------------------------------------------------------ parts of a step
-    def _command_info(self, base_action: np.ndarray, command: np.ndarray, base: Command, alloc) -> dict[str, Any]:
-        """The step's commands and actuator state: the info keys observation.info_level
-        "minimal" leaves out."""
-        return {
-            "base_action": base_action.copy(),
-            "final_action": command.copy(),
-            "cforce_nm": base.cforce_nm.copy(),
-            "base_torque_nm": base.torque_nm.copy(),
-            "base_stiffness_fraction": base.stiffness_fraction.copy(),
-            "torque_command_nm": alloc.torque_nm,
-            "stiffness_command_nm_per_rad": alloc.stiffness_nm_per_rad,
-            "torque_saturated": alloc.torque_saturated,
-            "stiffness_nm_per_rad": self.robot.vsa.stiffness_nm_per_rad.copy(),
-            "pressures_pa": np.stack([self.robot.vsa.p1_pa, self.robot.vsa.p2_pa]),
-        }
-
     def _perceive_and_plan(self) -> None:
         """Capture due camera frames, evaluate the C-obstacle near q, and compute the
         baseline controller's command for the present state."""
@@ -243,12 +207,6 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             self._percept = self.perception.percept(q)
         self._base = self.base_controller.command(q, qdot, self.task.target_rad, self.obstacle_cells_near())
         self._base_action = self.codec.encode(self._base.torque_nm, self._base.stiffness_fraction)
-
-    def _path_points_m(self, start: np.ndarray, target: np.ndarray) -> np.ndarray:
-        """Elbow, tip and link midpoints (20, 3) in m at 5 configurations from start to target."""
-        q = start + np.linspace(0.0, 1.0, 5)[:, None] * (target - start)
-        p = self.robot.kinematics.points(q)
-        return np.concatenate([p["elbow"], p["tip"], 0.5 * (p["shoulder"] + p["elbow"]), 0.5 * (p["elbow"] + p["tip"])])
 
     def _percept_info(self) -> dict[str, Any]:
         return dict(NO_PERCEPT_INFO) if self._percept is None else self._percept.info()
@@ -265,9 +223,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
                 cartesian_distance_m=p.cartesian_distance_m if p else np.inf,
                 cforce_nm=self._base.cforce_nm,
                 base_action=self._base_action,
-                distance_to_target_rad=self.progress.distance_rad,
-                progress_1s_rad=self.progress.progress_rad,
-                time_since_progress_s=self.progress.time_since_progress_s,
+                **self.progress.readings(),
             )
         )
         if not self.config.observation.include_depth_image:
@@ -279,13 +235,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self._check_open()
         if self.render_mode != "rgb_array":
             return None
-        rc = self.config.render
-        if self._render_view is None:
-            self._render_view = (
-                self.sim.orbit_view_matrix(rc.camera_target_m, rc.camera_distance_m, rc.camera_yaw_deg, rc.camera_pitch_deg),
-                self.sim.projection_matrix(rc.vertical_fov_deg, rc.width_px / rc.height_px, rc.near_m, rc.far_m),
-            )
-        return self.sim.render_rgb(rc.width_px, rc.height_px, *self._render_view)
+        return self.sim.render_orbit(self.config.render)
 
     def close(self) -> None:
         """Free the physics world; safe to call more than once."""

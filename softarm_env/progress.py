@@ -30,6 +30,14 @@ class ProgressMemory:
         else:
             self._since_s += self.dt_s
 
+    def readings(self) -> dict[str, float]:
+        """The observation's progress readings (softarm_env.observation.Readings fields)."""
+        return {
+            "distance_to_target_rad": self.distance_rad,
+            "progress_1s_rad": self.progress_rad,
+            "time_since_progress_s": self.time_since_progress_s,
+        }
+
     @property
     def distance_rad(self) -> float:
         return self._history[-1]

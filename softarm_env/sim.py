@@ -329,6 +329,26 @@ class PhysicsClient:
         _, _, rgba, _, _ = self.client.getCameraImage(width_px, height_px, view, projection, renderer=pb.ER_TINY_RENDERER)
         return np.reshape(np.asarray(rgba, dtype=np.uint8), (height_px, width_px, 4))[..., :3].copy()
 
+    def render_orbit(self, rc) -> np.ndarray:
+        """RGB image (H, W, 3) uint8 from the orbiting camera of a RenderConfig `rc` (its
+        view and projection computed once per client)."""
+        key = (
+            tuple(rc.camera_target_m),
+            rc.camera_distance_m,
+            rc.camera_yaw_deg,
+            rc.camera_pitch_deg,
+            rc.vertical_fov_deg,
+            rc.width_px,
+            rc.height_px,
+            rc.near_m,
+            rc.far_m,
+        )
+        if getattr(self, "_orbit", (None,))[0] != key:
+            view = self.orbit_view_matrix(rc.camera_target_m, rc.camera_distance_m, rc.camera_yaw_deg, rc.camera_pitch_deg)
+            projection = self.projection_matrix(rc.vertical_fov_deg, rc.width_px / rc.height_px, rc.near_m, rc.far_m)
+            self._orbit = (key, view, projection)
+        return self.render_rgb(rc.width_px, rc.height_px, *self._orbit[1:])
+
     def _show_floor(self, shown: bool) -> None:
         """Make pybullet's floor visual shape visible or transparent, if it is not already."""
         if shown != self._floor_shown:

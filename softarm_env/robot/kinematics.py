@@ -57,6 +57,13 @@ class ArmKinematics:
         self.radius_m.setflags(write=False)
         self._last_capsules: tuple[bytes | None, Capsules | None] = (None, None)
 
+    def path_points_m(self, start_rad: np.ndarray, target_rad: np.ndarray, n: int = 5) -> np.ndarray:
+        """Elbow, tip and link midpoints (4 n, 3) in m at n configurations evenly from start
+        to target (joint space)."""
+        q = start_rad + np.linspace(0.0, 1.0, n)[:, None] * (target_rad - start_rad)
+        p = self.points(q)
+        return np.concatenate([p["elbow"], p["tip"], 0.5 * (p["shoulder"] + p["elbow"]), 0.5 * (p["elbow"] + p["tip"])])
+
     def points(self, q: np.ndarray) -> dict[str, np.ndarray]:
         """Shoulder, elbow and tip positions (..., 3) for joint angles q (..., 3) in rad."""
         q = np.asarray(q, dtype=float)

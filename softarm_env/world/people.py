@@ -83,6 +83,16 @@ class People:
     drawn scenario does not use wait out of range (PARKED_M).
     """
 
+    @classmethod
+    def from_config(
+        cls, sim: PhysicsClient, cfg, lateral_friction: float, arm_sphere: tuple[np.ndarray, float] | None = None
+    ) -> People:
+        """The people a PeopleConfig describes (its scenario, or its random distribution)."""
+        from .generator import load_scenario  # the generator imports this module
+
+        source = load_scenario(cfg.scenario, cfg.scenarios_file, cfg.random)
+        return cls(sim, source, cfg.body_parts, cfg.layout, lateral_friction, cfg.withdrawal, arm_sphere)
+
     def __init__(
         self,
         sim: PhysicsClient,
