@@ -16,7 +16,7 @@ a person in the way, time limit while slow, limit cycle, local minimum, physics 
 
 Writes `headroom.md` (the tables), `headroom.json` (summaries, paired differences,
 classes) and `episodes_<policy>.jsonl` (one line per finished episode, which --resume
-reads back; a resume with another env config is refused, one from other code is said, and
+reads back; a resume with another env config is refused, episodes of other code run again, and
 every row names the git revision it ran on). An existing
 --out is never overwritten unless --overwrite is given.
 """
