@@ -90,10 +90,10 @@ task:
   start_rad: []
   target_rad: []
 reward:
-  progress_weight_per_rad: 1.0
-  success_bonus: 10.0
-  impulse_weight_per_ns: 1.0
-  time_penalty_per_s: 0.0
+  progress_weight_per_rad: 5.0
+  success_bonus: 30.0
+  impulse_weight_per_ns: 10.0
+  time_penalty_per_s: 1.0
 render:
   width_px: 320
   height_px: 240

@@ -368,13 +368,14 @@ class ObservationConfig(Settings):
 
 
 class RewardConfig(Settings):
-    """reward = progress + success + impact + time, each term weighted here."""
+    """reward = progress + success + impact + time, each term weighted here. The defaults are
+    the weights the residual policies are trained with (one place for the recipe's reward)."""
 
-    progress_weight_per_rad: float = Field(1.0, ge=0.0, le=1e6)
-    success_bonus: float = Field(10.0, ge=0.0, le=1e6)
-    impulse_weight_per_ns: float = Field(1.0, ge=0.0, le=1e6)
+    progress_weight_per_rad: float = Field(5.0, ge=0.0, le=1e6)
+    success_bonus: float = Field(30.0, ge=0.0, le=1e6)
+    impulse_weight_per_ns: float = Field(10.0, ge=0.0, le=1e6)
     # a cost per second of episode, so that standing still short of the target does not pay
-    time_penalty_per_s: float = Field(0.0, ge=0.0, le=1e6)
+    time_penalty_per_s: float = Field(1.0, ge=0.0, le=1e6)
 
 
 class RenderConfig(Settings):

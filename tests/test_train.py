@@ -182,3 +182,15 @@ def test_an_old_config_with_the_default_eval_seed_loads_and_another_is_refused(t
     old.write_text("eval_seed: 7\n")
     with pytest.raises(ConfigError, match="eval_seed = 7"):
         load_train_config(old)
+
+
+def test_training_trains_on_the_env_default_reward():
+    """The recipe's reward lives in one place, the env's defaults: the training config and the
+    RL Zoo command (hyperparams/ppo.yml's header, env kwargs without a reward) add none."""
+    from softarm_env.config import RewardConfig
+
+    cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
+    assert "reward" not in cfg.env
+    assert cfg.env_config_model().reward == RewardConfig()
+    header = (ROOT / "hyperparams" / "ppo.yml").read_text().split("SoftArmHRC-v0:")[0]
+    assert "reward" not in header

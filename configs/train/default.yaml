@@ -7,12 +7,7 @@ n_envs: 2
 vec_env: subproc
 env_config: ""            # a YAML env config; "" = the defaults
 env:                      # overrides on top
-  people: {scenario: random}
-  reward:
-    progress_weight_per_rad: 5.0
-    success_bonus: 30.0
-    impulse_weight_per_ns: 10.0
-    time_penalty_per_s: 1.0
+  people: {scenario: random}   # the reward is the env default (softarm_env/config.py RewardConfig)
 eval_freq_steps: 25000
 # model selection on the suite's validation split (seeds disjoint from the test suite's):
 # 40 episodes of the training distribution + 1 of each of the 7 named scenarios, 8 s each
