@@ -381,8 +381,8 @@ def cast_scene(
     dims: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """z-depth (H, W) in m of the first surface between near_m and far_m along each pixel's
-    ray (rays (H*W, 3), forward component 1, from origin; dd (H*W,) their squared norms), +inf where there is none or it
-    lies beyond max_range_m; and its body id (H, W) (-1: none; beyond max_range_m the id
+    ray (rays (H*W, 3), forward component 1, from origin; dd (H*W,) their squared norms),
+    +inf where there is none or it lies beyond max_range_m; and its body id (H, W) (-1: none; beyond max_range_m the id
     stays, as in getCameraImage). Primitives: kinds (N,), bodies (N,), centres (N, 3),
     frames (N, 3, 3), dims (N, 3)."""
     n_pix = width * height
@@ -390,44 +390,10 @@ def cast_scene(
     seg = np.full(n_pix, -1, dtype=np.int64)
     window = np.empty(4, dtype=np.int64)
     for i in range(kinds.shape[0]):
-        kind = kinds[i]
-        if _pixel_window(
-            centres[i],
-            frames[i],
-            dims[i],
-            kind,
-            origin,
-            forward,
-            right,
-            up,
-            tan_h,
-            tan_v,
-            width,
-            height,
-            near_m,
-            far_m,
-            window,
-        ):
+        kind, c, f, d = kinds[i], centres[i], frames[i], dims[i]
+        if _pixel_window(c, f, d, kind, origin, forward, right, up, tan_h, tan_v, width, height, near_m, far_m, window):
             r0, r1, c0, c1 = window[0], window[1], window[2], window[3]
-            _fill(
-                depth,
-                seg,
-                rays,
-                dd,
-                width,
-                r0,
-                r1,
-                c0,
-                c1,
-                near_m,
-                far_m,
-                bodies[i],
-                kind,
-                origin,
-                centres[i],
-                frames[i],
-                dims[i],
-            )
+            _fill(depth, seg, rays, dd, width, r0, r1, c0, c1, near_m, far_m, bodies[i], kind, origin, c, f, d)
     for p in range(n_pix):
         if depth[p] > max_range_m:
             depth[p] = np.inf
