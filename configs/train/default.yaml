@@ -8,6 +8,7 @@ vec_env: subproc
 env_config: ""            # a YAML env config; "" = the defaults
 env:                      # overrides on top
   people: {scenario: random}   # the reward is the env default (softarm_env/config.py RewardConfig)
+  observation: {info_level: minimal}   # no command or actuator arrays in a step's info: nothing in training reads them
 eval_freq_steps: 25000
 # model selection on the suite's validation split (seeds disjoint from the test suite's):
 # 40 episodes of the training distribution + 1 of each of the 7 named scenarios, 8 s each
