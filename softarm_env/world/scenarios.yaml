@@ -49,11 +49,12 @@ hand_clamp:
 
 # A forearm and hand held up across the path of the yaw sweep at q = (., 0.5, 0.3): with
 # the C-force kept out of the torque (controller.cforce_in_torque: false) the arm crashes
-# into it, as in the paper's VST crash tests.
+# into it, as in the paper's VST crash tests. The (unseen) upper arm horizontal from the
+# shoulder, the forearm upright from z = 0.30 m (as static_hand's, under the corrected elbow).
 hand_block:
   people:
     - parts: [hand, forearm]
-      shoulder_m: [0.45, 0.0, 0.1]
+      shoulder_m: [0.73, 0.0, 0.30]
       wrist_m: [0.45, 0.0, 0.56]
       motion: {kind: static}
 
