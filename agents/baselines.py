@@ -81,6 +81,42 @@ class BaselinePolicy:
         return self.action(observation), state
 
 
+# the env settings an EscapePolicy needs: progress slots to read, the C-force gain to act on
+ESCAPE_OVERRIDES = {"observation": {"progress_memory": True}, "controller": {"residual_torque": "cforce_gain"}}
+
+
+class EscapePolicy:
+    """A hand-written rule in the C-force-gain residual's action space, to measure what that
+    space can buy: the baseline, except that after `after_s` s without progress towards
+    the target the C-force's gain drops to `gain` on every joint, until progress resumes.
+    Needs an env with ESCAPE_OVERRIDES (residual mode)."""
+
+    def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0) -> None:
+        cfg = _config_of(env)
+        if cfg.controller.action_mode != "residual" or cfg.controller.residual_torque != "cforce_gain":
+            raise ValueError("EscapePolicy needs controller.action_mode residual and residual_torque cforce_gain")
+        if not cfg.observation.progress_memory:
+            raise ValueError("EscapePolicy needs observation.progress_memory: true")
+        if after_s < 0 or not 0.0 <= gain <= 2.0:
+            raise ValueError(f"EscapePolicy needs after_s >= 0 and gain in [0, 2]; got {after_s}, {gain}")
+        from softarm_env.observation import slots_for
+
+        self.since = obs_slices(slots_for(cfg))["time_since_progress_s"]
+        self.after_s, self.gain = float(after_s), float(gain)
+
+    def action(self, observation: Any) -> np.ndarray:
+        state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
+        stuck = state[..., self.since] > self.after_s  # (..., 1)
+        a = np.zeros(state.shape[:-1] + (N_ACTIONS,), dtype=np.float32)
+        a[..., :3] = np.where(stuck, 1.0 - self.gain, 0.0)
+        return a
+
+    def predict(
+        self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]:
+        return self.action(observation), state
+
+
 def arimoto_overrides() -> dict:
     """The Arimoto PD + gravity compensation alone, at full stiffness (no C-force)."""
     return baseline_overrides(cforce="none", stiffness="max")

@@ -36,7 +36,7 @@ import numpy as np
 import softarm_env  # noqa: F401
 from softarm_env.config import ConfigError, EnvConfig, load_config
 
-from .baselines import BaselinePolicy, baseline_overrides
+from .baselines import ESCAPE_OVERRIDES, BaselinePolicy, EscapePolicy, baseline_overrides
 from .episodes import (
     EPISODE_S,
     METRICS,
@@ -88,6 +88,13 @@ def load_policy(spec: str, env_cfg: EnvConfig):
         except ValueError as exc:
             raise SystemExit(f"--policy {spec!r}: {exc}") from None
         return BaselinePolicy(cfg), cfg
+    if spec == "escape" or spec.startswith("escape:"):
+        parts = spec.split(":")[1:]
+        try:
+            cfg = load_config(env_cfg, ESCAPE_OVERRIDES)
+            return EscapePolicy(cfg, *map(float, parts)), cfg
+        except (TypeError, ValueError) as exc:
+            raise SystemExit(f"--policy {spec!r}: write escape[:<after s>[:<gain>]] ({exc})") from None
     if spec == "random":
         return RandomPolicy(), env_cfg
     path = Path(spec)

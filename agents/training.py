@@ -79,6 +79,10 @@ class TrainConfig(Settings):
     # best-model selection: the lowest mean impulse among evaluations whose success rate is
     # at least the baseline's minus this; if none, the highest success rate
     success_tolerance: float = Field(0.05, ge=0.0, le=1.0)
+    # "impulse": the rule above; "success": the highest success rate among evaluations whose
+    # mean impulse is at most the baseline's + IMPULSE_TIE_NS, then the lower impulse (for a
+    # residual meant to succeed more often at no more impulse)
+    select_by: Literal["impulse", "success"] = "impulse"
     checkpoint_freq_steps: int = Field(50_000, ge=1)
     # running mean/std normalisation of observations and rewards (SB3 VecNormalize); the
     # statistics are saved next to every model as <model>_vecnormalize.pkl
@@ -179,11 +183,20 @@ EVAL_COLUMNS = ("success", "time_to_target_s", "impulse_ns", "peak_force_n", "co
 PAIRED_COLUMNS = tuple(f"d_{m}_{k}" for m in ("success", "impulse_ns") for k in ("mean", "low95", "high95"))
 
 
-def selection_key(summary: dict, baseline_success: float, tolerance: float) -> tuple:
-    """Model selection order (larger is better) on the suite's metrics (`episodes.means`):
-    first a success rate within `tolerance` of the baseline's; among those, the lower mean
-    impulse (to IMPULSE_TIE_NS), then the higher success rate, then the shorter time to
-    target; otherwise the higher success rate."""
+def selection_key(
+    summary: dict, baseline_success: float, tolerance: float, select_by: str = "impulse", baseline_impulse_ns: float = 0.0
+) -> tuple:
+    """Model selection order (larger is better) on the suite's metrics (`episodes.means`).
+    select_by "impulse": first a success rate within `tolerance` of the baseline's; among
+    those, the lower mean impulse (to IMPULSE_TIE_NS), then the higher success rate, then the
+    shorter time to target; otherwise the higher success rate. "success": first a mean
+    impulse at most baseline_impulse_ns + IMPULSE_TIE_NS; among those the higher success
+    rate, then the lower impulse; otherwise the lower impulse."""
+    time_key = -summary["time_to_target_s"] if np.isfinite(summary["time_to_target_s"]) else -np.inf
+    if select_by == "success":
+        if summary["impulse_ns"] > baseline_impulse_ns + IMPULSE_TIE_NS:
+            return (False, -summary["impulse_ns"])
+        return (True, summary["success"], -summary["impulse_ns"], time_key)
     ok = summary["success"] >= baseline_success - tolerance
     if not ok:
         return (False, summary["success"])
@@ -268,7 +281,9 @@ class SafetyEvalCallback:
                 s = means(rows)
 
                 def key(summary: dict) -> tuple:
-                    return selection_key(summary, self.baseline["success"], cfg.success_tolerance)
+                    return selection_key(
+                        summary, self.baseline["success"], cfg.success_tolerance, cfg.select_by, self.baseline["impulse_ns"]
+                    )
 
                 better = self.best is None or key(s) > key(self.best)
                 if better:

@@ -109,6 +109,7 @@ render:
   far_m: 10.0
 perception:
   enabled: true
+  source: cameras
   cameras:
   - position_m:
     - 1.5
@@ -294,6 +295,8 @@ people:
 controller:
   action_mode: residual
   residual_scale: 0.3
+  residual_fade_rad: 0.0
+  residual_torque: additive
   cforce_in_torque: true
   cforce:
     variant: md
@@ -319,4 +322,5 @@ observation:
   include_depth_image: false
   cforce_limit_nm: 100.0
   joint_angle_slack_rad: 0.2
+  progress_memory: false
   info_level: full

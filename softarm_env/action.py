@@ -4,6 +4,8 @@ An action is Box[-1, 1]^6 in *normalised command units*: per joint a torque comm
 (tau = u_tau * max torque) and a stiffness command u_s (fraction = s_min + (u_s + 1)/2
 (1 - s_min)). In "residual" mode the command is clip(base + beta * action, -1, 1), base the
 baseline controller's command in the same units; in "absolute" mode it is the action.
+With residual_torque "cforce_gain" the torque entries a_j instead set the C-force's gain
+1 - a_j in joint j's torque: u_tau = base_tau - a_j * F_R,j / max torque (a = 0: the baseline).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from .names import N_ACTIONS, N_JOINTS, ActionMode
+from .names import N_ACTIONS, N_JOINTS, ActionMode, ResidualTorque
 
 
 class ActionCodec:
@@ -29,6 +31,7 @@ class ActionCodec:
         residual_scale: float,
         fade_start_rad: float = 0.0,
         fade_length_rad: float = 0.0,
+        residual_torque: ResidualTorque = "additive",
     ) -> None:
         self.max_torque_nm = np.asarray(max_torque_nm, float)
         self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
@@ -39,6 +42,7 @@ class ActionCodec:
         # the torque part of the residual fades to zero near the target (controller.residual_fade_rad)
         self.fade_start_rad = float(fade_start_rad)
         self.fade_length_rad = float(fade_length_rad)
+        self.cforce_gain = residual_torque == "cforce_gain"
         self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
@@ -68,15 +72,26 @@ class ActionCodec:
             return 1.0
         return min(max((distance_to_target_rad - self.fade_start_rad) / self.fade_length_rad, 0.0), 1.0)
 
-    def mix(self, base_command: np.ndarray, action: np.ndarray, distance_to_target_rad: float = np.inf) -> np.ndarray:
+    def mix(
+        self,
+        base_command: np.ndarray,
+        action: np.ndarray,
+        distance_to_target_rad: float = np.inf,
+        cforce_nm: np.ndarray | None = None,
+    ) -> np.ndarray:
         """The command (6,) an already checked action gives on top of the base command
-        (distance_to_target_rad in rad sets the torque part's fade; see torque_gain)."""
+        (distance_to_target_rad in rad sets the torque part's fade, see torque_gain;
+        cforce_nm (3,), the C-force inside the base's torque, is what "cforce_gain" scales)."""
         if not self.residual:
             return action
+        step = self.residual_scale * action
+        if self.cforce_gain:
+            if cforce_nm is None:
+                raise ValueError('residual_torque "cforce_gain" needs the base command\'s C-force (cforce_nm)')
+            step[:N_JOINTS] = -action[:N_JOINTS] * np.asarray(cforce_nm, float) / self.max_torque_nm
         if self.fade_length_rad > 0.0:
-            action = action.copy()
-            action[:N_JOINTS] *= self.torque_gain(distance_to_target_rad)
-        return _clip_unit(base_command + self.residual_scale * action)
+            step[:N_JOINTS] *= self.torque_gain(distance_to_target_rad)
+        return _clip_unit(base_command + step)
 
     def decode(self, command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(desired torque (3,) N*m, desired stiffness (3,) N*m/rad) from a command in [-1, 1]."""
@@ -122,4 +137,5 @@ def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: 
         cfg.controller.residual_scale,
         fade_start_rad=cfg.task.success_tolerance_rad,
         fade_length_rad=cfg.controller.residual_fade_rad,
+        residual_torque=cfg.controller.residual_torque,
     )

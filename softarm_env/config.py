@@ -36,6 +36,7 @@ from .names import (
     DropoutFill,
     ForceLimitKind,
     JointAxis,
+    ResidualTorque,
     RiskMeasure,
     StiffnessPolicy,
 )
@@ -331,6 +332,12 @@ class ControllerConfig(Settings):
     # task.success_tolerance_rad + this distance (rad) to zero at the success tolerance, so
     # that exploration noise cannot keep the arm from settling; 0: no fade
     residual_fade_rad: float = Field(0.0, ge=0.0, le=3.0)
+    # what the residual's torque entries a_j (in [-1, 1]) do: "additive", add residual_scale *
+    # a_j to the torque command; "cforce_gain", set the C-force's gain in joint j's torque to
+    # 1 - a_j (0: no avoidance on that joint, 2: twice the baseline's), so that exploring
+    # changes how much the arm avoids, never pushes it around. The stiffness entries are
+    # additive either way.
+    residual_torque: ResidualTorque = "additive"
     # False: the C-force only feeds the stiffness law (CF-VST) and is not added to the
     # torque -- the paper's VST crash tests, where the arm is meant to hit.
     cforce_in_torque: bool = True

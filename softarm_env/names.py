@@ -13,6 +13,9 @@ N_ACTIONS = 2 * N_JOINTS  # per joint a torque and a stiffness command
 
 JointAxis = Literal["yaw", "pitch"]
 ActionMode = Literal["absolute", "residual"]
+# what the residual's torque entries act on: added to the torque command, or the gain of the
+# C-force inside it (controller.residual_torque)
+ResidualTorque = Literal["additive", "cforce_gain"]
 CForceVariant = Literal["none", "static", "md", "pd", "cog"]
 StiffnessPolicy = Literal["max", "min", "v_vst", "cf_vst", "combined"]
 # Named stiffness set-ups of the paper's Table I (plus the combined law): see control.stiffness.PRESETS

@@ -77,3 +77,37 @@ def test_env_observation_gains_the_progress_slots():
         obs, *_ = env.step(np.zeros(6))
     assert obs[slices["progress_1s_rad"]][0] > 0.0  # the baseline moves towards the target
     env.close()
+
+
+def test_cforce_gain_residual_scales_the_cforce_inside_the_torque():
+    codec = ActionCodec(np.full(3, 2.0), np.ones(3), 0.1, "residual", 0.5, residual_torque="cforce_gain")
+    base, cforce = np.array([0.3, -0.2, 0.1, 0.0, 0.5, -0.5]), np.array([0.4, -0.6, 0.0])
+    np.testing.assert_array_equal(codec.mix(base, np.zeros(6), cforce_nm=cforce), base)  # zero: the baseline
+    action = np.array([1.0, 1.0, 1.0, 0.2, 0.0, 0.0])
+    mixed = codec.mix(base, action, cforce_nm=cforce)
+    # a = 1: gain 0, the C-force (N m / max torque 2 N m) taken out of the torque command
+    np.testing.assert_allclose(mixed[:3], base[:3] - cforce / 2.0)
+    np.testing.assert_allclose(mixed[3:], base[3:] + 0.5 * action[3:])  # stiffness stays additive
+    doubled = codec.mix(base, np.array([-1.0, -1.0, -1.0, 0, 0, 0]), cforce_nm=cforce)
+    np.testing.assert_allclose(doubled[:3], np.clip(base[:3] + cforce / 2.0, -1, 1))  # gain 2
+    with pytest.raises(ValueError, match="cforce_nm"):
+        codec.mix(base, action)
+
+
+def test_escape_rule_drops_the_gain_only_when_stuck():
+    import gymnasium as gym
+
+    import softarm_env  # noqa: F401
+    from agents.baselines import ESCAPE_OVERRIDES, EscapePolicy
+
+    env = gym.make("SoftArmHRC-v0", overrides={**ESCAPE_OVERRIDES, "perception": {"enabled": False}})
+    policy = EscapePolicy(env, after_s=0.5, gain=0.25)
+    obs, _ = env.reset(seed=0)
+    since = env.unwrapped.obs_slices["time_since_progress_s"]
+    obs[since] = 0.2
+    np.testing.assert_array_equal(policy.action(obs), np.zeros(6))
+    obs[since] = 0.7
+    np.testing.assert_allclose(policy.action(obs), [0.75, 0.75, 0.75, 0, 0, 0])
+    env.close()
+    with pytest.raises(ValueError, match="progress_memory"):
+        EscapePolicy(gym.make("SoftArmHRC-v0", overrides={"controller": {"residual_torque": "cforce_gain"}}))

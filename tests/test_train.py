@@ -194,3 +194,16 @@ def test_training_trains_on_the_env_default_reward():
     assert cfg.env_config_model().reward == RewardConfig()
     header = (ROOT / "hyperparams" / "ppo.yml").read_text().split("SoftArmHRC-v0:")[0]
     assert "reward" not in header
+
+
+def test_model_selection_by_success_keeps_the_impulse_at_the_baselines():
+    from agents.training import selection_key
+
+    def key(success, impulse):
+        s = {"success": success, "impulse_ns": impulse, "time_to_target_s": 2.0}
+        return selection_key(s, 0.7, 0.05, "success", baseline_impulse_ns=0.5)
+
+    assert key(0.9, 0.54) > key(0.8, 0.1)  # impulse within the baseline's + 0.05: success decides
+    assert key(0.8, 0.1) > key(0.99, 0.6)  # more impulse than the baseline's: ranked below
+    assert key(0.8, 0.1) > key(0.8, 0.3)  # equal success: lower impulse
+    assert key(0.5, 0.6) > key(0.9, 0.9)  # both above the limit: the lower impulse
