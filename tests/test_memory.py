@@ -11,14 +11,19 @@ from softarm_env.config import ConfigError, EnvConfig, load_config
 from softarm_env.perception import CSpaceGrid
 from softarm_env.perception.cobstacle import CObstacleMap
 from softarm_env.perception.depth_table import build_table
+from softarm_env.perception.kernels import capsule_gaps_m
 from softarm_env.perception.memory import ReachabilityMemory, box_steps
 from softarm_env.perception.memory_kernels import (
     erode_box,
+    erode_box_bits,
     erode_box_reference,
+    erode_box_runs,
     fill_membership_intervals,
     membership_intervals_reference,
     voxels_hold,
     voxels_hold_reference,
+    voxels_inside_capsules,
+    voxels_inside_capsules_reference,
     voxels_seen_free,
     voxels_seen_free_reference,
 )
@@ -39,6 +44,63 @@ USE_FOR_S = 2 * FRAME_S  # one frame of latency, then one period in use
 def test_erode_box_matches_reference(shape, k, p_free, seed):
     free = np.random.default_rng(seed).random(shape) < p_free
     np.testing.assert_array_equal(erode_box(free, k), erode_box_reference(free, k))
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    shape=st.tuples(st.integers(1, 40), st.integers(1, 40), st.sampled_from([1, 2, 7, 33, 63, 64, 65, 70])),
+    k=st.integers(1, 8),
+    p_free=st.floats(0.6, 1.0),
+    seed=st.integers(0, 2**31),
+)
+def test_erode_box_paths_match_reference(shape, k, p_free, seed):
+    """Both loops (packed words for rows of <= 64 voxels, window counts for any) and the
+    dispatch, against scipy's minimum filter, up to the 33^3 grid of the default config."""
+    free = np.random.default_rng(seed).random(shape) < p_free
+    want = erode_box_reference(free, k)
+    np.testing.assert_array_equal(erode_box(free, k), want)
+    if 2 * k + 1 <= min(shape):
+        np.testing.assert_array_equal(erode_box_runs(free, k), want)
+        if shape[2] <= 64:
+            np.testing.assert_array_equal(erode_box_bits(free, k), want)
+
+
+@settings(max_examples=60, deadline=None)
+@given(n_caps=st.integers(1, 4), seed=st.integers(0, 2**31), n=st.integers(1, 12), below=st.floats(-0.05, 0.3))
+def test_voxels_inside_capsules_matches_reference(n_caps, seed, n, below):
+    rng = np.random.default_rng(seed)
+    p0, p1 = rng.uniform(-0.3, 0.3, (n_caps, 3)), rng.uniform(-0.3, 0.3, (n_caps, 3))
+    p1[0] = p0[0] if n_caps > 1 else p1[0]  # a zero-length capsule (a sphere) among them
+    radius = rng.uniform(0.0, 0.1, n_caps)
+    origin, voxel = rng.uniform(-0.4, -0.2, 3), 0.6 / n
+    lo = rng.integers(0, n, 3)
+    hi = np.minimum(lo + rng.integers(0, n + 1, 3), n)
+    got, want = np.zeros((n, n, n), bool), np.zeros((n, n, n), bool)
+    voxels_inside_capsules(p0, p1, radius, origin, voxel, lo, hi, below, got)
+    voxels_inside_capsules_reference(p0, p1, radius, origin, voxel, lo, hi, below, want)
+    np.testing.assert_array_equal(got, want)
+    # bit for bit the gaps of capsule_gaps_m at numpy's centres (what the memory used before)
+    if np.all(hi > lo):
+        block = np.indices(tuple(hi - lo)).reshape(3, -1).T + lo
+        before = np.zeros((n, n, n), bool)
+        b = block[capsule_gaps_m(p0, p1, radius, origin + (block + 0.5) * voxel) < below]
+        before[b[:, 0], b[:, 1], b[:, 2]] = True
+        np.testing.assert_array_equal(got, before)
+
+
+def test_seen_free_by_is_seen_free_with_the_others_blind():
+    """One camera's seen voxels: the same as seen_free given -inf maps for the others."""
+    cams = [pinhole_from_config(c) for c in EnvConfig().perception.cameras]
+    mem = ReachabilityMemory(cams, np.array([0.0, 0.0, 0.3]), 0.92, 0.05, 2.0, 0.05)
+    rng = np.random.default_rng(3)
+    for i, cam in enumerate(cams):
+        clear = np.where(
+            rng.random((cam.height_px, cam.width_px)) < 0.7, np.inf, rng.uniform(0.5, 3.0, (cam.height_px, cam.width_px))
+        )
+        maps = [np.full((c.height_px, c.width_px), -np.inf) for c in cams]
+        maps[i] = clear
+        np.testing.assert_array_equal(mem.seen_free_by(i, clear), mem.seen_free(maps))
+        assert mem.seen_free_by(i, clear).any()
 
 
 @settings(max_examples=60, deadline=None)

@@ -27,8 +27,8 @@ import math
 import numpy as np
 
 from .camera_model import PinholeCamera
-from .kernels import capsule_gaps_m, min_filter_3x3
-from .memory_kernels import erode_box, voxels_hold, voxels_seen_free
+from .kernels import min_filter_3x3
+from .memory_kernels import erode_box, voxels_hold, voxels_inside_capsules, voxels_seen_free
 
 MAX_SLACK_PX = 3  # a voxel whose image spans more pixels than this either way is not "seen" by that camera
 FOOTPRINT_SAFETY = 1.1  # an off-axis voxel's image is a little larger than on the axis
@@ -71,6 +71,7 @@ class ReachabilityMemory:
         # per camera: pixel (flat, offset into the concatenated maps) of each voxel's centre and
         # its far depth; -1 where the camera cannot see the whole voxel
         pix, far, self._slack_px, offset = [], [], [], 0
+        self._own_pix = []  # per camera: the same pixels, flat in its own map (-1: not seen)
         for cam in self.cameras:
             depth, p = cam.pixel_of(self.centres_m)
             near = depth - half_diag
@@ -81,10 +82,12 @@ class ReachabilityMemory:
             ok = (p >= 0) & inside & (near > cam.near_m) & (reach_px <= MAX_SLACK_PX)
             self._slack_px.append(max(1, int(reach_px[ok].max())) if ok.any() else 1)
             pix.append(np.where(ok, p + offset, -1))
+            self._own_pix.append(np.ascontiguousarray(np.where(ok, p, -1)[None], dtype=np.int64))
             far.append(depth + half_diag + tolerance_m)
             offset += cam.n_pixels
         self._pix = np.ascontiguousarray(np.stack(pix), dtype=np.int64)
         self._far_m = np.ascontiguousarray(np.stack(far), dtype=np.float64)
+        self._own_far_m = [np.ascontiguousarray(f[None], dtype=np.float64) for f in self._far_m]
         self.reset()
 
     def reset(self) -> None:
@@ -96,13 +99,15 @@ class ReachabilityMemory:
     def slack_maps(self, clear_m: list[np.ndarray]) -> np.ndarray:
         """The cameras' clear-until maps, each min-filtered over the pixels a voxel's image
         can cover, concatenated (flat)."""
-        out = []
-        for c, slack in zip(clear_m, self._slack_px):
-            m = np.asarray(c, dtype=np.float64)
-            for _ in range(slack):
-                m = min_filter_3x3(m)
-            out.append(m.reshape(-1))
-        return np.concatenate(out)
+        return np.concatenate([self._slack_map(c, slack) for c, slack in zip(clear_m, self._slack_px)])
+
+    @staticmethod
+    def _slack_map(clear_m: np.ndarray, slack: int) -> np.ndarray:
+        """One clear-until map (H, W) min-filtered `slack` times over 3x3, flat."""
+        m = np.asarray(clear_m, dtype=np.float64)
+        for _ in range(slack):
+            m = min_filter_3x3(m)
+        return m.reshape(-1)
 
     def seen_free(self, clear_m: list[np.ndarray]) -> np.ndarray:
         """Voxels (shape) some camera sees wholly free in these clear-until maps."""
@@ -121,10 +126,13 @@ class ReachabilityMemory:
         self.advance(time_s, seen, use_for_s)
 
     def seen_free_by(self, camera: int, clear_m: np.ndarray) -> np.ndarray:
-        """Voxels (shape) camera `camera` sees wholly free in its clear-until map (H, W)."""
-        maps = [np.full((c.height_px, c.width_px), -np.inf) for c in self.cameras]  # the others see nothing
-        maps[camera] = np.asarray(clear_m, dtype=np.float64).reshape(maps[camera].shape)
-        return self.seen_free(maps)
+        """Voxels (shape) camera `camera` sees wholly free in its clear-until map (H, W): as
+        seen_free with the other cameras' maps all -inf (they see nothing), which only this
+        camera's map and pixels decide."""
+        cam = self.cameras[camera]
+        m = np.asarray(clear_m, dtype=np.float64).reshape(cam.height_px, cam.width_px)
+        slack = self._slack_map(m, self._slack_px[camera])
+        return voxels_seen_free(self._own_pix[camera], self._own_far_m[camera], slack).reshape(self.shape)
 
     def add(self, time_s: float, seen: np.ndarray) -> None:
         """Voxels (bool, shape) seen wholly free at time_s (s), in any time order: a frame
@@ -163,12 +171,9 @@ class ReachabilityMemory:
         i1 = np.clip(np.ceil((hi - self.origin_m) / self.voxel_m).astype(int), 0, n)
         if np.any(i1 <= i0):
             return out
-        block = np.indices(tuple(i1 - i0)).reshape(3, -1).T + i0
-        centres = self.origin_m + (block + 0.5) * self.voxel_m
         f64 = [np.ascontiguousarray(a, dtype=np.float64) for a in (p0, p1, radius_m)]
-        inside = capsule_gaps_m(*f64, centres) < grow_m - half_diag
-        b = block[inside]
-        out[b[:, 0], b[:, 1], b[:, 2]] = True
+        lo_ijk, hi_ijk = i0.astype(np.int64), i1.astype(np.int64)
+        voxels_inside_capsules(*f64, self.origin_m, self.voxel_m, lo_ijk, hi_ijk, grow_m - half_diag, out)
         return out
 
     def advance(self, time_s: float, seen: np.ndarray, use_for_s: float) -> None:

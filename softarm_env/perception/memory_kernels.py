@@ -10,6 +10,7 @@ import numpy as np
 from scipy import ndimage
 
 from ..compiled import compiled
+from .kernels import _capsule_prep, _gap, capsule_gaps_m_reference
 
 MM_TO_M_F32 = np.float32(1e-3)
 
@@ -58,12 +59,68 @@ def voxels_hold_reference(points: np.ndarray, origin: np.ndarray, voxel_m: float
     return inside & flags[(ijk[:, 0] * n + ijk[:, 1]) * n + ijk[:, 2]]
 
 
+WORD_BITS = 64  # erode_box packs a row along the last axis into one uint64 when it fits
+
+
 @compiled
 def erode_box(free: np.ndarray, k: int) -> np.ndarray:
-    """Voxels (nx, ny, nz) whose whole (2k+1)^3 box is free, outside the grid not free: a
-    window count of free voxels along each axis in turn (a voxel stays iff all 2k+1 are)."""
+    """Voxels (nx, ny, nz) whose whole (2k+1)^3 box is free, outside the grid not free (a
+    box erosion of `free`, bool, by a cube of 2k+1 voxels). Rows along the last axis of at
+    most 64 voxels are packed into one word each (erode_box_bits); longer ones are counted
+    (erode_box_runs)."""
     if k <= 0:
         return free.copy()
+    nx, ny, nz = free.shape
+    if 2 * k + 1 > nx or 2 * k + 1 > ny or 2 * k + 1 > nz:  # every box leaves the grid
+        return np.zeros((nx, ny, nz), dtype=np.bool_)
+    if nz <= WORD_BITS:
+        return erode_box_bits(free, k)
+    return erode_box_runs(free, k)
+
+
+@compiled
+def erode_box_bits(free: np.ndarray, k: int) -> np.ndarray:
+    """erode_box for nz <= 64, k >= 1: each row free[i, j, :] is a word (bit m: voxel m
+    free); along the last axis a voxel stays iff its word and the word shifted by 1..k
+    either way have its bit (a shift brings in zeros: outside the grid is not free); along
+    the other two a word is the AND of the 2k+1 words around it (none near the edge)."""
+    nx, ny, nz = free.shape
+    one = np.uint64(1)
+    words = np.zeros((nx, ny), dtype=np.uint64)
+    for i in range(nx):
+        for j in range(ny):
+            w = np.uint64(0)
+            for m in range(nz):
+                if free[i, j, m]:
+                    w |= one << np.uint64(m)
+            eroded = w
+            for d in range(1, k + 1):
+                eroded &= (w >> np.uint64(d)) & (w << np.uint64(d))
+            words[i, j] = eroded
+    rows = np.zeros((nx, ny), dtype=np.uint64)  # along the second axis
+    for i in range(nx):
+        for j in range(k, ny - k):
+            w = words[i, j - k]
+            for d in range(j - k + 1, j + k + 1):
+                w &= words[i, d]
+            rows[i, j] = w
+    out = np.zeros((nx, ny, nz), dtype=np.bool_)
+    for i in range(k, nx - k):  # along the first axis, then unpacked
+        for j in range(k, ny - k):
+            w = rows[i - k, j]
+            for d in range(i - k + 1, i + k + 1):
+                w &= rows[d, j]
+            if w == 0:
+                continue
+            for m in range(nz):
+                out[i, j, m] = ((w >> np.uint64(m)) & one) != 0
+    return out
+
+
+@compiled
+def erode_box_runs(free: np.ndarray, k: int) -> np.ndarray:
+    """erode_box for any shape, k >= 1: a window count of free voxels along each axis in
+    turn (a voxel stays iff all 2k+1 are)."""
     nx, ny, nz = free.shape
     w = 2 * k + 1
     a = np.zeros((nx, ny, nz), dtype=np.bool_)
@@ -95,10 +152,55 @@ def erode_box(free: np.ndarray, k: int) -> np.ndarray:
 
 
 def erode_box_reference(free: np.ndarray, k: int) -> np.ndarray:
-    """numpy/scipy reference of erode_box."""
+    """numpy/scipy reference of erode_box (and of erode_box_bits, erode_box_runs)."""
     if k <= 0:
         return free.copy()
     return ndimage.minimum_filter(free.astype(np.uint8), size=2 * k + 1, mode="constant", cval=0).astype(bool)
+
+
+@compiled
+def voxels_inside_capsules(
+    p0: np.ndarray,
+    p1: np.ndarray,
+    radius_m: np.ndarray,
+    origin: np.ndarray,
+    voxel_m: float,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    below_m: float,
+    out: np.ndarray,
+) -> None:
+    """Set out[a, b, c] (bool grid) for the voxels of the block lo <= (a, b, c) < hi (int
+    (3,) each) whose centre origin + ((a, b, c) + 0.5) voxel_m lies less than below_m from
+    the nearest capsule p0 -> p1 (S, 3), radii (S,) (perception.kernels.capsule_gaps_m's gap)."""
+    axis, den = _capsule_prep(p0, p1)
+    for a in range(lo[0], hi[0]):
+        x = origin[0] + (a + 0.5) * voxel_m
+        for b in range(lo[1], hi[1]):
+            y = origin[1] + (b + 0.5) * voxel_m
+            for c in range(lo[2], hi[2]):
+                if _gap(p0, axis, den, radius_m, x, y, origin[2] + (c + 0.5) * voxel_m) < below_m:
+                    out[a, b, c] = True
+
+
+def voxels_inside_capsules_reference(
+    p0: np.ndarray,
+    p1: np.ndarray,
+    radius_m: np.ndarray,
+    origin: np.ndarray,
+    voxel_m: float,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    below_m: float,
+    out: np.ndarray,
+) -> None:
+    """numpy reference of voxels_inside_capsules."""
+    if np.any(np.asarray(hi) <= np.asarray(lo)):
+        return
+    block = np.indices(tuple(np.asarray(hi) - np.asarray(lo))).reshape(3, -1).T + lo
+    centres = origin + (block + 0.5) * voxel_m
+    b = block[capsule_gaps_m_reference(p0, p1, radius_m, centres) < below_m]
+    out[b[:, 0], b[:, 1], b[:, 2]] = True
 
 
 @compiled

@@ -232,8 +232,13 @@ class SensingPipeline:
         points (N, 3) -> bool (N,) "free until the frame is replaced", or None without memory."""
         if self.memory is None:
             return None
+        arm_voxels: dict[bytes, np.ndarray] = {}  # per configuration (bit for bit): cameras due together share it
         for i in due:
-            seen = self.memory.seen_free_by(i, self._memory_clear_m[i]) | self._arm_voxels([self._frame_q_rad[i]])
+            q = self._frame_q_rad[i]
+            key = np.asarray(q, dtype=np.float64).tobytes()
+            if key not in arm_voxels:
+                arm_voxels[key] = self._arm_voxels([q])
+            seen = self.memory.seen_free_by(i, self._memory_clear_m[i]) | arm_voxels[key]
             self.memory.add(self._delivered_s[i], seen)
         self.memory.use_until(self.frame_time_s + use_for_s)
         return self.memory.free_until_use
