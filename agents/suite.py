@@ -3,11 +3,14 @@
     python -m agents.suite --policy baseline --policy models/ppo_residual.zip
     python -m agents.suite --policy baseline --policy privileged --episodes 200 --out results/suite_200
     python -m agents.suite --policy baseline:pd:cf_vstb --policy random --episodes 20 --out results/suite_x
+    python -m agents.suite --policy baseline --policy escape --episodes 200 --workers 2   # in 2 processes
 
 Policies: `baseline` (the env's configured baseline: the zero residual), `baseline:<cforce>:
 <stiffness preset>` (another combination; `baseline:none:max` is no avoidance at all),
 `privileged` (the baseline fed the geometric C-obstacle of the people, no camera:
-`perception.source: ground_truth`), `zero` (the zero residual, = baseline), `random`, or an
+`perception.source: ground_truth`), `zero` (the zero residual, = baseline), `escape[:<after s>
+[:<gain>]]` (a hand-written rule in the C-force-gain residual's action space: the C-force's
+gain drops to <gain>, default 0, after <after s>, default 0.5, without progress), `random`, or an
 SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` of the same name next to
 it, e.g. models/ppo_residual.yaml, or the run folder's env.yaml, unless --env-config is given).
 
@@ -195,7 +198,10 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     parser.add_argument("--baseline", default=None, help="the policy the others are paired against (default: the first)")
     parser.add_argument("--out", type=Path, default=Path("results") / "suite")
     parser.add_argument("--overwrite", action="store_true")
+    parser.add_argument("--workers", type=int, default=1, help="processes to run the episodes in (the same rows)")
     args = parser.parse_args(argv)
+    if args.workers < 1:
+        raise SystemExit(f"--workers {args.workers}: must be 1 or more")
     for flag, value in (("--episodes", args.episodes), ("--per-named", args.per_named)):
         if value < 0:
             raise SystemExit(f"{flag} {value}: must be 0 or more")
@@ -223,7 +229,10 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     except (ConfigError, ValueError) as exc:
         raise SystemExit(str(exc)) from None
     policies = {spec: load_policy(spec, env_cfg) for spec in args.policy}  # every policy checked before any episode
-    results = {spec: evaluate(policy, cfg, suite_cases, spec) for spec, (policy, cfg) in policies.items()}
+    if args.workers == 1:
+        results = {spec: evaluate(policy, cfg, suite_cases, spec) for spec, (policy, cfg) in policies.items()}
+    else:
+        results = evaluate_in_processes(args.policy, env_cfg, suite_cases, args.workers)
     args.out.mkdir(parents=True, exist_ok=True)
     md = write_table(results, args.out, baseline)
     plot(results, args.out)
@@ -233,6 +242,36 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     )
     print(f"reproduce: python -m agents.suite {' '.join(sys.argv[1:] if argv is None else argv)}")
     return results
+
+
+CHUNK = 10  # episodes per task when the suite is spread over processes
+
+
+def _evaluate_chunk(task: tuple) -> tuple[str, int, list[dict]]:
+    spec, env_dict, start, chunk, episode_s = task
+    policy, cfg = load_policy(spec, load_config(env_dict))
+    return spec, start, evaluate(policy, cfg, chunk, spec, episode_s, progress=False)
+
+
+def evaluate_in_processes(
+    specs: list[str], env_cfg: EnvConfig, suite_cases: list[Case], workers: int, episode_s: float = EPISODE_S
+) -> dict[str, list[dict]]:
+    """`evaluate` of every policy spec on the cases, the episodes spread over `workers`
+    processes in chunks; the rows are those one process gives, in case order."""
+    import multiprocessing as mp
+
+    from tqdm import tqdm
+
+    from softarm_env.config import config_to_dict
+
+    env_dict = config_to_dict(env_cfg)
+    tasks = [(spec, i, suite_cases[i : i + CHUNK]) for spec in specs for i in range(0, len(suite_cases), CHUNK)]
+    parts: dict[str, dict[int, list[dict]]] = {spec: {} for spec in specs}
+    with mp.get_context("spawn").Pool(workers) as pool, tqdm(total=len(specs) * len(suite_cases), desc="episodes") as bar:
+        for spec, start, rows in pool.imap_unordered(_evaluate_chunk, [(s, env_dict, i, c, episode_s) for s, i, c in tasks]):
+            parts[spec][start] = rows
+            bar.update(len(rows))
+    return {spec: [r for start in sorted(parts[spec]) for r in parts[spec][start]] for spec in specs}
 
 
 def check_out(out: Path, outputs: tuple[str, ...], overwrite: bool) -> None:

@@ -417,3 +417,18 @@ def test_loops_compile_without_a_writable_cache(monkeypatch):
         return x + 1.0
 
     assert compiled_module.compiled(add_one)(1.5) == 2.5
+
+
+def test_suite_in_processes_gives_the_rows_of_one_process():
+    from agents.episodes import cases, evaluate
+    from agents.suite import CHUNK, evaluate_in_processes, load_policy
+    from softarm_env.config import load_config
+
+    cfg = load_config(None, {"perception": {"enabled": False}})
+    suite_cases = cases("validation", CHUNK + 1, 0)  # two chunks
+    spread = evaluate_in_processes(["baseline", "escape"], cfg, suite_cases, workers=2, episode_s=0.5)
+    for spec in ("baseline", "escape"):
+        policy, run_cfg = load_policy(spec, cfg)
+        one = evaluate(policy, run_cfg, suite_cases, spec, episode_s=0.5, progress=False)
+        keys = ("seed", "success", "steps", "impulse_ns", "final_distance_rad")
+        assert [[r[k] for k in keys] for r in spread[spec]] == [[r[k] for k in keys] for r in one]
