@@ -18,13 +18,18 @@ from softarm_env.perception.memory_kernels import (
     erode_box_bits,
     erode_box_reference,
     erode_box_runs,
+    erode_rows,
     fill_membership_intervals,
     membership_intervals_reference,
+    pack_rows,
+    unpack_rows,
     voxels_hold,
     voxels_hold_reference,
     voxels_inside_capsules,
     voxels_inside_capsules_reference,
     voxels_seen_free,
+    voxels_seen_free_one,
+    voxels_seen_free_one_reference,
     voxels_seen_free_reference,
 )
 from softarm_env.robot import ArmKinematics
@@ -63,29 +68,61 @@ def test_erode_box_paths_match_reference(shape, k, p_free, seed):
         np.testing.assert_array_equal(erode_box_runs(free, k), want)
         if shape[2] <= 64:
             np.testing.assert_array_equal(erode_box_bits(free, k), want)
+            words = pack_rows(free)
+            np.testing.assert_array_equal(unpack_rows(words, shape[2]), free)
+            np.testing.assert_array_equal(unpack_rows(erode_rows(words, k), shape[2]), want)
 
 
 @settings(max_examples=60, deadline=None)
-@given(n_caps=st.integers(1, 4), seed=st.integers(0, 2**31), n=st.integers(1, 12), below=st.floats(-0.05, 0.3))
-def test_voxels_inside_capsules_matches_reference(n_caps, seed, n, below):
+@given(n_caps=st.integers(1, 4), seed=st.integers(0, 2**31), n=st.integers(1, 12), grow=st.floats(0.0, 0.3))
+def test_voxels_inside_capsules_matches_reference(n_caps, seed, n, grow):
     rng = np.random.default_rng(seed)
-    p0, p1 = rng.uniform(-0.3, 0.3, (n_caps, 3)), rng.uniform(-0.3, 0.3, (n_caps, 3))
+    p0, p1 = rng.uniform(-0.5, 0.5, (n_caps, 3)), rng.uniform(-0.5, 0.5, (n_caps, 3))
     p1[0] = p0[0] if n_caps > 1 else p1[0]  # a zero-length capsule (a sphere) among them
     radius = rng.uniform(0.0, 0.1, n_caps)
     origin, voxel = rng.uniform(-0.4, -0.2, 3), 0.6 / n
-    lo = rng.integers(0, n, 3)
-    hi = np.minimum(lo + rng.integers(0, n + 1, 3), n)
+    below = grow - rng.uniform(0.0, 0.05)
     got, want = np.zeros((n, n, n), bool), np.zeros((n, n, n), bool)
-    voxels_inside_capsules(p0, p1, radius, origin, voxel, lo, hi, below, got)
-    voxels_inside_capsules_reference(p0, p1, radius, origin, voxel, lo, hi, below, want)
+    voxels_inside_capsules(p0, p1, radius, origin, voxel, n, grow, below, got)
+    voxels_inside_capsules_reference(p0, p1, radius, origin, voxel, n, grow, below, want)
     np.testing.assert_array_equal(got, want)
-    # bit for bit the gaps of capsule_gaps_m at numpy's centres (what the memory used before)
-    if np.all(hi > lo):
-        block = np.indices(tuple(hi - lo)).reshape(3, -1).T + lo
-        before = np.zeros((n, n, n), bool)
-        b = block[capsule_gaps_m(p0, p1, radius, origin + (block + 0.5) * voxel) < below]
-        before[b[:, 0], b[:, 1], b[:, 2]] = True
-        np.testing.assert_array_equal(got, before)
+
+
+def _inside_capsules_before(mem, p0, p1, radius_m, grow_m):
+    """ReachabilityMemory.inside_capsules as it was: every capsule at every voxel of the
+    box of all (numpy centres, capsule_gaps_m)."""
+    half_diag = 0.5 * np.sqrt(3.0) * mem.voxel_m
+    out = np.zeros(mem.shape, dtype=bool)
+    if grow_m <= half_diag - float(np.max(radius_m)):
+        return out
+    reach = float(np.max(radius_m)) + grow_m
+    lo, hi = np.minimum(p0, p1).min(axis=0) - reach, np.maximum(p0, p1).max(axis=0) + reach
+    n = mem.shape[0]
+    i0 = np.clip(np.floor((lo - mem.origin_m) / mem.voxel_m).astype(int), 0, n)
+    i1 = np.clip(np.ceil((hi - mem.origin_m) / mem.voxel_m).astype(int), 0, n)
+    if np.any(i1 <= i0):
+        return out
+    block = np.indices(tuple(i1 - i0)).reshape(3, -1).T + i0
+    centres = mem.origin_m + (block + 0.5) * mem.voxel_m
+    b = block[capsule_gaps_m(p0, p1, radius_m, centres) < grow_m - half_diag]
+    out[b[:, 0], b[:, 1], b[:, 2]] = True
+    return out
+
+
+@settings(max_examples=40, deadline=None)
+@given(n_caps=st.integers(1, 4), seed=st.integers(0, 2**31), grow=st.floats(0.0, 0.2))
+def test_inside_capsules_is_what_it_was(n_caps, seed, grow):
+    """Each capsule over its own box of voxels gives the voxels of every capsule over the
+    box of all, bit for bit (the same gaps)."""
+    rng = np.random.default_rng(seed)
+    mem = _memory()
+    centre = np.array([0.0, 0.0, 0.3]) + rng.uniform(-1.2, 1.2, 3)  # near the grid, or across its edge
+    p0 = centre + rng.uniform(-0.4, 0.4, (n_caps, 3))
+    p1 = p0 + rng.uniform(-0.5, 0.5, (n_caps, 3)) * (rng.random((n_caps, 1)) < 0.8)
+    radius = rng.uniform(0.0, 0.08, n_caps)
+    np.testing.assert_array_equal(
+        mem.inside_capsules(p0, p1, radius, grow), _inside_capsules_before(mem, p0, p1, radius, grow)
+    )
 
 
 def test_seen_free_by_is_seen_free_with_the_others_blind():
@@ -111,6 +148,20 @@ def test_voxels_seen_free_matches_reference(n_cams, n, seed):
     pix = rng.integers(-1, 50, (n_cams, n))
     far = rng.random((n_cams, n)) * 3.0
     np.testing.assert_array_equal(voxels_seen_free(pix, far, clear), voxels_seen_free_reference(pix, far, clear))
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.integers(0, 300), seed=st.integers(0, 2**31))
+def test_voxels_seen_free_one_matches_reference_and_voxels_seen_free(n, seed):
+    rng = np.random.default_rng(seed)
+    clear = np.where(rng.random(50) < 0.2, np.inf, rng.random(50) * 3.0)
+    clear[rng.random(50) < 0.05] = np.nan
+    pix = rng.integers(-1, 50, n)
+    far = rng.random(n) * 3.0
+    padded, own = np.append(clear, -np.inf), np.where(pix >= 0, pix, 50)
+    got = voxels_seen_free_one(own, far, padded)
+    np.testing.assert_array_equal(got, voxels_seen_free_one_reference(own, far, padded))
+    np.testing.assert_array_equal(got, voxels_seen_free(pix[None], far[None], clear))
 
 
 @settings(max_examples=60, deadline=None)

@@ -28,7 +28,7 @@ import numpy as np
 
 from .camera_model import PinholeCamera
 from .kernels import min_filter_3x3
-from .memory_kernels import erode_box, voxels_hold, voxels_inside_capsules, voxels_seen_free
+from .memory_kernels import erode_box, voxels_hold, voxels_inside_capsules, voxels_seen_free, voxels_seen_free_one
 
 MAX_SLACK_PX = 3  # a voxel whose image spans more pixels than this either way is not "seen" by that camera
 FOOTPRINT_SAFETY = 1.1  # an off-axis voxel's image is a little larger than on the axis
@@ -71,7 +71,9 @@ class ReachabilityMemory:
         # per camera: pixel (flat, offset into the concatenated maps) of each voxel's centre and
         # its far depth; -1 where the camera cannot see the whole voxel
         pix, far, self._slack_px, offset = [], [], [], 0
-        self._own_pix = []  # per camera: the same pixels, flat in its own map (-1: not seen)
+        # per camera: the same pixels, flat in its own map (n_pixels where not seen: a -inf entry
+        # appended to the map)
+        self._own_pix = []
         for cam in self.cameras:
             depth, p = cam.pixel_of(self.centres_m)
             near = depth - half_diag
@@ -82,12 +84,12 @@ class ReachabilityMemory:
             ok = (p >= 0) & inside & (near > cam.near_m) & (reach_px <= MAX_SLACK_PX)
             self._slack_px.append(max(1, int(reach_px[ok].max())) if ok.any() else 1)
             pix.append(np.where(ok, p + offset, -1))
-            self._own_pix.append(np.ascontiguousarray(np.where(ok, p, -1)[None], dtype=np.int64))
+            self._own_pix.append(np.ascontiguousarray(np.where(ok, p, cam.n_pixels), dtype=np.int64))
             far.append(depth + half_diag + tolerance_m)
             offset += cam.n_pixels
         self._pix = np.ascontiguousarray(np.stack(pix), dtype=np.int64)
         self._far_m = np.ascontiguousarray(np.stack(far), dtype=np.float64)
-        self._own_far_m = [np.ascontiguousarray(f[None], dtype=np.float64) for f in self._far_m]
+        self._own_far_m = [np.ascontiguousarray(f, dtype=np.float64) for f in self._far_m]
         self.reset()
 
     def reset(self) -> None:
@@ -131,8 +133,8 @@ class ReachabilityMemory:
         camera's map and pixels decide."""
         cam = self.cameras[camera]
         m = np.asarray(clear_m, dtype=np.float64).reshape(cam.height_px, cam.width_px)
-        slack = self._slack_map(m, self._slack_px[camera])
-        return voxels_seen_free(self._own_pix[camera], self._own_far_m[camera], slack).reshape(self.shape)
+        slack = np.append(self._slack_map(m, self._slack_px[camera]), -np.inf)
+        return voxels_seen_free_one(self._own_pix[camera], self._own_far_m[camera], slack).reshape(self.shape)
 
     def add(self, time_s: float, seen: np.ndarray) -> None:
         """Voxels (bool, shape) seen wholly free at time_s (s), in any time order: a frame
@@ -158,22 +160,18 @@ class ReachabilityMemory:
         self.usable = erode_box(self.free, box_steps(self.speed_m_per_s, until_s - self.time_s, self.voxel_m))
 
     def inside_capsules(self, p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, grow_m: float) -> np.ndarray:
-        """Voxels (bool, shape) wholly within grow_m of the capsules p0 -> p1 (S, 3), radii (S,)."""
+        """Voxels (bool, shape) wholly within grow_m of the capsules p0 -> p1 (S, 3), radii (S,):
+        whose centre's gap to the nearest capsule (perception.kernels.capsule_gaps_m) is below
+        grow_m less the half diagonal."""
         half_diag = 0.5 * math.sqrt(3.0) * self.voxel_m
         out = np.zeros(self.shape, dtype=bool)
         if grow_m <= half_diag - float(np.max(radius_m)):
             return out
-        reach = float(np.max(radius_m)) + grow_m
-        lo = np.minimum(p0, p1).min(axis=0) - reach
-        hi = np.maximum(p0, p1).max(axis=0) + reach
-        n = self.shape[0]
-        i0 = np.clip(np.floor((lo - self.origin_m) / self.voxel_m).astype(int), 0, n)
-        i1 = np.clip(np.ceil((hi - self.origin_m) / self.voxel_m).astype(int), 0, n)
-        if np.any(i1 <= i0):
-            return out
-        f64 = [np.ascontiguousarray(a, dtype=np.float64) for a in (p0, p1, radius_m)]
-        lo_ijk, hi_ijk = i0.astype(np.int64), i1.astype(np.int64)
-        voxels_inside_capsules(*f64, self.origin_m, self.voxel_m, lo_ijk, hi_ijk, grow_m - half_diag, out)
+        f64 = [
+            np.ascontiguousarray(a, dtype=np.float64).reshape(shape)
+            for a, shape in zip((p0, p1, radius_m), ((-1, 3), (-1, 3), (-1,)))
+        ]
+        voxels_inside_capsules(*f64, self.origin_m, self.voxel_m, self.shape[0], float(grow_m), grow_m - half_diag, out)
         return out
 
     def advance(self, time_s: float, seen: np.ndarray, use_for_s: float) -> None:

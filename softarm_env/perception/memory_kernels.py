@@ -38,6 +38,23 @@ def voxels_seen_free_reference(pix: np.ndarray, far_m: np.ndarray, clear_m: np.n
 
 
 @compiled
+def voxels_seen_free_one(pix: np.ndarray, far_m: np.ndarray, clear_m: np.ndarray) -> np.ndarray:
+    """voxels_seen_free for one camera: per voxel (N,) far_m[n] < clear_m[pix[n]], where
+    pix (N,) indexes the camera's dilated clear-until map (flat) and a voxel the camera
+    cannot see wholly points at a last entry of clear_m that is -inf (never true)."""
+    n = pix.shape[0]
+    out = np.empty(n, dtype=np.bool_)
+    for v in range(n):
+        out[v] = far_m[v] < clear_m[pix[v]]
+    return out
+
+
+def voxels_seen_free_one_reference(pix: np.ndarray, far_m: np.ndarray, clear_m: np.ndarray) -> np.ndarray:
+    """numpy reference of voxels_seen_free_one."""
+    return far_m < clear_m[pix]
+
+
+@compiled
 def voxels_hold(points: np.ndarray, origin: np.ndarray, voxel_m: float, n: int, flags: np.ndarray) -> np.ndarray:
     """bool (N,): the flag (flat (n^3,)) of the voxel each point (N, 3) lies in, of a cubic
     grid of n^3 voxels of side voxel_m from corner origin (3,); False outside the grid."""
@@ -79,11 +96,9 @@ def erode_box(free: np.ndarray, k: int) -> np.ndarray:
 
 
 @compiled
-def erode_box_bits(free: np.ndarray, k: int) -> np.ndarray:
-    """erode_box for nz <= 64, k >= 1: each row free[i, j, :] is a word (bit m: voxel m
-    free); along the last axis a voxel stays iff its word and the word shifted by 1..k
-    either way have its bit (a shift brings in zeros: outside the grid is not free); along
-    the other two a word is the AND of the 2k+1 words around it (none near the edge)."""
+def pack_rows(free: np.ndarray) -> np.ndarray:
+    """Words (nx, ny) uint64 of a bool grid (nx, ny, nz <= 64): bit m of word (i, j) is
+    free[i, j, m]."""
     nx, ny, nz = free.shape
     one = np.uint64(1)
     words = np.zeros((nx, ny), dtype=np.uint64)
@@ -93,28 +108,60 @@ def erode_box_bits(free: np.ndarray, k: int) -> np.ndarray:
             for m in range(nz):
                 if free[i, j, m]:
                     w |= one << np.uint64(m)
-            eroded = w
-            for d in range(1, k + 1):
-                eroded &= (w >> np.uint64(d)) & (w << np.uint64(d))
-            words[i, j] = eroded
+            words[i, j] = w
+    return words
+
+
+@compiled
+def unpack_rows(words: np.ndarray, nz: int) -> np.ndarray:
+    """The bool grid (nx, ny, nz) of pack_rows' words (nx, ny)."""
+    nx, ny = words.shape
+    one = np.uint64(1)
+    out = np.empty((nx, ny, nz), dtype=np.bool_)
+    for i in range(nx):
+        for j in range(ny):
+            w = words[i, j]
+            for m in range(nz):
+                out[i, j, m] = (w >> np.uint64(m)) & one
+    return out
+
+
+@compiled
+def erode_rows(words: np.ndarray, k: int) -> np.ndarray:
+    """erode_box (k >= 1) of a grid packed by pack_rows: along the last axis a voxel stays
+    iff its word and the word shifted by 1..k either way have its bit (a shift brings in
+    zeros: outside the grid is not free); along the other two a word is the AND of the
+    2k+1 words around it (zero within k of the edge). Inner loops run along rows."""
+    nx, ny = words.shape
+    along = words.copy()
+    for d in range(1, k + 1):
+        shift = np.uint64(d)
+        for i in range(nx):
+            for j in range(ny):
+                w = words[i, j]
+                along[i, j] &= (w >> shift) & (w << shift)
     rows = np.zeros((nx, ny), dtype=np.uint64)  # along the second axis
     for i in range(nx):
         for j in range(k, ny - k):
-            w = words[i, j - k]
-            for d in range(j - k + 1, j + k + 1):
-                w &= words[i, d]
-            rows[i, j] = w
-    out = np.zeros((nx, ny, nz), dtype=np.bool_)
-    for i in range(k, nx - k):  # along the first axis, then unpacked
-        for j in range(k, ny - k):
-            w = rows[i - k, j]
-            for d in range(i - k + 1, i + k + 1):
-                w &= rows[d, j]
-            if w == 0:
-                continue
-            for m in range(nz):
-                out[i, j, m] = ((w >> np.uint64(m)) & one) != 0
+            rows[i, j] = along[i, j - k]
+        for d in range(1 - k, k + 1):
+            for j in range(k, ny - k):
+                rows[i, j] &= along[i, j + d]
+    out = np.zeros((nx, ny), dtype=np.uint64)  # along the first axis
+    for i in range(k, nx - k):
+        for j in range(ny):
+            out[i, j] = rows[i - k, j]
+        for d in range(1 - k, k + 1):
+            for j in range(ny):
+                out[i, j] &= rows[i + d, j]
     return out
+
+
+@compiled
+def erode_box_bits(free: np.ndarray, k: int) -> np.ndarray:
+    """erode_box for nz <= 64 and k >= 1, on rows packed into words (pack_rows, erode_rows,
+    unpack_rows)."""
+    return unpack_rows(erode_rows(pack_rows(free), k), free.shape[2])
 
 
 @compiled
@@ -152,7 +199,8 @@ def erode_box_runs(free: np.ndarray, k: int) -> np.ndarray:
 
 
 def erode_box_reference(free: np.ndarray, k: int) -> np.ndarray:
-    """numpy/scipy reference of erode_box (and of erode_box_bits, erode_box_runs)."""
+    """numpy/scipy reference of erode_box (and of erode_box_bits, erode_box_runs; erode_rows on
+    pack_rows' words)."""
     if k <= 0:
         return free.copy()
     return ndimage.minimum_filter(free.astype(np.uint8), size=2 * k + 1, mode="constant", cval=0).astype(bool)
@@ -165,22 +213,34 @@ def voxels_inside_capsules(
     radius_m: np.ndarray,
     origin: np.ndarray,
     voxel_m: float,
-    lo: np.ndarray,
-    hi: np.ndarray,
+    n: int,
+    grow_m: float,
     below_m: float,
     out: np.ndarray,
 ) -> None:
-    """Set out[a, b, c] (bool grid) for the voxels of the block lo <= (a, b, c) < hi (int
-    (3,) each) whose centre origin + ((a, b, c) + 0.5) voxel_m lies less than below_m from
-    the nearest capsule p0 -> p1 (S, 3), radii (S,) (perception.kernels.capsule_gaps_m's gap)."""
+    """Set out[a, b, c] (bool (n, n, n)) for the voxels whose centre origin + ((a, b, c) +
+    0.5) voxel_m lies less than below_m (<= grow_m) from the nearest capsule p0 -> p1 (S, 3),
+    radii (S,), the gap of perception.kernels.capsule_gaps_m. The nearest is below it iff
+    one capsule is, which can only be within the capsule's radius plus grow_m of its segment:
+    each capsule is tested over the voxels of its segment's box grown by that (and a voxel)."""
     axis, den = _capsule_prep(p0, p1)
-    for a in range(lo[0], hi[0]):
-        x = origin[0] + (a + 0.5) * voxel_m
-        for b in range(lo[1], hi[1]):
-            y = origin[1] + (b + 0.5) * voxel_m
-            for c in range(lo[2], hi[2]):
-                if _gap(p0, axis, den, radius_m, x, y, origin[2] + (c + 0.5) * voxel_m) < below_m:
-                    out[a, b, c] = True
+    for s in range(p0.shape[0]):
+        lo = np.empty(3, dtype=np.int64)
+        hi = np.empty(3, dtype=np.int64)
+        reach = radius_m[s] + grow_m
+        for k in range(3):
+            a = (min(p0[s, k], p1[s, k]) - reach - origin[k]) / voxel_m
+            b = (max(p0[s, k], p1[s, k]) + reach - origin[k]) / voxel_m
+            lo[k] = max(int(np.floor(a)) - 1, 0) if a > -1.0 else 0
+            hi[k] = min(int(np.ceil(b)) + 1, n) if b < n + 1.0 else n
+        p0_s, axis_s, den_s, r_s = p0[s : s + 1], axis[s : s + 1], den[s : s + 1], radius_m[s : s + 1]
+        for a in range(lo[0], hi[0]):
+            x = origin[0] + (a + 0.5) * voxel_m
+            for b in range(lo[1], hi[1]):
+                y = origin[1] + (b + 0.5) * voxel_m
+                for c in range(lo[2], hi[2]):
+                    if _gap(p0_s, axis_s, den_s, r_s, x, y, origin[2] + (c + 0.5) * voxel_m) < below_m:
+                        out[a, b, c] = True
 
 
 def voxels_inside_capsules_reference(
@@ -189,17 +249,15 @@ def voxels_inside_capsules_reference(
     radius_m: np.ndarray,
     origin: np.ndarray,
     voxel_m: float,
-    lo: np.ndarray,
-    hi: np.ndarray,
+    n: int,
+    grow_m: float,
     below_m: float,
     out: np.ndarray,
 ) -> None:
-    """numpy reference of voxels_inside_capsules."""
-    if np.any(np.asarray(hi) <= np.asarray(lo)):
-        return
-    block = np.indices(tuple(np.asarray(hi) - np.asarray(lo))).reshape(3, -1).T + lo
-    centres = origin + (block + 0.5) * voxel_m
-    b = block[capsule_gaps_m_reference(p0, p1, radius_m, centres) < below_m]
+    """numpy reference of voxels_inside_capsules: every voxel of the grid."""
+    idx = np.indices((n, n, n)).reshape(3, -1).T
+    centres = origin + (idx + 0.5) * voxel_m
+    b = idx[capsule_gaps_m_reference(p0, p1, radius_m, centres) < below_m]
     out[b[:, 0], b[:, 1], b[:, 2]] = True
 
 
