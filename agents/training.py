@@ -464,3 +464,79 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return out
+
+
+def seed_table(run_dirs: list[Path]) -> tuple[list[int], dict[str, float], dict[str, np.ndarray]]:
+    """(steps every run has checked, the baseline's values, metric -> (runs, steps) array)
+    of the eval.csv files of runs of one recipe (success and impulse_ns)."""
+    if not run_dirs:
+        raise ValueError("plot_seeds needs at least one run folder")
+    runs = []
+    for run_dir in run_dirs:
+        path = Path(run_dir) / "eval.csv"
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: no eval.csv (has the run made its first check?)")
+        runs.append(list(csv.DictReader(path.open())))
+    base_row = next(r for r in runs[0] if r["best"] == "baseline")
+    by_step = [{int(r["timesteps"]): r for r in rows if r["best"] != "baseline"} for rows in runs]
+    steps = sorted(set.intersection(*(set(b) for b in by_step)))
+    keys = ("success", "impulse_ns")
+    table = {k: np.array([[float(b[s][k]) for s in steps] for b in by_step]).reshape(len(runs), len(steps)) for k in keys}
+    return steps, {k: float(base_row[k]) for k in keys}, table
+
+
+def plot_seeds(run_dirs: list[Path], out: Path, title: str = "") -> Path:
+    """Learning curves of runs of one recipe with different seeds: per validation check, the
+    mean over seeds of the success rate and of the mean impulse, a band from the lowest to
+    the highest seed, and the baseline's value (the same validation episodes in every run)
+    as a dashed line. Checks are matched by their step count; a step that not every run has
+    reached is left out."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    steps, base, table = seed_table(run_dirs)
+    n = len(run_dirs)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for ax, key, label in zip(axes, ("success", "impulse_ns"), ("success rate", "mean impulse (N s)")):
+        values = table[key]
+        ax.axhline(base[key], ls="--", color="k", label="baseline")
+        if steps:
+            ax.fill_between(steps, values.min(0), values.max(0), alpha=0.25, label=f"lowest-highest of {n} seeds")
+            ax.plot(steps, values.mean(0), "o-", label=f"mean of {n} seeds")
+        ax.set_xlabel("training steps")
+        ax.set_title(f"validation {label}")
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title or f"validation checks of {', '.join(str(d) for d in run_dirs)}", fontsize=9)
+    fig.tight_layout()
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def main(argv: list[str] | None = None) -> Path:
+    """`python -m agents.training curves RUN [RUN ...] --out PNG`: plot_seeds of the runs."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description="learning curves of one recipe's seeds (mean and band)")
+    parser.add_argument("command", choices=("curves",))
+    parser.add_argument("runs", nargs="+", type=Path, help="run folders (each with eval.csv)")
+    parser.add_argument("--out", type=Path, required=True, help="the PNG to write")
+    parser.add_argument("--title", default="")
+    parser.add_argument("--overwrite", action="store_true")
+    args = parser.parse_args(argv)
+    if args.out.exists() and not args.overwrite:
+        raise SystemExit(f"refusing to overwrite {args.out}; pass --overwrite")
+    try:
+        out = plot_seeds(args.runs, args.out, args.title)
+    except (FileNotFoundError, ValueError) as exc:
+        raise SystemExit(str(exc)) from None
+    print(f"wrote {out}")
+    return out
+
+
+if __name__ == "__main__":
+    main()

@@ -207,3 +207,29 @@ def test_model_selection_by_success_keeps_the_impulse_at_the_baselines():
     assert key(0.8, 0.1) > key(0.99, 0.6)  # more impulse than the baseline's: ranked below
     assert key(0.8, 0.1) > key(0.8, 0.3)  # equal success: lower impulse
     assert key(0.5, 0.6) > key(0.9, 0.9)  # both above the limit: the lower impulse
+
+
+def test_seed_curves_average_the_checks_every_run_reached(tmp_path):
+    import matplotlib.image as mpimg
+
+    from agents.training import EVAL_COLUMNS, PAIRED_COLUMNS, main, plot_seeds, seed_table
+
+    header = ",".join(["timesteps", *EVAL_COLUMNS, *PAIRED_COLUMNS, "wall_s", "best"])
+    runs = []
+    for seed, checks in enumerate(([0.7, 0.8], [0.7, 0.9, 0.95])):  # the second run has one check more
+        run = tmp_path / f"s{seed}"
+        run.mkdir()
+        zeros = ",".join(["0"] * (len(EVAL_COLUMNS) - 1 + len(PAIRED_COLUMNS)))
+        lines = [header, f"0,0.6,{zeros},1,baseline"]
+        lines += [f"{50_000 * (i + 1)},{s},{zeros},1," for i, s in enumerate(checks)]
+        (run / "eval.csv").write_text("\n".join(lines) + "\n")
+        runs.append(run)
+    steps, base, table = seed_table(runs)
+    assert steps == [50_000, 100_000] and base["success"] == 0.6
+    np.testing.assert_allclose(table["success"], [[0.7, 0.8], [0.7, 0.9]])
+    out = plot_seeds(runs, tmp_path / "curves.png")
+    assert mpimg.imread(out).shape[1] > 500
+    with pytest.raises(SystemExit, match="overwrite"):
+        main(["curves", *map(str, runs), "--out", str(out)])
+    with pytest.raises(SystemExit, match="no eval.csv"):
+        main(["curves", str(tmp_path / "missing"), "--out", str(tmp_path / "other.png")])
