@@ -2,8 +2,11 @@
 # stiffness, with the progress slots in the observation, so that exploring changes how much
 # the arm avoids and never pushes it around; the policy can learn to trust the C-obstacle
 # less once the arm has stopped making progress (a hand-written rule in this action space,
-# `--policy escape`, measures what it can buy). Model selection: the highest validation
-# success at no more impulse than the baseline's.
+# `--policy escape`, measures what it can buy). Exploration is state-dependent (gSDE): at a
+# standing, stuck state the noise is a steady change of the gain for sde_sample_freq steps,
+# which white noise per step cannot give (learning notes); log_std_init -2 since gSDE's
+# noise sums over the 64 features. Model selection: the highest validation success at no
+# more impulse than the baseline's.
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -29,5 +32,7 @@ ppo:
   clip_range: 0.2
   target_kl: 0.03
   ent_coef: 0.0
-  log_std_init: -0.5
+  log_std_init: -2.0
   net_arch: [64, 64]
+  use_sde: true
+  sde_sample_freq: 50
