@@ -20,6 +20,8 @@ from softarm_env.perception.memory_kernels import (
     erode_box_runs,
     erode_rows,
     fill_membership_intervals,
+    frame_maps,
+    frame_maps_reference,
     membership_intervals_reference,
     pack_rows,
     unpack_rows,
@@ -148,6 +150,21 @@ def test_voxels_seen_free_matches_reference(n_cams, n, seed):
     pix = rng.integers(-1, 50, (n_cams, n))
     far = rng.random((n_cams, n)) * 3.0
     np.testing.assert_array_equal(voxels_seen_free(pix, far, clear), voxels_seen_free_reference(pix, far, clear))
+
+
+@settings(max_examples=60, deadline=None)
+@given(h=st.integers(1, 12), w=st.integers(1, 12), seed=st.integers(0, 2**31))
+def test_frame_maps_matches_reference(h, w, seed):
+    rng = np.random.default_rng(seed)
+    depth = rng.uniform(0.2, 4.0, (h, w))
+    kind = rng.random((h, w))
+    depth[kind < 0.15] = np.inf
+    depth[(kind >= 0.15) & (kind < 0.3)] = np.nan
+    person, arm = rng.random((h, w)) < 0.3, rng.random((h, w)) < 0.3
+    clear = np.where(rng.random((h, w)) < 0.5, np.inf, rng.uniform(0.0, 4.0, (h, w)))
+    for got, want in zip(frame_maps(depth, person, arm, clear), frame_maps_reference(depth, person, arm, clear)):
+        assert got.dtype == want.dtype
+        np.testing.assert_array_equal(got, want)
 
 
 @settings(max_examples=60, deadline=None)

@@ -55,6 +55,41 @@ def voxels_seen_free_one_reference(pix: np.ndarray, far_m: np.ndarray, clear_m: 
 
 
 @compiled
+def frame_maps(
+    depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, clear_m: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per pixel (H, W) of a delivered frame (depth: +inf no return, NaN dropped out; person,
+    arm: bool masks; clear_m: its clear-until map): the memory's clear-until map (a static
+    surface, finite and neither person nor arm, hides what lies behind it: its depth, else
+    clear_m), the seen people's depth (+inf elsewhere, as DepthFrame.obstacle_m) and the
+    unseen pixels (the arm's, or dropped out)."""
+    h, w = depth_m.shape
+    memory_clear = np.empty((h, w))
+    person_m = np.empty((h, w))
+    unseen = np.empty((h, w), dtype=np.bool_)
+    for r in range(h):
+        for c in range(w):
+            d = depth_m[r, c]
+            finite = np.isfinite(d)
+            memory_clear[r, c] = d if finite and not person[r, c] and not arm[r, c] else clear_m[r, c]
+            person_m[r, c] = d if finite and person[r, c] else np.inf
+            unseen[r, c] = arm[r, c] or d != d
+    return memory_clear, person_m, unseen
+
+
+def frame_maps_reference(
+    depth_m: np.ndarray, person: np.ndarray, arm: np.ndarray, clear_m: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """numpy reference of frame_maps."""
+    static = ~person & ~arm & np.isfinite(depth_m)
+    return (
+        np.where(static, depth_m, clear_m),
+        np.where(person & np.isfinite(depth_m), depth_m, np.inf),
+        arm | np.isnan(depth_m),
+    )
+
+
+@compiled
 def voxels_hold(points: np.ndarray, origin: np.ndarray, voxel_m: float, n: int, flags: np.ndarray) -> np.ndarray:
     """bool (N,): the flag (flat (n^3,)) of the voxel each point (N, 3) lies in, of a cubic
     grid of n^3 voxels of side voxel_m from corner origin (3,); False outside the grid."""

@@ -263,4 +263,4 @@ def camera_sphere_exit(camera: PinholeCamera, centre_m: np.ndarray, radius_m: fl
     """Ray parameter (R,) where the pixel rays `rays` (flat indices (R,)) of `camera` leave
     the sphere (-inf if they miss): read from a table of every pixel's, made once per camera
     and sphere."""
-    return _camera_sphere_exit(camera, tuple(float(x) for x in np.asarray(centre_m, float)), float(radius_m))[rays]
+    return _camera_sphere_exit(camera, tuple(np.asarray(centre_m, dtype=float).reshape(3).tolist()), float(radius_m))[rays]

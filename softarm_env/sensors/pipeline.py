@@ -23,6 +23,7 @@ from ..perception.depth_table import arm_sides_m, inflation_m
 from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
 from ..perception.kernels import cell_sides_m
 from ..perception.memory import ReachabilityMemory
+from ..perception.memory_kernels import frame_maps
 from ..perception.visibility import (
     camera_sphere_exit,
     clear_until_m,
@@ -122,6 +123,7 @@ class SensingPipeline:
         self._fixed_arm_voxels: np.ndarray | None = None  # the memory's voxels inside the fixed parts
         self.ends_m = [np.full(f.shape, np.inf) for f in blank]  # E per camera (body model)
         self.agains_m = [f.copy() for f in blank]  # U2 per camera (body model)
+        self._body_exit_m: list[np.ndarray] | None = None  # per camera (H, W): see _distance_gaps_m
 
     @property
     def _body_sphere(self) -> tuple[np.ndarray, float]:
@@ -263,12 +265,18 @@ class SensingPipeline:
     def _distance_gaps_m(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """Per camera (E, U2) for the Cartesian distance: the body model's gap, ended where the
         ray leaves the body rays' sphere (beyond it they were not sampled)."""
-        centre, radius = self._body_sphere
-        gaps = []
-        for cam, end, again in zip(self.cameras, self.ends_m, self.agains_m):
-            exit_t = camera_sphere_exit(cam.model, centre, radius, np.arange(cam.model.n_pixels))
-            gaps.append((end, np.minimum(again, np.maximum(exit_t.reshape(end.shape), end))))
-        return gaps
+        if self._body_exit_m is None:  # every pixel's exit from the body rays' sphere, once
+            centre, radius = self._body_sphere
+            self._body_exit_m = [
+                camera_sphere_exit(cam.model, centre, radius, np.arange(cam.model.n_pixels)).reshape(
+                    cam.model.height_px, cam.model.width_px
+                )
+                for cam in self.cameras
+            ]
+        return [
+            (end, np.minimum(again, np.maximum(exit_t, end)))
+            for end, again, exit_t in zip(self.ends_m, self.agains_m, self._body_exit_m)
+        ]
 
     def _inside_grown_arm(self, q_rad: np.ndarray):
         """points (N, 3) -> bool: within the growth distance of the arm's moving links at q
@@ -291,12 +299,15 @@ class SensingPipeline:
             self.kin, cam, frame.arm_q_rad, pixels=np.flatnonzero(frame.arm), fixed_sides_m=self._fixed_sides_m[i]
         )[1].reshape(shape)
         self.clear_until_m[i] = clear_until_m(frame.depth_m, frame.person, frame.arm, arm_back, self.cfg.dropout_fill)
-        # for the memory, a static surface (table, floor) hides what lies behind it
-        static = ~frame.person & ~frame.arm & np.isfinite(frame.depth_m)
-        self._memory_clear_m[i] = np.where(static, frame.depth_m, self.clear_until_m[i])
-        self._person_m[i] = frame.obstacle_m
+        # for the memory, a static surface (table, floor) hides what lies behind it; the seen
+        # people (frame.obstacle_m); unseen: behind the arm, or dropped out
+        self._memory_clear_m[i], self._person_m[i], self._arm_masks[i] = frame_maps(
+            np.asarray(frame.depth_m, dtype=np.float64),
+            np.asarray(frame.person, dtype=np.bool_),
+            np.asarray(frame.arm, dtype=np.bool_),
+            self.clear_until_m[i],
+        )
         self._frame_q_rad[i] = frame.arm_q_rad
-        self._arm_masks[i] = frame.arm | np.isnan(frame.depth_m)  # unseen: behind the arm, or dropped out
         t = self.tables[i]
         near, far = cell_sides_m(
             t.cell_offsets,
