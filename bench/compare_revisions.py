@@ -1,6 +1,6 @@
 """Speed and episodes of this checkout against an earlier git revision, in one process.
 
-    python bench/compare_revisions.py --base bff5b2a [--steps 1500] [--repeats 3] [--episodes 8]
+    python bench/compare_revisions.py --base bff5b2a [--steps 1500] [--repeats 3] [--episodes 8] [--clock cpu]
 
 The base revision's `softarm_env` is exported (git archive) into a temporary folder under
 another package name, and both envs run the "everything on" scene (two cameras, a person
@@ -27,7 +27,7 @@ from io import BytesIO
 from pathlib import Path
 
 import numpy as np
-from steptimer import timed_steps  # bench/, beside this script
+from steptimer import CLOCKS, timed_steps  # bench/, beside this script
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from reference_episodes import ATOL, RTOL  # noqa: E402  (the tolerance the reference episodes use)
@@ -54,11 +54,11 @@ def load_base(revision: str, folder: Path):
     return importlib.import_module("softarm_base.env").SoftArmHRCEnv
 
 
-def ms_per_step(env_class, steps: int) -> float:
+def ms_per_step(env_class, steps: int, clock: str = "wall") -> float:
     env = env_class(config=SCENE)
     rng = np.random.default_rng(0)
     env.reset(seed=0)
-    elapsed = timed_steps(env, rng.uniform(-1, 1, (steps, 6)).astype(np.float32))
+    elapsed = timed_steps(env, rng.uniform(-1, 1, (steps, 6)).astype(np.float32), CLOCKS[clock])
     env.close()
     return elapsed / steps * 1e3
 
@@ -112,6 +112,9 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=1500)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--episodes", type=int, default=8)
+    parser.add_argument(
+        "--clock", choices=sorted(CLOCKS), default="wall", help="wall time, or this process's CPU time (a shared machine)"
+    )
     args = parser.parse_args()
     if args.steps < 1 or args.repeats < 1 or args.episodes < 0:
         parser.error(f"--steps {args.steps} and --repeats {args.repeats} must be >= 1, --episodes {args.episodes} >= 0")
@@ -128,13 +131,16 @@ def main() -> None:
         times = {"base": [], "current": []}
         ms_per_step(Base, 50), ms_per_step(Current, 50)  # warm-up: tables loaded, kernels compiled
         for _ in range(args.repeats):
-            times["base"].append(ms_per_step(Base, args.steps))
-            times["current"].append(ms_per_step(Current, args.steps))
+            times["base"].append(ms_per_step(Base, args.steps, args.clock))
+            times["current"].append(ms_per_step(Current, args.steps, args.clock))
         base, current = np.median(times["base"]), np.median(times["current"])
         print(f"{'revision':<24} {'ms/step':>8} {'steps/s':>8}")
         print(f"{args.base:<24} {base:>8.3f} {1e3 / base:>8.0f}")
         print(f"{'this checkout':<24} {current:>8.3f} {1e3 / current:>8.0f}")
-        print(f"speed-up {base / current:.2f}x (median of {args.repeats}, {args.steps} steps each, everything on)")
+        print(
+            f"speed-up {base / current:.2f}x (median of {args.repeats}, {args.steps} steps each, everything on, "
+            f"{args.clock} clock)"
+        )
         if args.episodes:
             compare_episodes(Base, Current, args.episodes)
     print(f"reproduce: python {' '.join(sys.argv)}")
