@@ -20,8 +20,8 @@ fitted and the frames are rendered from the recorded poses. The camera keeps the
 the arm's base to the people (so neither hides the other; `--yaw` fixes it), and its target
 and distance are those of the nearest camera whose picture holds, inside a margin, bounding
 spheres of the arm at every kept frame, of the fixed bodies and of every person's parts at
-every kept frame, except parts more than FRAME_RADIUS_M from the arm's base (a person
-walking in or away). Each frame is checked against the camera and the command warns of any
+every kept frame, except a person with no part within FRAME_RADIUS_M of the arm's base (a
+person walking in or away). Each frame is checked against the camera and the command warns of any
 frame with a framed part out of view. `--camera config` uses the config's `render:` camera.
 
 Every `--every`-th control step is kept (default 4: 25 frames/s at 100 Hz control), plus the
@@ -52,8 +52,6 @@ from .suite import load_policy
 STRIP_FRAMES = 4  # frames in a .png strip
 FRAME_RADIUS_M = 1.5  # people farther than this (horizontally, nearest part) from the arm's base are not framed
 MARGIN = 0.06  # fraction of the picture's half-size kept free around the framed scene
-PEOPLE_DT_S = 0.02  # time step of the sampled people motion (s)
-JOINT_STEPS = 25  # configurations per joint sampled over the joint limits
 PLOT_FRACTION = 0.5  # plot height / picture height
 STIFFNESS_COLOURS = ("tab:blue", "tab:green", "tab:purple")
 
@@ -70,7 +68,8 @@ def camera_axes(yaw_deg: float, pitch_deg: float) -> tuple[np.ndarray, np.ndarra
 def arm_spheres(kin, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Spheres (centres (N, 3) m, radii (N,) m) holding the whole arm, column included, at
     each of the configurations q (K, 3)."""
-    p = kin.points(np.atleast_2d(q))
+    q = np.atleast_2d(q)
+    p = kin.points(q)
     centres, radii = [], []
     for s in np.linspace(0.0, 1.0, 9):  # 1/8 of a link apart: the link's radius plus 1/16 of it covers between
         centres += [p["shoulder"] + s * (p["elbow"] - p["shoulder"]), p["elbow"] + s * (p["tip"] - p["elbow"])]
@@ -84,10 +83,12 @@ def arm_spheres(kin, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(centres), np.concatenate(radii)
 
 
-def framed_people(positions_m: np.ndarray, extents_m: np.ndarray) -> np.ndarray:
+def framed_people(positions_m: np.ndarray, extents_m: np.ndarray, person: np.ndarray) -> np.ndarray:
     """Which parts (P,) of the people at one instant to frame (positions (P, 3), extents
-    (P,), m): those reaching within FRAME_RADIUS_M of the arm's base, horizontally."""
-    return np.hypot(positions_m[:, 0], positions_m[:, 1]) - extents_m <= FRAME_RADIUS_M
+    (P,), m; person (P,): whose part it is): every part of each person with a part
+    reaching within FRAME_RADIUS_M of the arm's base, horizontally."""
+    near = np.hypot(positions_m[:, 0], positions_m[:, 1]) - extents_m <= FRAME_RADIUS_M
+    return np.isin(person, person[near])
 
 
 def fit_camera(
@@ -178,7 +179,8 @@ class Panel:
     part_pos: list[np.ndarray] = field(default_factory=list)  # (P, 3) per kept frame
     part_quat: list[np.ndarray] = field(default_factory=list)  # (P, 4) per kept frame
     part_near: list[np.ndarray] = field(default_factory=list)  # (P,) framed parts per kept frame
-    part_extent: np.ndarray = field(default_factory=lambda: np.empty(0))
+    part_extent: np.ndarray = field(default_factory=lambda: np.empty(0))  # (P,) bounding radii (m)
+    part_person: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=int))  # (P,) whose part
     fixed_centres: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
     fixed_radii: np.ndarray = field(default_factory=lambda: np.empty(0))
     row: dict = field(default_factory=dict)
@@ -203,6 +205,7 @@ def run_panel(name: str, policy, env: gym.Env, seed: int, every: int) -> Panel:
         step = u.elapsed_steps
         if step == 0:
             panel.part_extent = np.array([part_extent_m(p.part) for p in u.people.parts])
+            panel.part_person = np.array([p.person for p in u.people.parts], dtype=int)
             fixed = u.people.scenario.fixed_bodies
             panel.fixed_centres = np.array([f.position_m for f in fixed], dtype=float).reshape(-1, 3)
             panel.fixed_radii = np.array([float(np.linalg.norm(f.half_extents_m)) for f in fixed])
@@ -216,7 +219,7 @@ def run_panel(name: str, policy, env: gym.Env, seed: int, every: int) -> Panel:
             panel.q.append(np.array(u.robot.q, dtype=float))
             panel.part_pos.append(pos)
             panel.part_quat.append(np.array([q for _, q in poses], dtype=float).reshape(-1, 4))
-            panel.part_near.append(framed_people(pos, panel.part_extent))
+            panel.part_near.append(framed_people(pos, panel.part_extent, panel.part_person))
 
     panel.row = run_episode(policy, env, seed, keep)
     return panel
@@ -289,6 +292,7 @@ class TimePlot:
             ax2.plot([], [], color=c, lw=1.0, label=f"stiffness j{j + 1}")[0] for j, c in enumerate(STIFFNESS_COLOURS)
         ]
         self.cursor = ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
+        self.clock = ax.text(0.99, 0.95, "", transform=ax.transAxes, ha="right", va="top", fontsize=size)
         ax.set_xlim(0.0, t_max_s)
         ax.set_ylim(0.0, force_max_n)
         ax2.set_ylim(0.0, 1.05)
@@ -317,6 +321,7 @@ class TimePlot:
         for j, line in enumerate(self.stiff_lines):
             line.set_data(self.t[:n], self.k[:n, j])
         self.cursor.set_xdata([self.t[n - 1]] * 2)
+        self.clock.set_text(f"t = {self.t[n - 1]:.2f} s")
         return _canvas_rgb(self.fig)
 
 
