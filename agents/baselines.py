@@ -88,16 +88,21 @@ ESCAPE_OVERRIDES = {"observation": {"progress_memory": True}, "controller": {"re
 class EscapePolicy:
     """A hand-written rule in the C-force-gain residual's action space, to measure what that
     space can buy: the baseline, except that after `after_s` s without progress towards
-    the target the C-force's gain drops to `gain` on every joint, until progress resumes.
+    the target the C-force's gain drops to `gain` on every joint, until progress resumes
+    (the distance falls 0.02 rad below its best so far: softarm_env.progress).
     Needs an env with ESCAPE_OVERRIDES (residual mode)."""
 
     def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0) -> None:
         cfg = _config_of(env)
-        if cfg.controller.action_mode != "residual" or cfg.controller.residual_torque != "cforce_gain":
-            raise ValueError("EscapePolicy needs controller.action_mode residual and residual_torque cforce_gain")
+        c = cfg.controller
+        if c.action_mode != "residual" or c.residual_torque != "cforce_gain":
+            raise ValueError(
+                "EscapePolicy needs controller.action_mode 'residual' and residual_torque 'cforce_gain', "
+                f"not {c.action_mode!r} and {c.residual_torque!r} (ESCAPE_OVERRIDES sets them)"
+            )
         if not cfg.observation.progress_memory:
-            raise ValueError("EscapePolicy needs observation.progress_memory: true")
-        if after_s < 0 or not 0.0 <= gain <= 2.0:
+            raise ValueError("EscapePolicy needs observation.progress_memory: true (ESCAPE_OVERRIDES sets it)")
+        if not (np.isfinite(after_s) and after_s >= 0) or not 0.0 <= gain <= 2.0:
             raise ValueError(f"EscapePolicy needs after_s >= 0 and gain in [0, 2]; got {after_s}, {gain}")
         from softarm_env.observation import slots_for
 

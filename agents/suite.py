@@ -102,7 +102,9 @@ def load_policy(spec: str, env_cfg: EnvConfig):
         return RandomPolicy(), env_cfg
     path = Path(spec)
     if path.suffix != ".zip" or not path.is_file():
-        raise SystemExit(f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, random or an existing .zip")
+        raise SystemExit(
+            f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, escape[:s[:gain]], random or an existing .zip"
+        )
     try:
         return load_model(path), env_cfg
     except ValueError as exc:
@@ -202,6 +204,8 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     args = parser.parse_args(argv)
     if args.workers < 1:
         raise SystemExit(f"--workers {args.workers}: must be 1 or more")
+    if args.workers > 1 and "random" in args.policy:
+        raise SystemExit(f"--workers {args.workers} with --policy random: its one random stream would be split; use 1 worker")
     for flag, value in (("--episodes", args.episodes), ("--per-named", args.per_named)):
         if value < 0:
             raise SystemExit(f"{flag} {value}: must be 0 or more")

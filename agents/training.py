@@ -184,7 +184,11 @@ PAIRED_COLUMNS = tuple(f"d_{m}_{k}" for m in ("success", "impulse_ns") for k in 
 
 
 def selection_key(
-    summary: dict, baseline_success: float, tolerance: float, select_by: str = "impulse", baseline_impulse_ns: float = 0.0
+    summary: dict,
+    baseline_success: float,
+    tolerance: float,
+    select_by: str = "impulse",
+    baseline_impulse_ns: float | None = None,
 ) -> tuple:
     """Model selection order (larger is better) on the suite's metrics (`episodes.means`).
     select_by "impulse": first a success rate within `tolerance` of the baseline's; among
@@ -193,7 +197,11 @@ def selection_key(
     impulse at most baseline_impulse_ns + IMPULSE_TIE_NS; among those the higher success
     rate, then the lower impulse; otherwise the lower impulse."""
     time_key = -summary["time_to_target_s"] if np.isfinite(summary["time_to_target_s"]) else -np.inf
+    if select_by not in ("impulse", "success"):
+        raise ValueError(f"select_by {select_by!r} is not 'impulse' or 'success'")
     if select_by == "success":
+        if baseline_impulse_ns is None:
+            raise ValueError("select_by 'success' needs the baseline's mean impulse (baseline_impulse_ns)")
         if summary["impulse_ns"] > baseline_impulse_ns + IMPULSE_TIE_NS:
             return (False, -summary["impulse_ns"])
         return (True, summary["success"], -summary["impulse_ns"], time_key)
@@ -218,8 +226,8 @@ def validation_cases(cfg: TrainConfig) -> list:
 
 class SafetyEvalCallback:
     """Every eval_freq steps: the deterministic policy on the validation episodes (the
-    suite's runner and metrics); keeps the best model by impulse subject to success (see
-    TrainConfig.success_tolerance) and writes a row to eval.csv, with the paired differences
+    suite's runner and metrics); keeps the best model by `selection_key`
+    (TrainConfig.select_by) and writes a row to eval.csv, with the paired differences
     against the baseline's episodes. A run that ends before its first check is checked at
     its end, so best_model.zip always exists. Built lazily as an SB3 callback (`make`)."""
 
@@ -477,7 +485,9 @@ def seed_table(run_dirs: list[Path]) -> tuple[list[int], dict[str, float], dict[
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no eval.csv (has the run made its first check?)")
         runs.append(list(csv.DictReader(path.open())))
-    base_row = next(r for r in runs[0] if r["best"] == "baseline")
+    base_row = next((r for r in runs[0] if r["best"] == "baseline"), None)
+    if base_row is None:
+        raise ValueError(f"{Path(run_dirs[0]) / 'eval.csv'}: no baseline row (the run's first line of checks)")
     by_step = [{int(r["timesteps"]): r for r in rows if r["best"] != "baseline"} for rows in runs]
     steps = sorted(set.intersection(*(set(b) for b in by_step)))
     keys = ("success", "impulse_ns")

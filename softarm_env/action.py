@@ -5,13 +5,14 @@ An action is Box[-1, 1]^6 in *normalised command units*: per joint a torque comm
 (1 - s_min)). In "residual" mode the command is clip(base + beta * action, -1, 1), base the
 baseline controller's command in the same units; in "absolute" mode it is the action.
 With residual_torque "cforce_gain" the torque entries a_j instead set the C-force's gain
-1 - a_j in joint j's torque: u_tau = base_tau - a_j * F_R,j / max torque (a = 0: the baseline).
+1 - a_j in joint j's torque: u_tau = clip((tau_base - a_j F_R,j) / max torque), tau_base the
+base's torque before clipping (a = 0: the baseline).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, get_args
 
 import numpy as np
 from gymnasium import spaces
@@ -42,6 +43,8 @@ class ActionCodec:
         # the torque part of the residual fades to zero near the target (controller.residual_fade_rad)
         self.fade_start_rad = float(fade_start_rad)
         self.fade_length_rad = float(fade_length_rad)
+        if residual_torque not in get_args(ResidualTorque):
+            raise ValueError(f"residual_torque {residual_torque!r} is not one of {list(get_args(ResidualTorque))}")
         self.cforce_gain = residual_torque == "cforce_gain"
         self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS,), dtype=np.float32)
 
@@ -78,20 +81,25 @@ class ActionCodec:
         action: np.ndarray,
         distance_to_target_rad: float = np.inf,
         cforce_nm: np.ndarray | None = None,
+        base_torque_nm: np.ndarray | None = None,
     ) -> np.ndarray:
         """The command (6,) an already checked action gives on top of the base command
-        (distance_to_target_rad in rad sets the torque part's fade, see torque_gain;
-        cforce_nm (3,), the C-force inside the base's torque, is what "cforce_gain" scales)."""
+        (distance_to_target_rad in rad sets the torque part's fade, see torque_gain). With
+        "cforce_gain" the torque part is (base_torque_nm - w a F_R) / max torque, clipped:
+        base_torque_nm (3,) the base's torque before clipping, cforce_nm (3,) the C-force in it."""
         if not self.residual:
             return action
-        step = self.residual_scale * action
-        if self.cforce_gain:
-            if cforce_nm is None:
-                raise ValueError('residual_torque "cforce_gain" needs the base command\'s C-force (cforce_nm)')
-            step[:N_JOINTS] = -action[:N_JOINTS] * np.asarray(cforce_nm, float) / self.max_torque_nm
-        if self.fade_length_rad > 0.0:
-            step[:N_JOINTS] *= self.torque_gain(distance_to_target_rad)
-        return _clip_unit(base_command + step)
+        if not self.cforce_gain:
+            if self.fade_length_rad > 0.0:
+                action = action.copy()
+                action[:N_JOINTS] *= self.torque_gain(distance_to_target_rad)
+            return _clip_unit(base_command + self.residual_scale * action)
+        if cforce_nm is None or base_torque_nm is None:
+            raise ValueError('residual_torque "cforce_gain" needs the base torque and its C-force (base_torque_nm, cforce_nm)')
+        weight = self.torque_gain(distance_to_target_rad)
+        command = base_command + self.residual_scale * action
+        command[:N_JOINTS] = (np.asarray(base_torque_nm, float) - weight * action[:N_JOINTS] * cforce_nm) / self.max_torque_nm
+        return _clip_unit(command)
 
     def decode(self, command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(desired torque (3,) N*m, desired stiffness (3,) N*m/rad) from a command in [-1, 1]."""

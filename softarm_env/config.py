@@ -344,6 +344,15 @@ class ControllerConfig(Settings):
     cforce: CForceConfig = CForceConfig()
     stiffness: StiffnessConfig = StiffnessConfig()
 
+    @model_validator(mode="after")
+    def _gain_needs_residual(self) -> ControllerConfig:
+        if self.residual_torque == "cforce_gain" and self.action_mode != "residual":
+            raise ValueError(
+                f"residual_torque 'cforce_gain' acts on the baseline's C-force and needs action_mode 'residual', "
+                f"not {self.action_mode!r}"
+            )
+        return self
+
 
 class ImpactConfig(Settings):
     """Impact metrics and the safety cost info["cost"] (safety-gymnasium convention).

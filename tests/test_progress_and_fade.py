@@ -81,17 +81,36 @@ def test_env_observation_gains_the_progress_slots():
 
 def test_cforce_gain_residual_scales_the_cforce_inside_the_torque():
     codec = ActionCodec(np.full(3, 2.0), np.ones(3), 0.1, "residual", 0.5, residual_torque="cforce_gain")
-    base, cforce = np.array([0.3, -0.2, 0.1, 0.0, 0.5, -0.5]), np.array([0.4, -0.6, 0.0])
-    np.testing.assert_array_equal(codec.mix(base, np.zeros(6), cforce_nm=cforce), base)  # zero: the baseline
+    torque, cforce = np.array([0.6, -0.4, 0.2]), np.array([0.4, -0.6, 0.0])  # N m; max torque 2 N m
+    base = np.concatenate([torque / 2.0, [0.0, 0.5, -0.5]])
+    np.testing.assert_array_equal(codec.mix(base, np.zeros(6), cforce_nm=cforce, base_torque_nm=torque), base)
     action = np.array([1.0, 1.0, 1.0, 0.2, 0.0, 0.0])
-    mixed = codec.mix(base, action, cforce_nm=cforce)
-    # a = 1: gain 0, the C-force (N m / max torque 2 N m) taken out of the torque command
-    np.testing.assert_allclose(mixed[:3], base[:3] - cforce / 2.0)
+    mixed = codec.mix(base, action, cforce_nm=cforce, base_torque_nm=torque)
+    np.testing.assert_allclose(mixed[:3], (torque - cforce) / 2.0)  # a = 1: gain 0, the C-force taken out
     np.testing.assert_allclose(mixed[3:], base[3:] + 0.5 * action[3:])  # stiffness stays additive
-    doubled = codec.mix(base, np.array([-1.0, -1.0, -1.0, 0, 0, 0]), cforce_nm=cforce)
-    np.testing.assert_allclose(doubled[:3], np.clip(base[:3] + cforce / 2.0, -1, 1))  # gain 2
+    doubled = codec.mix(base, np.array([-1.0, -1.0, -1.0, 0, 0, 0]), cforce_nm=cforce, base_torque_nm=torque)
+    np.testing.assert_allclose(doubled[:3], (torque + cforce) / 2.0)  # gain 2
     with pytest.raises(ValueError, match="cforce_nm"):
         codec.mix(base, action)
+    with pytest.raises(ValueError, match="'sideways'"):
+        ActionCodec(np.ones(3), np.ones(3), 0.1, "residual", 0.5, residual_torque="sideways")
+
+
+def test_cforce_gain_works_on_the_unclipped_base_torque():
+    # Arimoto 1 N m + C-force 2 N m saturates the base command at the 2 N m limit; gain 0 must
+    # leave the Arimoto part (0.5), not the clipped command less the C-force (1 - 1 = 0)
+    codec = ActionCodec(np.full(3, 2.0), np.ones(3), 0.1, "residual", 0.5, residual_torque="cforce_gain")
+    cforce, torque = np.full(3, 2.0), np.full(3, 3.0)
+    base = np.concatenate([np.ones(3), np.zeros(3)])  # the clipped command
+    mixed = codec.mix(base, np.array([1.0, 1.0, 1.0, 0, 0, 0]), cforce_nm=cforce, base_torque_nm=torque)
+    np.testing.assert_allclose(mixed[:3], 0.5)
+
+
+def test_cforce_gain_needs_residual_mode():
+    from softarm_env.config import ConfigError, load_config
+
+    with pytest.raises(ConfigError, match="'absolute'"):
+        load_config(None, {"controller": {"action_mode": "absolute", "residual_torque": "cforce_gain"}})
 
 
 def test_escape_rule_drops_the_gain_only_when_stuck():
@@ -108,6 +127,12 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     np.testing.assert_array_equal(policy.action(obs), np.zeros(6))
     obs[since] = 0.7
     np.testing.assert_allclose(policy.action(obs), [0.75, 0.75, 0.75, 0, 0, 0])
+    with pytest.raises(ValueError, match="nan"):
+        EscapePolicy(env, after_s=float("nan"))
     env.close()
+    other = gym.make(
+        "SoftArmHRC-v0", overrides={"controller": {"residual_torque": "cforce_gain"}, "perception": {"enabled": False}}
+    )
     with pytest.raises(ValueError, match="progress_memory"):
-        EscapePolicy(gym.make("SoftArmHRC-v0", overrides={"controller": {"residual_torque": "cforce_gain"}}))
+        EscapePolicy(other)
+    other.close()

@@ -426,9 +426,14 @@ def test_suite_in_processes_gives_the_rows_of_one_process():
 
     cfg = load_config(None, {"perception": {"enabled": False}})
     suite_cases = cases("validation", CHUNK + 1, 0)  # two chunks
-    spread = evaluate_in_processes(["baseline", "escape"], cfg, suite_cases, workers=2, episode_s=0.5)
-    for spec in ("baseline", "escape"):
+    specs = ["baseline", "baseline:none:min", "escape:0.1"]
+    spread = evaluate_in_processes(specs, cfg, suite_cases, workers=2, episode_s=0.5)
+    for spec in specs:
         policy, run_cfg = load_policy(spec, cfg)
         one = evaluate(policy, run_cfg, suite_cases, spec, episode_s=0.5, progress=False)
         keys = ("seed", "success", "steps", "impulse_ns", "final_distance_rad")
         assert [[r[k] for k in keys] for r in spread[spec]] == [[r[k] for k in keys] for r in one]
+    # each process ran the policy it was given: a lower stiffness moves the arm otherwise
+    assert [r["final_distance_rad"] for r in spread["baseline:none:min"]] != [
+        r["final_distance_rad"] for r in spread["baseline"]
+    ]

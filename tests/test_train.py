@@ -207,6 +207,10 @@ def test_model_selection_by_success_keeps_the_impulse_at_the_baselines():
     assert key(0.8, 0.1) > key(0.99, 0.6)  # more impulse than the baseline's: ranked below
     assert key(0.8, 0.1) > key(0.8, 0.3)  # equal success: lower impulse
     assert key(0.5, 0.6) > key(0.9, 0.9)  # both above the limit: the lower impulse
+    with pytest.raises(ValueError, match="baseline_impulse_ns"):
+        selection_key({"success": 1.0, "impulse_ns": 0.0, "time_to_target_s": 1.0}, 0.7, 0.05, "success")
+    with pytest.raises(ValueError, match="'fastest'"):
+        selection_key({"success": 1.0, "impulse_ns": 0.0, "time_to_target_s": 1.0}, 0.7, 0.05, "fastest")
 
 
 def test_seed_curves_average_the_checks_every_run_reached(tmp_path):
