@@ -85,7 +85,7 @@ class BaselinePolicy:
 ESCAPE_OVERRIDES = {"observation": {"progress_memory": True}, "controller": {"residual_torque": "cforce_gain"}}
 
 
-class EscapePolicy:
+class EscapePolicy(BaselinePolicy):
     """A hand-written rule in the C-force-gain residual's action space, to measure what that
     space can buy: the baseline, except that after `after_s` s without progress towards
     the target the C-force's gain drops to `gain` on every joint, until progress resumes
@@ -115,11 +115,6 @@ class EscapePolicy:
         a = np.zeros(state.shape[:-1] + (N_ACTIONS,), dtype=np.float32)
         a[..., :3] = np.where(stuck, 1.0 - self.gain, 0.0)
         return a
-
-    def predict(
-        self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True
-    ) -> tuple[np.ndarray, Any]:
-        return self.action(observation), state
 
 
 def arimoto_overrides() -> dict:

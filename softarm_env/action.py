@@ -33,6 +33,7 @@ class ActionCodec:
         fade_start_rad: float = 0.0,
         fade_length_rad: float = 0.0,
         residual_torque: ResidualTorque = "additive",
+        cforce_in_torque: bool = True,
     ) -> None:
         self.max_torque_nm = np.asarray(max_torque_nm, float)
         self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
@@ -46,6 +47,8 @@ class ActionCodec:
         if residual_torque not in get_args(ResidualTorque):
             raise ValueError(f"residual_torque {residual_torque!r} is not one of {list(get_args(ResidualTorque))}")
         self.cforce_gain = residual_torque == "cforce_gain"
+        # the gain scales the C-force inside the base's torque (none with cforce_in_torque False)
+        self.cforce_share = 1.0 if cforce_in_torque else 0.0
         self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
@@ -96,7 +99,7 @@ class ActionCodec:
             return _clip_unit(base_command + self.residual_scale * action)
         if cforce_nm is None or base_torque_nm is None:
             raise ValueError('residual_torque "cforce_gain" needs the base torque and its C-force (base_torque_nm, cforce_nm)')
-        weight = self.torque_gain(distance_to_target_rad)
+        weight = self.torque_gain(distance_to_target_rad) * self.cforce_share
         command = base_command + self.residual_scale * action
         command[:N_JOINTS] = (np.asarray(base_torque_nm, float) - weight * action[:N_JOINTS] * cforce_nm) / self.max_torque_nm
         return _clip_unit(command)
@@ -146,4 +149,5 @@ def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: 
         fade_start_rad=cfg.task.success_tolerance_rad,
         fade_length_rad=cfg.controller.residual_fade_rad,
         residual_torque=cfg.controller.residual_torque,
+        cforce_in_torque=cfg.controller.cforce_in_torque,
     )

@@ -155,8 +155,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step()")
         base_action, base = self._base_action, self._base
-        cforce = base.cforce_nm if self.config.controller.cforce_in_torque else np.zeros_like(base.cforce_nm)
-        command = self.codec.mix(base_action, self.codec.check(action), self._distance, cforce, base.torque_nm)
+        command = self.codec.mix(base_action, self.codec.check(action), self._distance, base.cforce_nm, base.torque_nm)
         alloc = self.robot.command(*self.codec.decode(command))
         people = self.people if self.people.moving else None
         if people is not None:
