@@ -100,13 +100,25 @@ def test_residual_action_moves_the_command_by_beta(make_env):
 
 
 def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
+    """SB3's evaluate_policy drives the baseline through a seeded VecEnv and reports the
+    return that the same episode gives when stepped by hand; with nobody in the way the arm
+    reaches the target (the success bonus). No person: an episode that has to creep round a
+    hand ends at a time that depends on the machine's last bits (it failed CI on another CPU)."""
     from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv
 
-    env = Monitor(
-        make_scenario_env(make_env, "static_hand", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce="pd", stiffness="cf_vsta")
-    )
-    mean, std = evaluate_policy(BaselinePolicy(env), env, n_eval_episodes=1)
-    assert np.isfinite(mean) and mean > 5.0  # reached the target (success bonus)
+    config = scenario_config("empty", [-0.8, 0.5, 0.3], [0.8, 0.5, 0.3], 8.0, cforce="pd", stiffness="cf_vsta")
+    vec = DummyVecEnv([lambda: Monitor(make_env(config=config))])
+    vec.seed(5)
+    mean, std = evaluate_policy(BaselinePolicy(vec), vec, n_eval_episodes=1)
+    by_hand = make_env(config=config)
+    obs, _ = by_hand.reset(seed=5)
+    total, done = 0.0, False
+    while not done:
+        obs, reward, terminated, truncated, info = by_hand.step(BaselinePolicy(by_hand).predict(obs)[0])
+        total, done = total + reward, terminated or truncated
+    assert info["is_success"] and mean > 20.0  # the success bonus (30) minus the time spent
+    assert mean == pytest.approx(total, abs=1e-4)  # Monitor rounds the return to 6 digits
 
 
 def _make_scenario_env_fn(seconds=3.0):
