@@ -47,6 +47,11 @@ def _torque_jitter(request, monkeypatch):
     monkeypatch.setattr(PhysicsClient, "set_joint_torques", jittered)
 
 
+def connected_clients() -> int:
+    """How many pybullet physics clients are connected in this process."""
+    return sum(pb.isConnected(physicsClientId=i) for i in range(256))
+
+
 @pytest.fixture
 def make_env():
     envs = []
