@@ -24,6 +24,8 @@ from pydantic import Field, model_validator
 
 from softarm_env.config import ConfigError, EnvConfig, Settings, config_to_dict, load_config, merge, read_yaml, validate
 
+from .warm_start import WarmStartParams
+
 ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
 
 
@@ -89,12 +91,17 @@ class TrainConfig(Settings):
     normalize: bool = False
     ppo: PPOParams = PPOParams()
     sac: SACParams = SACParams()
+    # PPO only: clone a teacher policy into the policy's mean and value before PPO's first
+    # update (agents/warm_start.py); the clone is checked on the validation split at step 0
+    warm_start: WarmStartParams = WarmStartParams()
     progress_bar: bool = True
 
     @model_validator(mode="after")
     def _some_eval_episodes(self) -> TrainConfig:
         if self.eval_episodes + self.eval_per_named == 0:
             raise ValueError("eval_episodes and eval_per_named are both 0: model selection would have no episodes")
+        if self.warm_start.teacher and self.algo != "ppo":
+            raise ValueError(f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', not {self.algo!r}")
         return self
 
     def env_config_model(self) -> EnvConfig:
@@ -232,7 +239,7 @@ class SafetyEvalCallback:
     its end, so best_model.zip always exists. Built lazily as an SB3 callback (`make`)."""
 
     @staticmethod
-    def make(env_cfg: EnvConfig, cfg: TrainConfig, run_dir: Path):
+    def make(env_cfg: EnvConfig, cfg: TrainConfig, run_dir: Path, check_at_start: bool = False):
         from stable_baselines3.common.callbacks import BaseCallback
 
         from .baselines import BaselinePolicy
@@ -247,6 +254,7 @@ class SafetyEvalCallback:
                 self.csv = run_dir / "eval.csv"
                 f = cfg.eval_freq_steps
                 self.next_eval = (self.model.num_timesteps // f + 1) * f
+                self.checked_at = -1  # the step count of this run's last check
                 if self.selection.exists():  # resumed: the baseline and the best so far carry over
                     saved = json.loads(self.selection.read_text())
                     if "baseline_episodes" in saved:
@@ -265,6 +273,8 @@ class SafetyEvalCallback:
                     w = csv.writer(fh)
                     w.writerow(["timesteps", *EVAL_COLUMNS, *PAIRED_COLUMNS, "wall_s", "best"])
                     w.writerow([0, *self._row(self.baseline_rows), round(time.time() - T0, 1), "baseline"])
+                if check_at_start:  # a warm-started model: its starting point is a candidate too
+                    self._check()
 
             def _save_selection(self) -> None:
                 data = {"baseline": self.baseline, "best_summary": self.best, "baseline_episodes": self.baseline_rows}
@@ -287,6 +297,7 @@ class SafetyEvalCallback:
                 policy = self.model if vecnorm is None else NormalizedPolicy(self.model, vecnorm)
                 rows = check(policy, f"check at {self.num_timesteps}")
                 s = means(rows)
+                self.checked_at = self.num_timesteps
 
                 def key(summary: dict) -> tuple:
                     return selection_key(
@@ -308,7 +319,8 @@ class SafetyEvalCallback:
                     )
 
             def _on_training_end(self) -> None:
-                if not (run_dir / "best_model.zip").is_file():  # shorter than eval_freq_steps: check the end
+                # shorter than eval_freq_steps, or trained on after a check at the start: check the end
+                if not (run_dir / "best_model.zip").is_file() or 0 <= self.checked_at < self.num_timesteps:
                     self._check()
 
         return _Callback()
@@ -406,6 +418,12 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
                 model.load_replay_buffer(buffer)
         else:
             model = build_model(cfg, vec, run_dir)
+            if cfg.warm_start.teacher:
+                from .warm_start import warm_start
+
+                summary = warm_start(model, vec, env_cfg, cfg.warm_start, gamma, cfg.seed)
+                (run_dir / "warm_start.json").write_text(json.dumps(summary, indent=1))
+                print(f"warm start from {cfg.warm_start.teacher!r}: {summary}")
         per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)
         callbacks = CallbackList(
             [
@@ -416,7 +434,7 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
                     save_replay_buffer=cfg.algo == "sac",
                     save_vecnormalize=cfg.normalize,
                 ),
-                SafetyEvalCallback.make(env_cfg, cfg, run_dir),
+                SafetyEvalCallback.make(env_cfg, cfg, run_dir, check_at_start=resume is None and bool(cfg.warm_start.teacher)),
             ]
         )
         remaining = cfg.total_timesteps - (model.num_timesteps if resume is not None else 0)

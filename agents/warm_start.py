@@ -1,0 +1,199 @@
+"""Warm start of a PPO residual from a teacher policy (TrainConfig.warm_start).
+
+Before PPO's first update, the teacher (a suite policy spec such as `escape`) drives the
+training envs for `steps` env steps. Its actions are cloned into the policy's mean
+(behaviour cloning, mean squared error on the observations as PPO will see them), and its
+discounted returns into the value function, bootstrapped where PPO bootstraps (at a time
+limit, and where the rollouts stop), so that PPO starts from the teacher with a critic that
+already knows what the teacher's states are worth: a first update against an untrained
+critic would undo the clone. With VecNormalize, the teacher's rollouts set the observation
+and return statistics, and the data is normalised with their final values. The log-std is
+not trained; under gSDE the action noise also scales with the policy's features, so the
+summary reports the mean action std before and after. The teacher's env steps are not
+counted in the model's timesteps.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import Field
+
+from softarm_env.config import EnvConfig, Settings
+
+
+class WarmStartParams(Settings):
+    """A teacher to clone before PPO fine-tunes ("" = no warm start)."""
+
+    teacher: str = ""  # a suite policy spec: escape[:<after s>[:<gain>]], baseline, ...
+    steps: int = Field(30_000, ge=100)  # env steps of the teacher's rollouts (all envs together)
+    epochs: int = Field(40, ge=1)
+    batch_size: int = Field(256, ge=8)
+    learning_rate: float = Field(1e-3, gt=0.0)
+
+
+@dataclass
+class TeacherData:
+    """The teacher's rollouts over T steps of n envs, flattened step-major to N = T n:
+    raw observations (N, D), actions (N, 6), rewards (N,) and where each sample's return
+    stops: `ends` (N,) is true at an episode's last step and at the rollouts' last step, and
+    `boot` (N,) is the row in `boot_observations` (B, D) of the observation to bootstrap
+    from there (-1: a terminal state, worth 0)."""
+
+    observations: np.ndarray
+    actions: np.ndarray
+    rewards: np.ndarray
+    ends: np.ndarray
+    boot: np.ndarray
+    boot_observations: np.ndarray
+    n_envs: int
+    episodes: int
+    success_rate: float
+
+
+def teacher_policy(spec: str, env_cfg: EnvConfig):
+    """The teacher for `spec`; it must run in the training env's own config."""
+    from .suite import load_policy
+
+    try:
+        policy, cfg = load_policy(spec, env_cfg)
+    except SystemExit as exc:
+        raise ValueError(f"warm_start.teacher: {exc}") from None
+    if cfg != env_cfg:
+        raise ValueError(
+            f"warm_start.teacher {spec!r} runs in other env settings than the run's (escape, for example, needs "
+            "observation.progress_memory true and controller.residual_torque cforce_gain)"
+        )
+    return policy
+
+
+def collect(vec, teacher, steps: int) -> TeacherData:
+    """Run `teacher` (deterministic) in `vec`, a VecEnv, optionally a VecNormalize in
+    training mode whose statistics it updates, for `steps` env steps in all."""
+    from tqdm import tqdm
+
+    normalized = hasattr(vec, "get_original_obs")
+    obs = vec.reset()
+    n_envs = vec.num_envs
+    seen, actions, rewards, ends, boot, boot_obs, successes = [], [], [], [], [], [], []
+    for _ in tqdm(range(max(steps // n_envs, 1)), desc="teacher rollouts", unit="step", unit_scale=n_envs):
+        raw = vec.get_original_obs() if normalized else obs
+        action = np.asarray(teacher.predict(raw, deterministic=True)[0], dtype=np.float32).reshape(n_envs, -1)
+        seen.append(np.array(raw, copy=True))
+        actions.append(action)
+        obs, reward, done, infos = vec.step(action)
+        rewards.append(vec.get_original_reward() if normalized else reward)
+        ends.append(np.array(done, dtype=bool))
+        row = np.full(n_envs, -1)
+        for i, info in enumerate(infos):
+            if done[i] and info.get("TimeLimit.truncated", False):  # PPO bootstraps a time limit
+                terminal = info["terminal_observation"]  # normalised by VecNormalize (clipped at clip_obs std)
+                row[i] = len(boot_obs)
+                boot_obs.append(vec.unnormalize_obs(terminal) if normalized else terminal)
+            if done[i]:
+                successes.append(bool(info.get("is_success", False)))
+        boot.append(row)
+    last = vec.get_original_obs() if normalized else obs
+    for i in range(n_envs):  # the rollouts stop mid-episode: bootstrap from where they stopped
+        if not ends[-1][i]:
+            ends[-1][i], boot[-1][i] = True, len(boot_obs)
+            boot_obs.append(np.array(last[i], copy=True))
+    return TeacherData(
+        observations=np.concatenate(seen).astype(np.float32),
+        actions=np.concatenate(actions),
+        rewards=np.concatenate(rewards).astype(np.float64),
+        ends=np.concatenate(ends),
+        boot=np.concatenate(boot),
+        boot_observations=np.array(boot_obs, dtype=np.float32).reshape(len(boot_obs), seen[0].shape[-1]),
+        n_envs=n_envs,
+        episodes=len(successes),
+        success_rate=float(np.mean(successes)) if successes else float("nan"),
+    )
+
+
+def discounted_returns(data: TeacherData, rewards: np.ndarray, boot_values: np.ndarray, gamma: float) -> np.ndarray:
+    """Per sample, the discounted sum of `rewards` (N,) to its end, plus gamma times the
+    bootstrap value there (`boot_values` (B,) for data.boot_observations; 0 at a terminal)."""
+    n = data.n_envs
+    r, ends, boot = rewards.reshape(-1, n), data.ends.reshape(-1, n), data.boot.reshape(-1, n)
+    at_end = np.where(boot >= 0, boot_values[np.maximum(boot, 0)] if len(boot_values) else 0.0, 0.0)
+    returns = np.zeros_like(r)
+    g = np.zeros(n)
+    for t in range(len(r) - 1, -1, -1):
+        g = r[t] + gamma * np.where(ends[t], at_end[t], g)
+        returns[t] = g
+    return returns.reshape(-1)
+
+
+def action_std(policy, obs) -> float:
+    """The policy's mean action standard deviation over observations `obs` (a tensor)."""
+    import torch
+
+    with torch.no_grad():
+        return float(policy.get_distribution(obs).distribution.stddev.mean())
+
+
+def fit(policy, data: TeacherData, params: WarmStartParams, gamma: float, vecnorm=None, seed: int = 0) -> dict[str, float]:
+    """Behaviour cloning of data.actions into the policy's mean and regression of the
+    teacher's returns into its value function (SB3 ActorCriticPolicy, in place), on the
+    observations and rewards normalised as `vecnorm` (a VecNormalize, or None) now does;
+    the bootstrap values are refreshed every epoch. Returns the final errors and the
+    action std before and after."""
+    import torch
+
+    def normalize(x: np.ndarray) -> torch.Tensor:
+        return torch.as_tensor(vecnorm.normalize_obs(x) if vecnorm is not None else x, dtype=torch.float32)
+
+    obs, boot_obs = normalize(data.observations), normalize(data.boot_observations)
+    rewards = vecnorm.normalize_reward(data.rewards) if vecnorm is not None else data.rewards
+    target_a = torch.as_tensor(data.actions, dtype=torch.float32)
+    std_before = action_std(policy, obs)
+
+    def targets() -> torch.Tensor:
+        with torch.no_grad():
+            values = policy.predict_values(boot_obs).squeeze(-1).numpy() if len(boot_obs) else np.zeros(0)
+        return torch.as_tensor(discounted_returns(data, rewards, values, gamma), dtype=torch.float32)
+
+    trained = [p for name, p in policy.named_parameters() if name != "log_std"]
+    optimizer = torch.optim.Adam(trained, lr=params.learning_rate)
+    generator = torch.Generator().manual_seed(seed)
+    policy.set_training_mode(True)
+    for _ in range(params.epochs):
+        target_v = targets()
+        order = torch.randperm(len(obs), generator=generator)
+        for start in range(0, len(obs), params.batch_size):
+            idx = order[start : start + params.batch_size]
+            mean = policy.get_distribution(obs[idx]).distribution.mean
+            value = policy.predict_values(obs[idx]).squeeze(-1)
+            loss = torch.mean((mean - target_a[idx]) ** 2) + torch.mean((value - target_v[idx]) ** 2)
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+    policy.set_training_mode(False)
+    target_v = targets()
+    with torch.no_grad():
+        mean = policy.get_distribution(obs).distribution.mean.clamp(-1, 1)
+        value = policy.predict_values(obs).squeeze(-1)
+    return {
+        "action_mse": float(torch.mean((mean - target_a) ** 2)),
+        "action_var": float(target_a.var()),
+        "value_mse": float(torch.mean((value - target_v) ** 2)),
+        "return_var": float(target_v.var()),
+        "action_std_before": std_before,
+        "action_std_after": action_std(policy, obs),
+    }
+
+
+def warm_start(model, vec, env_cfg: EnvConfig, params: WarmStartParams, gamma: float, seed: int) -> dict[str, float]:
+    """Clone params.teacher into the PPO `model` (in place); a summary of what was done."""
+    teacher = teacher_policy(params.teacher, env_cfg)
+    data = collect(vec, teacher, params.steps)
+    errors = fit(model.policy, data, params, gamma, model.get_vec_normalize_env(), seed)
+    return {
+        "teacher": params.teacher,
+        "teacher_steps": len(data.actions),
+        "teacher_episodes": data.episodes,
+        "teacher_success_rate": data.success_rate,
+        **errors,
+    }

@@ -1,0 +1,41 @@
+# Issue 21's recipe, warm-started: the gain residual of gain_residual.yaml, but the policy
+# starts as a clone of the `escape` rule (behaviour cloning of its actions into the policy's
+# mean and of its returns into the value function, agents/warm_start.py), and PPO fine-tunes
+# it with small, KL-limited steps and little exploration (gSDE, log_std_init -3: action std
+# about 0.2), so the first updates refine the clone rather than undo it. The clone itself is
+# checked at step 0 and is a candidate in model selection, so what PPO adds is visible.
+algo: ppo
+total_timesteps: 1000000
+seed: 0
+n_envs: 1
+vec_env: dummy
+env:
+  people: {scenario: random}
+  observation: {info_level: minimal, progress_memory: true}
+  controller: {residual_torque: cforce_gain}
+eval_freq_steps: 25000
+eval_episodes: 30
+eval_per_named: 1
+checkpoint_freq_steps: 25000
+normalize: true
+select_by: success
+warm_start:
+  teacher: escape
+  steps: 30000
+  epochs: 40
+  batch_size: 256
+  learning_rate: 0.001
+ppo:
+  n_steps: 2048
+  batch_size: 256
+  n_epochs: 5
+  learning_rate: 0.0001
+  gamma: 0.995
+  gae_lambda: 0.95
+  clip_range: 0.1
+  target_kl: 0.01
+  ent_coef: 0.0
+  log_std_init: -3.0
+  net_arch: [64, 64]
+  use_sde: true
+  sde_sample_freq: 50
