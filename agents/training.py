@@ -5,7 +5,8 @@ A run folder holds: `train.yaml` (the training config it ran), `env.yaml` (the e
 config, loadable as `config=`), `tb/` (TensorBoard logs), `checkpoints/`, `eval.csv` (the
 checks on the suite's validation split, with paired differences against the baseline),
 `selection.json`, `best_model.zip` (best on the selection rule; a run shorter than
-eval_freq_steps is checked at its end, so it always exists) and `final_model.zip`.
+eval_freq_steps is checked at its end, so it always exists) and `final_model.zip`; a
+warm-started run also `warm_start.json` and `warm_start_model.zip` (the clone).
 """
 
 from __future__ import annotations
@@ -423,6 +424,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
 
                 summary = warm_start(model, vec, env_cfg, cfg.warm_start, gamma, cfg.seed)
                 (run_dir / "warm_start.json").write_text(json.dumps(summary, indent=1))
+                model.save(run_dir / "warm_start_model.zip")  # the clone, before PPO's first update
+                if cfg.normalize:
+                    vec.save(stats_path(run_dir / "warm_start_model.zip"))
                 print(f"warm start from {cfg.warm_start.teacher!r}: {summary}")
         per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)
         callbacks = CallbackList(

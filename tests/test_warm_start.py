@@ -128,3 +128,6 @@ def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
     rows = (tmp_path / "eval.csv").read_text().splitlines()
     assert rows[1].endswith("baseline") and rows[2].startswith("0,")  # the clone, checked before PPO's first update
     assert len(rows) == 4 and rows[3].startswith("64,")  # and the fine-tuned end
+    from agents.training import NormalizedPolicy, load_model
+
+    assert isinstance(load_model(tmp_path / "warm_start_model.zip"), NormalizedPolicy)  # the clone, with its statistics
