@@ -1,4 +1,4 @@
-# the exact env config of the shipped model's training run (runs/ppo_v4/env.yaml): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
+# the exact env config of the shipped model's training run (runs/bc_s0/env.yaml, configs/train/gain_residual_bc.yaml seed 0): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
@@ -106,6 +106,7 @@ render:
   far_m: 10.0
 perception:
   enabled: true
+  source: cameras
   cameras:
   - position_m:
     - 1.5
@@ -160,8 +161,14 @@ perception:
   margin_m: 0.05
   neighbourhood_radius_rad: 0.4
   dropout_fill: neighbours
+  renderer: analytic
   cache_dir: ''
   max_table_gb: 4.0
+  memory: true
+  person_speed_m_per_s: 2.0
+  memory_voxel_m: 0.05
+  body_model: true
+  body_thickness_m: 0.35
 people:
   scenario: random
   scenarios_file: ''
@@ -285,6 +292,8 @@ people:
 controller:
   action_mode: residual
   residual_scale: 0.3
+  residual_fade_rad: 0.0
+  residual_torque: cforce_gain
   cforce_in_torque: true
   cforce:
     variant: md
@@ -310,3 +319,5 @@ observation:
   include_depth_image: false
   cforce_limit_nm: 100.0
   joint_angle_slack_rad: 0.2
+  progress_memory: true
+  info_level: minimal
