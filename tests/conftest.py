@@ -20,7 +20,7 @@ def pytest_addoption(parser):
         type=float,
         default=0.0,
         help="perturb every joint torque by a relative JITTER (for example 1e-9), a fixed function of its bits: "
-        "another CPU's arithmetic, to find tests whose outcome hinges on this machine's (README: Tests)",
+        "another CPU's arithmetic, to find tests whose outcome hinges on this machine's (docs/numerics.md)",
     )
 
 
