@@ -89,10 +89,12 @@ class EscapePolicy(BaselinePolicy):
     """A hand-written rule in the C-force-gain residual's action space, to measure what that
     space can buy: the baseline, except that after `after_s` s without progress towards
     the target the C-force's gain drops to `gain` on every joint, until progress resumes
-    (the distance falls 0.02 rad below its best so far: softarm_env.progress).
+    (the distance falls 0.02 rad below its best so far: softarm_env.progress). With
+    `clear_m` > 0 it lets go only while the perceived arm-to-person distance
+    (`cartesian_distance_m`) exceeds clear_m: a person seen that close keeps the avoidance.
     Needs an env with ESCAPE_OVERRIDES (residual mode)."""
 
-    def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0) -> None:
+    def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0) -> None:
         cfg = _config_of(env)
         c = cfg.controller
         if c.action_mode != "residual" or c.residual_torque != "cforce_gain":
@@ -102,16 +104,25 @@ class EscapePolicy(BaselinePolicy):
             )
         if not cfg.observation.progress_memory:
             raise ValueError("EscapePolicy needs observation.progress_memory: true (ESCAPE_OVERRIDES sets it)")
-        if not (np.isfinite(after_s) and after_s >= 0) or not 0.0 <= gain <= 2.0:
-            raise ValueError(f"EscapePolicy needs after_s >= 0 and gain in [0, 2]; got {after_s}, {gain}")
+        if (
+            not (np.isfinite(after_s) and after_s >= 0)
+            or not 0.0 <= gain <= 2.0
+            or not (np.isfinite(clear_m) and clear_m >= 0)
+        ):
+            raise ValueError(
+                f"EscapePolicy needs after_s >= 0, gain in [0, 2] and clear_m >= 0; got {after_s}, {gain}, {clear_m}"
+            )
         from softarm_env.observation import slots_for
 
-        self.since = obs_slices(slots_for(cfg))["time_since_progress_s"]
-        self.after_s, self.gain = float(after_s), float(gain)
+        slots = obs_slices(slots_for(cfg))
+        self.since, self.clearance = slots["time_since_progress_s"], slots["cartesian_distance_m"]
+        self.after_s, self.gain, self.clear_m = float(after_s), float(gain), float(clear_m)
 
     def action(self, observation: Any) -> np.ndarray:
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
         stuck = state[..., self.since] > self.after_s  # (..., 1)
+        if self.clear_m > 0:
+            stuck &= state[..., self.clearance] > self.clear_m
         a = np.zeros(state.shape[:-1] + (N_ACTIONS,), dtype=np.float32)
         a[..., :3] = np.where(stuck, 1.0 - self.gain, 0.0)
         return a

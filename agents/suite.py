@@ -9,8 +9,9 @@ Policies: `baseline` (the env's configured baseline: the zero residual), `baseli
 <stiffness preset>` (another combination; `baseline:none:max` is no avoidance at all),
 `privileged` (the baseline fed the geometric C-obstacle of the people, no camera:
 `perception.source: ground_truth`), `zero` (the zero residual, = baseline), `escape[:<after s>
-[:<gain>]]` (a hand-written rule in the C-force-gain residual's action space: the C-force's
-gain drops to <gain>, default 0, after <after s>, default 0.5, without progress), `random`, or an
+[:<gain>[:<clear m>]]]` (a hand-written rule in the C-force-gain residual's action space: the
+C-force's gain drops to <gain>, default 0, after <after s>, default 0.5, without progress;
+with <clear m>, only while no person is seen within that distance of the arm), `random`, or an
 SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` of the same name next to
 it, e.g. models/ppo_residual.yaml, or the run folder's env.yaml, unless --env-config is given).
 
@@ -97,7 +98,7 @@ def load_policy(spec: str, env_cfg: EnvConfig):
             cfg = load_config(env_cfg, ESCAPE_OVERRIDES)
             return EscapePolicy(cfg, *map(float, parts)), cfg
         except (TypeError, ValueError) as exc:
-            raise SystemExit(f"--policy {spec!r}: write escape[:<after s>[:<gain>]] ({exc})") from None
+            raise SystemExit(f"--policy {spec!r}: write escape[:<after s>[:<gain>[:<clear m>]]] ({exc})") from None
     if spec == "random":
         return RandomPolicy(), env_cfg
     path = Path(spec)

@@ -129,6 +129,15 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     np.testing.assert_allclose(policy.action(obs), [0.75, 0.75, 0.75, 0, 0, 0])
     with pytest.raises(ValueError, match="nan"):
         EscapePolicy(env, after_s=float("nan"))
+    # with a clearance, a person seen that close to the arm keeps the avoidance
+    careful = EscapePolicy(env, after_s=0.5, gain=0.0, clear_m=0.2)
+    near = env.unwrapped.obs_slices["cartesian_distance_m"]
+    obs[near] = 0.1
+    np.testing.assert_array_equal(careful.action(obs), np.zeros(6))
+    obs[near] = 0.3
+    np.testing.assert_allclose(careful.action(obs), [1, 1, 1, 0, 0, 0])
+    with pytest.raises(ValueError, match="-0.1"):
+        EscapePolicy(env, clear_m=-0.1)
     env.close()
     other = gym.make(
         "SoftArmHRC-v0", overrides={"controller": {"residual_torque": "cforce_gain"}, "perception": {"enabled": False}}
