@@ -101,7 +101,7 @@ def test_residual_action_moves_the_command_by_beta(make_env):
 
 def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
     """SB3's evaluate_policy drives the baseline through a seeded VecEnv and reports the
-    return that the same episode gives when stepped by hand; with nobody in the way the arm
+    return that the same episode gives in the package's runner; with nobody in the way the arm
     reaches the target (the success bonus). No person: an episode that has to creep round a
     hand ends at a time that depends on the machine's last bits (it failed CI on another CPU)."""
     from stable_baselines3.common.monitor import Monitor
@@ -111,14 +111,11 @@ def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
     vec = DummyVecEnv([lambda: Monitor(make_env(config=config))])
     vec.seed(5)
     mean, std = evaluate_policy(BaselinePolicy(vec), vec, n_eval_episodes=1)
-    by_hand = make_env(config=config)
-    obs, _ = by_hand.reset(seed=5)
-    total, done = 0.0, False
-    while not done:
-        obs, reward, terminated, truncated, info = by_hand.step(BaselinePolicy(by_hand).predict(obs)[0])
-        total, done = total + reward, terminated or truncated
-    assert info["is_success"] and mean > 20.0  # the success bonus (30) minus the time spent
-    assert mean == pytest.approx(total, abs=1e-4)  # Monitor rounds the return to 6 digits
+    from agents.episodes import run_episode
+
+    row = run_episode(BaselinePolicy(vec), make_env(config=config), seed=5)  # the package's runner
+    assert row["success"] and mean > 20.0  # the success bonus (30) minus the time spent
+    assert mean == pytest.approx(row["episode_return"], abs=1e-4)  # Monitor rounds the return to 6 digits
 
 
 def _make_scenario_env_fn(seconds=3.0):

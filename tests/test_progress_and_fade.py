@@ -122,20 +122,18 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     env = gym.make("SoftArmHRC-v0", overrides={**ESCAPE_OVERRIDES, "perception": {"enabled": False}})
     policy = EscapePolicy(env, after_s=0.5, gain=0.25)
     obs, _ = env.reset(seed=0)
-    since = env.unwrapped.obs_slices["time_since_progress_s"]
-    obs[since] = 0.2
-    np.testing.assert_array_equal(policy.action(obs), np.zeros(6))
-    obs[since] = 0.7
-    np.testing.assert_allclose(policy.action(obs), [0.75, 0.75, 0.75, 0, 0, 0])
+    slots = env.unwrapped.obs_slices
+    careful = EscapePolicy(env, after_s=0.5, gain=0.0, clear_m=0.2)  # a person seen that close keeps the avoidance
+    for rule, since_s, near_m, gain_drop in [
+        (policy, 0.2, 1.0, 0.0),  # not stuck for long enough
+        (policy, 0.7, 1.0, 0.75),  # stuck: gain 0.25
+        (careful, 0.7, 0.1, 0.0),  # stuck, but a person within 0.2 m
+        (careful, 0.7, 0.3, 1.0),  # stuck, nobody that close: gain 0
+    ]:
+        obs[slots["time_since_progress_s"]], obs[slots["cartesian_distance_m"]] = since_s, near_m
+        np.testing.assert_allclose(rule.action(obs), [gain_drop] * 3 + [0, 0, 0])
     with pytest.raises(ValueError, match="nan"):
         EscapePolicy(env, after_s=float("nan"))
-    # with a clearance, a person seen that close to the arm keeps the avoidance
-    careful = EscapePolicy(env, after_s=0.5, gain=0.0, clear_m=0.2)
-    near = env.unwrapped.obs_slices["cartesian_distance_m"]
-    obs[near] = 0.1
-    np.testing.assert_array_equal(careful.action(obs), np.zeros(6))
-    obs[near] = 0.3
-    np.testing.assert_allclose(careful.action(obs), [1, 1, 1, 0, 0, 0])
     with pytest.raises(ValueError, match="-0.1"):
         EscapePolicy(env, clear_m=-0.1)
     env.close()
