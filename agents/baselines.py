@@ -85,14 +85,24 @@ class BaselinePolicy:
 ESCAPE_OVERRIDES = {"observation": {"progress_memory": True}, "controller": {"residual_torque": "cforce_gain"}}
 
 
+def escape_overrides(clear_m: float = 0.0) -> dict:
+    """The env settings EscapePolicy(clear_m=clear_m) runs in: ESCAPE_OVERRIDES, and with
+    clear_m > 0 the seen-person distance slot it reads."""
+    if clear_m > 0:
+        return {**ESCAPE_OVERRIDES, "observation": {"progress_memory": True, "seen_person_distance": True}}
+    return ESCAPE_OVERRIDES
+
+
 class EscapePolicy(BaselinePolicy):
     """A hand-written rule in the C-force-gain residual's action space, to measure what that
     space can buy: the baseline, except that after `after_s` s without progress towards
     the target the C-force's gain drops to `gain` on every joint, until progress resumes
     (the distance falls 0.02 rad below its best so far: softarm_env.progress). With
-    `clear_m` > 0 it lets go only while the perceived arm-to-person distance
-    (`cartesian_distance_m`) exceeds clear_m: a person seen that close keeps the avoidance.
-    Needs an env with ESCAPE_OVERRIDES (residual mode)."""
+    `clear_m` > 0 it lets go only while the arm is more than clear_m from every person the
+    cameras see (`seen_person_distance_m`, not counting unseen space): it escapes from the
+    grey area and the shadows, not from a seen person. Needs an env with ESCAPE_OVERRIDES
+    (residual mode), and with clear_m > 0 `observation.seen_person_distance`
+    (escape_overrides(clear_m) gives both)."""
 
     def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0) -> None:
         cfg = _config_of(env)
@@ -104,6 +114,11 @@ class EscapePolicy(BaselinePolicy):
             )
         if not cfg.observation.progress_memory:
             raise ValueError("EscapePolicy needs observation.progress_memory: true (ESCAPE_OVERRIDES sets it)")
+        if clear_m > 0 and not cfg.observation.seen_person_distance:
+            raise ValueError(
+                f"EscapePolicy with clear_m {clear_m} > 0 needs observation.seen_person_distance: true "
+                "(escape_overrides(clear_m) sets it)"
+            )
         if (
             not (np.isfinite(after_s) and after_s >= 0)
             or not 0.0 <= gain <= 2.0
@@ -115,7 +130,8 @@ class EscapePolicy(BaselinePolicy):
         from softarm_env.observation import slots_for
 
         slots = obs_slices(slots_for(cfg))
-        self.since, self.clearance = slots["time_since_progress_s"], slots["cartesian_distance_m"]
+        self.since = slots["time_since_progress_s"]
+        self.clearance = slots.get("seen_person_distance_m")
         self.after_s, self.gain, self.clear_m = float(after_s), float(gain), float(clear_m)
 
     def action(self, observation: Any) -> np.ndarray:

@@ -11,7 +11,7 @@ Policies: `baseline` (the env's configured baseline: the zero residual), `baseli
 `perception.source: ground_truth`), `zero` (the zero residual, = baseline), `escape[:<after s>
 [:<gain>[:<clear m>]]]` (a hand-written rule in the C-force-gain residual's action space: the
 C-force's gain drops to <gain>, default 0, after <after s>, default 0.5, without progress;
-with <clear m>, only while no person is seen within that distance of the arm), `random`, or an
+with <clear m>, only while no person the cameras see is within that distance of the arm), `random`, or an
 SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` of the same name next to
 it, e.g. models/ppo_residual.yaml, or the run folder's env.yaml, unless --env-config is given).
 
@@ -40,7 +40,7 @@ import numpy as np
 import softarm_env  # noqa: F401
 from softarm_env.config import ConfigError, EnvConfig, load_config
 
-from .baselines import ESCAPE_OVERRIDES, BaselinePolicy, EscapePolicy, baseline_overrides
+from .baselines import BaselinePolicy, EscapePolicy, baseline_overrides, escape_overrides
 from .episodes import (
     EPISODE_S,
     METRICS,
@@ -95,8 +95,9 @@ def load_policy(spec: str, env_cfg: EnvConfig):
     if spec == "escape" or spec.startswith("escape:"):
         parts = spec.split(":")[1:]
         try:
-            cfg = load_config(env_cfg, ESCAPE_OVERRIDES)
-            return EscapePolicy(cfg, *map(float, parts)), cfg
+            values = [float(x) for x in parts]
+            cfg = load_config(env_cfg, escape_overrides(values[2] if len(values) > 2 else 0.0))
+            return EscapePolicy(cfg, *values), cfg
         except (TypeError, ValueError) as exc:
             raise SystemExit(f"--policy {spec!r}: write escape[:<after s>[:<gain>[:<clear m>]]] ({exc})") from None
     if spec == "random":

@@ -377,6 +377,9 @@ class ObservationConfig(Settings):
     # True: three more slots after base_action (softarm_env.observation.PROGRESS_SLOTS): the
     # distance to the target, its fall over the last second, the time since the last progress
     progress_memory: bool = False
+    # True: one more slot, last: the distance (m) from the arm to the people's surfaces the
+    # cameras see, without the unseen space that cartesian_distance_m counts
+    seen_person_distance: bool = False
     # info of a step: "full" (every key) or "minimal" (what training, the suite and the cost
     # convention read: impact and cost, percept, reward terms, success, distance, episode
     # ends; no command or actuator arrays: softarm_env.step_info.command_info)

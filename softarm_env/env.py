@@ -223,6 +223,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
                 cartesian_distance_m=p.cartesian_distance_m if p else np.inf,
                 cforce_nm=self._base.cforce_nm,
                 base_action=self._base_action,
+                seen_person_distance_m=p.seen_person_distance_m if p else np.inf,
                 **self.progress.readings(),
             )
         )

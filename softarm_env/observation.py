@@ -35,6 +35,8 @@ class Readings:
     distance_to_target_rad: float = 0.0
     progress_1s_rad: float = 0.0
     time_since_progress_s: float = 0.0
+    # observation.seen_person_distance: distance (m) from the arm to the seen people's surfaces
+    seen_person_distance_m: float = np.inf
 
 
 @dataclass(frozen=True)
@@ -156,9 +158,20 @@ PROGRESS_SLOTS: tuple[Slot, ...] = (
 )
 
 
+# appended last with observation.seen_person_distance: tells a seen person from unseen space
+SEEN_PERSON_SLOT = Slot(
+    "seen_person_distance_m",
+    1,
+    "distance from the arm to the people's surfaces the cameras see (no unseen space), m",
+    lambda c: _box(0.0, c.max_range_m, 1),
+    lambda r: r.seen_person_distance_m,
+)
+
+
 def slots_for(cfg: EnvConfig) -> tuple[Slot, ...]:
     """The observation's slots under this config."""
-    return SLOTS + PROGRESS_SLOTS if cfg.observation.progress_memory else SLOTS
+    slots = SLOTS + PROGRESS_SLOTS if cfg.observation.progress_memory else SLOTS
+    return slots + (SEEN_PERSON_SLOT,) if cfg.observation.seen_person_distance else slots
 
 
 def obs_slices(slots: tuple[Slot, ...] = SLOTS) -> dict[str, slice]:

@@ -382,3 +382,30 @@ def test_hiding_the_floor_leaves_o_dm_unchanged(worlds):
         assert np.isfinite(with_floor).any()
         assert not np.isfinite(depth[-1]).any()  # the bottom row saw the floor before
         assert np.isfinite(cam.render()[0][-1]).all()  # and sees it again after
+
+
+def test_seen_person_distance_tracks_the_hand_and_ignores_unseen_space(make_env):
+    """The distance to the seen people's surfaces follows the true distance of an approaching
+    hand (frames one period old, depth noise), is never below the estimate that also counts
+    unseen space, and is the observation's last slot when asked for."""
+    config = {"people": {"scenario": "hand_approach_slow"}, "observation": {"seen_person_distance": True}}
+    env = make_env(config=config)
+    obs, info = env.reset(seed=0)
+    base = env.unwrapped
+    sl = base.obs_slices
+    assert sl["seen_person_distance_m"].stop == obs.shape[0]
+    hold = np.zeros(6, dtype=np.float32)
+    seen = []
+    for step in range(150):
+        obs, *_, info = env.step(hold)
+        if step % 25 == 24:
+            true = min(
+                base.sim.closest_distance_m(base.robot.body.body_id, link, body, 3.0)
+                for link in (1, 2)
+                for body in base.people.body_ids
+            )
+            assert info["seen_person_distance_m"] >= info["cartesian_distance_m"] - 1e-9
+            assert abs(info["seen_person_distance_m"] - true) < 0.05
+            seen.append(info["seen_person_distance_m"])
+    assert seen[-1] < seen[0]  # the hand came closer
+    assert obs[sl["seen_person_distance_m"]][0] == pytest.approx(info["seen_person_distance_m"], abs=1e-4)

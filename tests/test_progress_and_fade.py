@@ -117,20 +117,21 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     import gymnasium as gym
 
     import softarm_env  # noqa: F401
-    from agents.baselines import ESCAPE_OVERRIDES, EscapePolicy
+    from agents.baselines import ESCAPE_OVERRIDES, EscapePolicy, escape_overrides
 
-    env = gym.make("SoftArmHRC-v0", overrides={**ESCAPE_OVERRIDES, "perception": {"enabled": False}})
+    env = gym.make("SoftArmHRC-v0", overrides={**escape_overrides(0.2), "perception": {"enabled": False}})
     policy = EscapePolicy(env, after_s=0.5, gain=0.25)
     obs, _ = env.reset(seed=0)
     slots = env.unwrapped.obs_slices
     careful = EscapePolicy(env, after_s=0.5, gain=0.0, clear_m=0.2)  # a person seen that close keeps the avoidance
+    obs[slots["cartesian_distance_m"]] = 0.0  # unseen space next to the arm does not stop the rule
     for rule, since_s, near_m, gain_drop in [
         (policy, 0.2, 1.0, 0.0),  # not stuck for long enough
         (policy, 0.7, 1.0, 0.75),  # stuck: gain 0.25
         (careful, 0.7, 0.1, 0.0),  # stuck, but a person within 0.2 m
         (careful, 0.7, 0.3, 1.0),  # stuck, nobody that close: gain 0
     ]:
-        obs[slots["time_since_progress_s"]], obs[slots["cartesian_distance_m"]] = since_s, near_m
+        obs[slots["time_since_progress_s"]], obs[slots["seen_person_distance_m"]] = since_s, near_m
         np.testing.assert_allclose(rule.action(obs), [gain_drop] * 3 + [0, 0, 0])
     with pytest.raises(ValueError, match="nan"):
         EscapePolicy(env, after_s=float("nan"))
@@ -143,3 +144,7 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     with pytest.raises(ValueError, match="progress_memory"):
         EscapePolicy(other)
     other.close()
+    without_slot = gym.make("SoftArmHRC-v0", overrides={**ESCAPE_OVERRIDES, "perception": {"enabled": False}})
+    with pytest.raises(ValueError, match="seen_person_distance"):
+        EscapePolicy(without_slot, clear_m=0.2)
+    without_slot.close()

@@ -124,7 +124,7 @@ def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
     )
     train(cfg, tmp_path)
     summary = json.loads((tmp_path / "warm_start.json").read_text())
-    assert summary["teacher"] == "escape" and summary["teacher_steps"] == 400
+    assert summary["teacher"] == "escape:0.5:0:0.05" and summary["teacher_steps"] == 400
     rows = (tmp_path / "eval.csv").read_text().splitlines()
     assert rows[1].endswith("baseline") and rows[2].startswith("0,")  # the clone, checked before PPO's first update
     assert len(rows) == 4 and rows[3].startswith("64,")  # and the fine-tuned end

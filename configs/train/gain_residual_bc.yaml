@@ -4,6 +4,9 @@
 # it with small, KL-limited steps and little exploration (gSDE, log_std_init -3: action std
 # about 0.2), so the first updates refine the clone rather than undo it. The clone itself is
 # checked at step 0 and is a candidate in model selection, so what PPO adds is visible.
+# The teacher lets go only while no person the cameras see is within 5 cm of the arm
+# (escape:0.5:0:0.05, picked on the validation split over escape and a 10 cm clearance:
+# docs/training.md), so its observation has the seen-person distance slot.
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -11,7 +14,7 @@ n_envs: 1
 vec_env: dummy
 env:
   people: {scenario: random}
-  observation: {info_level: minimal, progress_memory: true}
+  observation: {info_level: minimal, progress_memory: true, seen_person_distance: true}
   controller: {residual_torque: cforce_gain}
 eval_freq_steps: 25000
 eval_episodes: 30
@@ -20,7 +23,7 @@ checkpoint_freq_steps: 25000
 normalize: true
 select_by: success
 warm_start:
-  teacher: escape
+  teacher: escape:0.5:0:0.05
   steps: 30000
   epochs: 40
   batch_size: 256

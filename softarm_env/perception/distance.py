@@ -106,6 +106,17 @@ def unknown_points(
     return points, step
 
 
+def seen_surface_points(cameras: list[PinholeCamera], person_m: list[np.ndarray]) -> np.ndarray:
+    """The seen people's surface points (N, 3) in m: each camera's person pixels (finite
+    entries of its (H, W) z-depth map person_m) back-projected along their rays."""
+    out = []
+    for cam, depth in zip(cameras, person_m):
+        d = np.asarray(depth, dtype=np.float64).reshape(-1)
+        pixels = np.flatnonzero(np.isfinite(d))
+        out.append(np.asarray(cam.position_m, float) + d[pixels, None] * cam.ray_directions()[pixels])
+    return np.concatenate(out) if out else np.empty((0, 3))
+
+
 def distance_to_points(p0: np.ndarray, p1: np.ndarray, radius_m: np.ndarray, points: np.ndarray, spacing_m: float) -> float:
     """Lower bound (m, >= 0; +inf without points) of the distance from capsules p0 -> p1
     (S, 3) with radii (S,) to the sampled space: nearest point less half the spacing."""

@@ -20,7 +20,13 @@ import numpy as np
 from ..config import ConfigError, PerceptionConfig
 from ..perception import CObstacleMap, CSpaceGrid, NeighbourhoodResult, load_or_build_table
 from ..perception.depth_table import arm_sides_m, inflation_m
-from ..perception.distance import UNKNOWN_SEARCH_M, distance_to_points, point_capsule_gap_m, unknown_points
+from ..perception.distance import (
+    UNKNOWN_SEARCH_M,
+    distance_to_points,
+    point_capsule_gap_m,
+    seen_surface_points,
+    unknown_points,
+)
 from ..perception.kernels import cell_sides_m
 from ..perception.memory import ReachabilityMemory
 from ..perception.memory_kernels import frame_maps
@@ -44,12 +50,15 @@ class Percept:
     d_min_m: float  # depth-space distance estimate at q's cell (m)
     cartesian_distance_m: float  # back-projected distance estimate (m)
     frame_time_s: float  # capture time of the frames in use (s; the oldest camera's), not their delivery
+    # distance (m) from the arm to the people's surfaces the cameras see, no unseen space (+inf: none seen)
+    seen_person_distance_m: float = np.inf
 
     def info(self) -> dict:
         """The env's info keys for this percept."""
         return {
             "d_min_m": self.d_min_m,
             "cartesian_distance_m": self.cartesian_distance_m,
+            "seen_person_distance_m": self.seen_person_distance_m,
             "c_obstacle_cells_near": int(self.near.in_obstacle.sum()),
             "frame_time_s": self.frame_time_s,
         }
@@ -58,7 +67,13 @@ class Percept:
 MEMORY_PAD_M = 0.1  # the memory's voxel cube reaches this far beyond the arm's reach sphere
 
 # info keys without perception
-NO_PERCEPT_INFO = {"d_min_m": np.inf, "cartesian_distance_m": np.inf, "c_obstacle_cells_near": 0, "frame_time_s": np.nan}
+NO_PERCEPT_INFO = {
+    "d_min_m": np.inf,
+    "cartesian_distance_m": np.inf,
+    "seen_person_distance_m": np.inf,
+    "c_obstacle_cells_near": 0,
+    "frame_time_s": np.nan,
+}
 
 
 class SensingPipeline:
@@ -113,6 +128,7 @@ class SensingPipeline:
         self._arm_masks = [np.zeros(f.shape, dtype=bool) for f in blank]
         self._frame_q_rad = [np.zeros(3) for _ in blank]  # the arm's configuration in each camera's frame
         self._unknown_points = np.empty((0, 3))
+        self._person_points = np.empty((0, 3))  # the seen people's surface points (m)
         self._unknown_spacing_m = 0.0
         self.frame_time_s = 0.0  # capture time of the frames in use (the oldest camera's)
         # capture times of the frames in each camera's latency buffer (the oldest is delivered)
@@ -225,6 +241,7 @@ class SensingPipeline:
             gaps_m=self._distance_gaps_m() if self.cfg.body_model else None,
             memory_free=memory_free,
         )
+        self._person_points = seen_surface_points([c.model for c in self.cameras], self._person_m)
         return True
 
     def _remember(self, due: list[int], use_for_s: float):
@@ -324,6 +341,11 @@ class SensingPipeline:
         near = self.cobstacle.neighbourhood(q, self.cfg.neighbourhood_radius_rad, snap=True, with_d_min=False)
         caps = self.kin.moving_capsules(q)
         cart = distance_to_points(caps.p0[0], caps.p1[0], caps.radius_m, self._unknown_points, self._unknown_spacing_m)
+        seen = distance_to_points(caps.p0[0], caps.p1[0], caps.radius_m, self._person_points, 0.0)
         return Percept(
-            near=near, d_min_m=self.cobstacle.d_min_at(q), cartesian_distance_m=cart, frame_time_s=self.frame_time_s
+            near=near,
+            d_min_m=self.cobstacle.d_min_at(q),
+            cartesian_distance_m=cart,
+            frame_time_s=self.frame_time_s,
+            seen_person_distance_m=seen,
         )

@@ -261,7 +261,9 @@ class GroundTruthPerception:
         near = NeighbourhoodResult(cells=cells, in_obstacle=d <= self.cfg.margin_m, d_min_m=d)
         at_q = float(arm_people_distance_m(self.kin, q, self.people, self.max_range_m)[0])
         at_cell = float(self.distance_at_cells(np.array([cell]))[0])
-        return Percept(near=near, d_min_m=at_cell, cartesian_distance_m=at_q, frame_time_s=self.frame_time_s)
+        return Percept(
+            near=near, d_min_m=at_cell, cartesian_distance_m=at_q, frame_time_s=self.frame_time_s, seen_person_distance_m=at_q
+        )
 
 
 def make_perception(sim: PhysicsClient, cfg: EnvConfig, kin: ArmKinematics, people: People):
