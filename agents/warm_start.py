@@ -11,6 +11,13 @@ and return statistics, and the data is normalised with their final values. The l
 not trained; under gSDE the action noise also scales with the policy's features, so the
 summary reports the mean action std before and after. The teacher's env steps are not
 counted in the model's timesteps.
+
+With `dagger_rounds` > 0 the clone is then corrected on its own states (DAgger, Ross et
+al. 2011): each round the clone drives the envs for `dagger_steps` steps, the teacher
+labels every state it visits, and the policy is fitted again on all the data so far. A
+clone that copies a sharp rule (gain 0 only when stuck and clear of a seen person) drifts
+into states the teacher never visits; this is where it learns what the teacher would do
+there. The value targets of those rollouts are the clone's own returns.
 """
 
 from __future__ import annotations
@@ -26,11 +33,13 @@ from softarm_env.config import EnvConfig, Settings
 class WarmStartParams(Settings):
     """A teacher to clone before PPO fine-tunes ("" = no warm start)."""
 
-    teacher: str = ""  # a suite policy spec: escape[:<after s>[:<gain>]], baseline, ...
+    teacher: str = ""  # a suite policy spec: escape[:<after s>[:<gain>[:<clear m>]]], baseline, ...
     steps: int = Field(30_000, ge=100)  # env steps of the teacher's rollouts (all envs together)
-    epochs: int = Field(40, ge=1)
+    epochs: int = Field(40, ge=1)  # per fit (the first, and after each DAgger round)
     batch_size: int = Field(256, ge=8)
     learning_rate: float = Field(1e-3, gt=0.0)
+    dagger_rounds: int = Field(0, ge=0, le=20)  # rounds of the clone driving, the teacher labelling
+    dagger_steps: int = Field(10_000, ge=100)  # env steps per DAgger round (all envs together)
 
 
 @dataclass
@@ -68,20 +77,25 @@ def teacher_policy(spec: str, env_cfg: EnvConfig):
     return policy
 
 
-def collect(vec, teacher, steps: int) -> TeacherData:
+def collect(vec, teacher, steps: int, driver=None) -> TeacherData:
     """Run `teacher` (deterministic) in `vec`, a VecEnv, optionally a VecNormalize in
-    training mode whose statistics it updates, for `steps` env steps in all."""
+    training mode whose statistics it updates, for `steps` env steps in all. With `driver`
+    (an SB3 model, deterministic, on the observations as `vec` gives them), the driver's
+    actions are stepped and the teacher's are recorded as labels (DAgger)."""
     from tqdm import tqdm
 
     normalized = hasattr(vec, "get_original_obs")
     obs = vec.reset()
     n_envs = vec.num_envs
     seen, actions, rewards, ends, boot, boot_obs, successes = [], [], [], [], [], [], []
-    for _ in tqdm(range(max(steps // n_envs, 1)), desc="teacher rollouts", unit="step", unit_scale=n_envs):
+    desc = "teacher rollouts" if driver is None else "DAgger rollouts (the clone drives)"
+    for _ in tqdm(range(max(steps // n_envs, 1)), desc=desc, unit="step", unit_scale=n_envs):
         raw = vec.get_original_obs() if normalized else obs
         action = np.asarray(teacher.predict(raw, deterministic=True)[0], dtype=np.float32).reshape(n_envs, -1)
         seen.append(np.array(raw, copy=True))
         actions.append(action)
+        if driver is not None:
+            action = np.asarray(driver.predict(obs, deterministic=True)[0], dtype=np.float32).reshape(n_envs, -1)
         obs, reward, done, infos = vec.step(action)
         rewards.append(vec.get_original_reward() if normalized else reward)
         ends.append(np.array(done, dtype=bool))
@@ -109,6 +123,23 @@ def collect(vec, teacher, steps: int) -> TeacherData:
         n_envs=n_envs,
         episodes=len(successes),
         success_rate=float(np.mean(successes)) if successes else float("nan"),
+    )
+
+
+def concatenate(a: TeacherData, b: TeacherData) -> TeacherData:
+    """a's samples, then b's (both end with every env's return stopped, as collect leaves them)."""
+    if a.n_envs != b.n_envs:
+        raise ValueError(f"cannot join rollouts of {a.n_envs} and {b.n_envs} envs")
+    return TeacherData(
+        observations=np.concatenate([a.observations, b.observations]),
+        actions=np.concatenate([a.actions, b.actions]),
+        rewards=np.concatenate([a.rewards, b.rewards]),
+        ends=np.concatenate([a.ends, b.ends]),
+        boot=np.concatenate([a.boot, np.where(b.boot >= 0, b.boot + len(a.boot_observations), -1)]),
+        boot_observations=np.concatenate([a.boot_observations, b.boot_observations]),
+        n_envs=a.n_envs,
+        episodes=a.episodes + b.episodes,
+        success_rate=float("nan"),
     )
 
 
@@ -190,10 +221,26 @@ def warm_start(model, vec, env_cfg: EnvConfig, params: WarmStartParams, gamma: f
     teacher = teacher_policy(params.teacher, env_cfg)
     data = collect(vec, teacher, params.steps)
     errors = fit(model.policy, data, params, gamma, model.get_vec_normalize_env(), seed)
-    return {
+    summary = {
         "teacher": params.teacher,
         "teacher_steps": len(data.actions),
         "teacher_episodes": data.episodes,
         "teacher_success_rate": data.success_rate,
-        **errors,
+        "first_fit_action_mse": errors["action_mse"],
     }
+    rounds = []
+    for k in range(params.dagger_rounds):
+        own = collect(vec, teacher, params.dagger_steps, driver=model)
+        disagreement = float(np.mean((clone_actions(model, own) - own.actions) ** 2))
+        data = concatenate(data, own)
+        errors = fit(model.policy, data, params, gamma, model.get_vec_normalize_env(), seed + 1 + k)
+        rounds.append({"episodes": own.episodes, "success_rate": own.success_rate, "action_mse_before_fit": disagreement})
+    return {**summary, "dagger_rounds": rounds, "samples": len(data.actions), **errors}
+
+
+def clone_actions(model, data: TeacherData) -> np.ndarray:
+    """The model's deterministic actions (N, 6) on data's raw observations (normalised as
+    its VecNormalize, if any, now does)."""
+    vecnorm = model.get_vec_normalize_env()
+    obs = vecnorm.normalize_obs(data.observations) if vecnorm is not None else data.observations
+    return np.asarray(model.predict(obs, deterministic=True)[0], dtype=np.float32).reshape(len(obs), -1)

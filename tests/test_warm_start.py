@@ -9,7 +9,15 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from agents.training import load_train_config
-from agents.warm_start import TeacherData, WarmStartParams, collect, discounted_returns, fit, teacher_policy
+from agents.warm_start import (
+    TeacherData,
+    WarmStartParams,
+    collect,
+    concatenate,
+    discounted_returns,
+    fit,
+    teacher_policy,
+)
 from softarm_env.config import ConfigError, load_config
 
 
@@ -72,6 +80,44 @@ def test_collect_through_vecnormalize_keeps_raw_data_and_updates_the_statistics(
     assert vec.obs_rms.count > 10 and vec.ret_rms.count > 10  # the teacher's rollouts set the statistics
 
 
+class Driver:
+    """A stand-in student: always the action 0.5, which Countdown ignores."""
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=False):
+        assert deterministic
+        return np.full((len(obs), 6), 0.5, np.float32), state
+
+
+class Recording(Countdown):
+    actions: list = []
+
+    def step(self, action):
+        Recording.actions.append(np.array(action))
+        return super().step(action)
+
+
+def test_dagger_rollouts_step_the_drivers_actions_and_keep_the_teachers_labels():
+    Recording.actions = []
+    vec = DummyVecEnv([lambda: Recording(4)])
+    data = collect(vec, Teacher(), steps=6, driver=Driver())
+    np.testing.assert_array_equal(np.array(Recording.actions), np.full((6, 6), 0.5))  # the driver's actions ran
+    np.testing.assert_allclose(data.actions[:, 0], np.tanh(data.observations[:, 0] - 1.5), rtol=1e-6)  # labels
+
+
+def test_joined_rollouts_keep_each_parts_returns():
+    a = collect(DummyVecEnv([lambda: Countdown(4), lambda: Countdown(3, truncate=True)]), Teacher(), steps=10)
+    b = collect(DummyVecEnv([lambda: Countdown(3, truncate=True), lambda: Countdown(4)]), Teacher(), steps=8)
+    both = concatenate(a, b)
+    assert len(both.actions) == 18 and len(both.boot_observations) == len(a.boot_observations) + len(b.boot_observations)
+    values_a = np.arange(len(a.boot_observations)) + 10.0
+    values_b = np.arange(len(b.boot_observations)) + 20.0
+    returns = discounted_returns(both, both.rewards, np.concatenate([values_a, values_b]), gamma=0.5)
+    np.testing.assert_allclose(returns[:10], discounted_returns(a, a.rewards, values_a, gamma=0.5))
+    np.testing.assert_allclose(returns[10:], discounted_returns(b, b.rewards, values_b, gamma=0.5))
+    with pytest.raises(ValueError, match="1 and 2 envs"):
+        concatenate(collect(DummyVecEnv([lambda: Countdown(4)]), Teacher(), steps=4), a)
+
+
 def test_fit_clones_the_teachers_mean_and_its_returns():
     rng = np.random.default_rng(0)
     obs = rng.uniform(-2, 2, (2000, 2)).astype(np.float32)
@@ -118,13 +164,14 @@ def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
             "eval_per_named": 0,
             "eval_freq_steps": 10_000,
             "progress_bar": False,
-            "warm_start": {"steps": 400, "epochs": 3},
+            "warm_start": {"steps": 400, "epochs": 3, "dagger_rounds": 1, "dagger_steps": 200},
             "ppo": {"n_steps": 32, "batch_size": 32},
         },
     )
     train(cfg, tmp_path)
     summary = json.loads((tmp_path / "warm_start.json").read_text())
     assert summary["teacher"] == "escape:0.5:0:0.05" and summary["teacher_steps"] == 400
+    assert len(summary["dagger_rounds"]) == 1 and summary["samples"] == 600  # the clone's own 200 states added
     rows = (tmp_path / "eval.csv").read_text().splitlines()
     assert rows[1].endswith("baseline") and rows[2].startswith("0,")  # the clone, checked before PPO's first update
     assert len(rows) == 4 and rows[3].startswith("64,")  # and the fine-tuned end

@@ -6,7 +6,9 @@
 # checked at step 0 and is a candidate in model selection, so what PPO adds is visible.
 # The teacher lets go only while no person the cameras see is within 5 cm of the arm
 # (escape:0.5:0:0.05, picked on the validation split over escape and a 10 cm clearance:
-# docs/training.md), so its observation has the seen-person distance slot.
+# docs/training.md), so its observation has the seen-person distance slot. After the first
+# fit, two DAgger rounds: the clone drives, the teacher labels its states, and the policy
+# is fitted again on everything (a plain clone of this sharper rule drifted off it).
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -28,6 +30,8 @@ warm_start:
   epochs: 40
   batch_size: 256
   learning_rate: 0.001
+  dagger_rounds: 2
+  dagger_steps: 15000
 ppo:
   n_steps: 2048
   batch_size: 256
