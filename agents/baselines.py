@@ -100,7 +100,8 @@ class EscapePolicy(BaselinePolicy):
     (the distance falls 0.02 rad below its best so far: softarm_env.progress). With
     `clear_m` > 0 it lets go only while the arm is more than clear_m from every person the
     cameras see (`seen_person_distance_m`, not counting unseen space): it escapes from the
-    grey area and the shadows, not from a seen person. Needs an env with ESCAPE_OVERRIDES
+    grey area and the shadows, not from a seen person (an estimate from the frames in use,
+    not a safety bound: docs/training.md, "What the policy sees"). Needs an env with ESCAPE_OVERRIDES
     (residual mode), and with clear_m > 0 `observation.seen_person_distance`
     (escape_overrides(clear_m) gives both)."""
 

@@ -105,7 +105,7 @@ def load_policy(spec: str, env_cfg: EnvConfig):
     path = Path(spec)
     if path.suffix != ".zip" or not path.is_file():
         raise SystemExit(
-            f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, escape[:s[:gain]], random or an existing .zip"
+            f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, escape[:s[:gain[:clear m]]], random or an existing .zip"
         )
     try:
         return load_model(path), env_cfg

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydantic import Field
 
-from softarm_env.config import EnvConfig, Settings
+from softarm_env.config import EnvConfig, Settings, config_to_dict
 
 
 class WarmStartParams(Settings):
@@ -70,9 +70,18 @@ def teacher_policy(spec: str, env_cfg: EnvConfig):
     except SystemExit as exc:
         raise ValueError(f"warm_start.teacher: {exc}") from None
     if cfg != env_cfg:
+        theirs, ours = config_to_dict(cfg), config_to_dict(env_cfg)
+        differ = [
+            f"{part}.{key}: {ours[part].get(key)!r} in the run, {value!r} for the teacher"
+            for part in theirs
+            if isinstance(theirs[part], dict) and isinstance(ours.get(part), dict)
+            for key, value in theirs[part].items()
+            if ours[part].get(key) != value
+        ] or ["see the two configs"]
         raise ValueError(
-            f"warm_start.teacher {spec!r} runs in other env settings than the run's (escape, for example, needs "
-            "observation.progress_memory true and controller.residual_torque cforce_gain)"
+            f"warm_start.teacher {spec!r} runs in other env settings than the run's: {'; '.join(differ)} "
+            "(escape needs observation.progress_memory true and controller.residual_torque cforce_gain, "
+            "and with a clearance observation.seen_person_distance true)"
         )
     return policy
 

@@ -386,8 +386,9 @@ def test_hiding_the_floor_leaves_o_dm_unchanged(worlds):
 
 def test_seen_person_distance_tracks_the_hand_and_ignores_unseen_space(make_env):
     """The distance to the seen people's surfaces follows the true distance of an approaching
-    hand (frames one period old, depth noise), is never below the estimate that also counts
-    unseen space, and is the observation's last slot when asked for."""
+    hand (frames one period old, depth noise), is not below the estimate that also counts
+    unseen space in this scene (a hand within the arm's reach), and is the observation's last
+    slot when asked for."""
     config = {"people": {"scenario": "hand_approach_slow"}, "observation": {"seen_person_distance": True}}
     env = make_env(config=config)
     obs, info = env.reset(seed=0)

@@ -50,7 +50,9 @@ class Percept:
     d_min_m: float  # depth-space distance estimate at q's cell (m)
     cartesian_distance_m: float  # back-projected distance estimate (m)
     frame_time_s: float  # capture time of the frames in use (s; the oldest camera's), not their delivery
-    # distance (m) from the arm to the people's surfaces the cameras see, no unseen space (+inf: none seen)
+    # distance (m) from the arm to the people's surfaces the cameras see, no unseen space (+inf:
+    # none seen). An estimate, not a bound: the camera-facing side only, pixel samples (some
+    # cm apart at 2 m), frames as old as the C-obstacle's. The privileged source: the true distance.
     seen_person_distance_m: float = np.inf
 
     def info(self) -> dict:
