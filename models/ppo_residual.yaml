@@ -1,4 +1,4 @@
-# the exact env config of the shipped model's training run (runs/bc_s0/env.yaml, configs/train/gain_residual_bc.yaml seed 0): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
+# the exact env config of the shipped model's training run (runs/dagger_s1/env.yaml, configs/train/gain_residual_bc.yaml seed 1): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
@@ -320,4 +320,5 @@ observation:
   cforce_limit_nm: 100.0
   joint_angle_slack_rad: 0.2
   progress_memory: true
+  seen_person_distance: true
   info_level: minimal

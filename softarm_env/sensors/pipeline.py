@@ -129,8 +129,7 @@ class SensingPipeline:
         self._unknown_start_m = [f.copy() for f in blank]  # S per camera (m): where unseen space starts
         self._arm_masks = [np.zeros(f.shape, dtype=bool) for f in blank]
         self._frame_q_rad = [np.zeros(3) for _ in blank]  # the arm's configuration in each camera's frame
-        self._unknown_points = np.empty((0, 3))
-        self._person_points = np.empty((0, 3))  # the seen people's surface points (m)
+        self._unknown_points, self._person_points = np.empty((0, 3)), np.empty((0, 3))  # unseen; seen people (m)
         self._unknown_spacing_m = 0.0
         self.frame_time_s = 0.0  # capture time of the frames in use (the oldest camera's)
         # capture times of the frames in each camera's latency buffer (the oldest is delivered)
