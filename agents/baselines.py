@@ -89,7 +89,7 @@ def escape_overrides(clear_m: float = 0.0) -> dict:
     """The env settings EscapePolicy(clear_m=clear_m) runs in: ESCAPE_OVERRIDES, and with
     clear_m > 0 the seen-person distance slot it reads."""
     if clear_m > 0:
-        return {**ESCAPE_OVERRIDES, "observation": {"progress_memory": True, "seen_person_distance": True}}
+        return {**ESCAPE_OVERRIDES, "observation": {**ESCAPE_OVERRIDES["observation"], "seen_person_distance": True}}
     return ESCAPE_OVERRIDES
 
 

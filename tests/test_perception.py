@@ -300,6 +300,15 @@ def test_cache_rebuilds_corrupt_and_reuses_good(tmp_path, grid):
     assert not list(tmp_path.glob("*.tmp"))
 
 
+def true_arm_person_distance_m(base) -> float:
+    """pybullet's closest distance (m) from the arm's two links to any person's part."""
+    return min(
+        base.sim.closest_distance_m(base.robot.body.body_id, link, body, 3.0)
+        for link in (1, 2)
+        for body in base.people.body_ids
+    )
+
+
 @pytest.mark.parametrize("rules", [False, True])
 def test_env_reports_distances_below_the_true_one_as_a_hand_approaches(make_env, rules):
     """The Cartesian estimate never exceeds the true arm-to-person distance; with the
@@ -314,11 +323,7 @@ def test_env_reports_distances_below_the_true_one_as_a_hand_approaches(make_env,
     for step in range(150):  # the arm holds still-ish while the hand comes closer
         obs, *_, info = env.step(hold)
         if step % 25 == 0:
-            true = min(
-                base.sim.closest_distance_m(base.robot.body.body_id, link, body, 3.0)
-                for link in (1, 2)
-                for body in base.people.body_ids
-            )
+            true = true_arm_person_distance_m(base)
             assert info["cartesian_distance_m"] <= true + 0.02  # frames are one period old
     if not rules:
         assert info["cartesian_distance_m"] < first
@@ -400,11 +405,7 @@ def test_seen_person_distance_tracks_the_hand_and_ignores_unseen_space(make_env)
     for step in range(150):
         obs, *_, info = env.step(hold)
         if step % 25 == 24:
-            true = min(
-                base.sim.closest_distance_m(base.robot.body.body_id, link, body, 3.0)
-                for link in (1, 2)
-                for body in base.people.body_ids
-            )
+            true = true_arm_person_distance_m(base)
             assert info["seen_person_distance_m"] >= info["cartesian_distance_m"] - 1e-9
             assert abs(info["seen_person_distance_m"] - true) < 0.05
             seen.append(info["seen_person_distance_m"])
