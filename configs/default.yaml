@@ -298,6 +298,7 @@ controller:
   residual_fade_rad: 0.0
   residual_torque: additive
   cforce_in_torque: true
+  contact_latch_s: 0.0
   cforce:
     variant: md
     influence_radius_rad: 0.35

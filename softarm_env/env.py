@@ -22,7 +22,7 @@ from .config import ConfigSource, config_to_dict, load_config
 from .control import Command, baseline_from_config
 from .impact import ImpactMonitor
 from .observation import PROGRESS_STEP_RAD, BoundsContext, ObservationSpec, Readings, observation_space, slots_for
-from .progress import ProgressMemory
+from .progress import ContactLatch, ProgressMemory
 from .robot import SoftArmRobot
 from .sensors import NO_PERCEPT_INFO, Percept
 from .sim import PhysicsClient
@@ -83,6 +83,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.observation_space = observation_space(self.obs_spec, cfg, self.perception is not None, self.max_range_m)
 
         self._steps, self._time_s, self._distance = 0, 0.0, 0.0
+        self.contact_latch = ContactLatch(cfg.controller.contact_latch_s, self.dt)
         self._percept: Percept | None = None
         self._base = Command(np.zeros(3), np.ones(3), np.zeros(3))
         self._base_action = np.zeros(self.action_space.shape)
@@ -137,6 +138,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         if self.perception is not None:
             self.perception.reset(self.np_random)
         self.impact.reset()
+        self.contact_latch.reset()
         self.base_controller.reset()
         self._perceive_and_plan()
         self._needs_reset = False
@@ -155,7 +157,11 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step()")
         base_action, base = self._base_action, self._base
-        command = self.codec.mix(base_action, self.codec.check(action), self._distance, base.cforce_nm, base.torque_nm)
+        action = self.codec.check(action)
+        if self.contact_latch.latched:  # the baseline's command for the rest of the episode
+            command = base_action.copy()
+        else:
+            command = self.codec.mix(base_action, action, self._distance, base.cforce_nm, base.torque_nm)
         alloc = self.robot.command(*self.codec.decode(command))
         people = self.people if self.people.moving else None
         if people is not None:
@@ -165,6 +171,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         )
         touched = self.impact.step_peak_by_body_n
         impact = self.impact.end_step()
+        self.contact_latch.update(impact["peak_contact_force_n"] > 0.0)
         if self.people.moving:
             self.people.feel(self._time_s, touched)
         self._steps += 1
@@ -192,7 +199,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             info["truncation_reason"] = reason
         if terminated or reason is not None:
             info["episode_impact"] = self.impact.episode.as_dict()
-            info["people_withdrawals"] = self.people.withdrawals
+            info["people_withdrawals"], info["contact_latched"] = self.people.withdrawals, self.contact_latch.latched
         if self.render_mode == "human":
             self.render()
         return self._observation(), float(sum(terms.values())), terminated, reason is not None, info

@@ -1,5 +1,6 @@
-"""Progress memory of one episode: how the joint-space distance to the target evolved, for
-the observation's progress slots (`observation.progress_memory`)."""
+"""What one episode remembers: how the joint-space distance to the target evolved, for the
+observation's progress slots (`observation.progress_memory`), and whether the arm has come
+to rest against something (`controller.contact_latch_s`)."""
 
 from __future__ import annotations
 
@@ -50,3 +51,23 @@ class ProgressMemory:
     @property
     def time_since_progress_s(self) -> float:
         return self._since_s
+
+
+class ContactLatch:
+    """Latches once the arm has been in contact for latch_s (s) without a break, counted in
+    whole control steps of dt_s (latch_s 0: never latches)."""
+
+    def __init__(self, latch_s: float, dt_s: float) -> None:
+        if not latch_s >= 0 or dt_s <= 0:
+            raise ValueError(f"ContactLatch needs latch_s >= 0 and dt_s > 0; got {latch_s}, {dt_s}")
+        self.latch_steps = max(1, round(latch_s / dt_s)) if latch_s > 0 else 0
+        self.reset()
+
+    def reset(self) -> None:
+        self._run, self.latched = 0, False
+
+    def update(self, in_contact: bool) -> None:
+        """One control step later; in_contact: whether the arm touched anything during it."""
+        self._run = self._run + 1 if in_contact else 0
+        if self.latch_steps and self._run >= self.latch_steps:
+            self.latched = True

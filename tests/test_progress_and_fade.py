@@ -148,3 +148,24 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     with pytest.raises(ValueError, match="seen_person_distance"):
         EscapePolicy(without_slot, clear_m=0.2)
     without_slot.close()
+
+
+def test_contact_latch_needs_an_unbroken_contact():
+    from softarm_env.progress import ContactLatch
+
+    latch = ContactLatch(latch_s=0.03, dt_s=0.01)  # three steps
+    for touched in (True, True, False, True, True):
+        latch.update(touched)
+    assert not latch.latched  # the break restarted the count
+    latch.update(True)
+    assert latch.latched
+    latch.update(False)
+    assert latch.latched  # for the rest of the episode
+    latch.reset()
+    assert not latch.latched
+    never = ContactLatch(latch_s=0.0, dt_s=0.01)
+    for _ in range(100):
+        never.update(True)
+    assert not never.latched
+    with pytest.raises(ValueError, match="latch_s"):
+        ContactLatch(latch_s=-1.0, dt_s=0.01)
