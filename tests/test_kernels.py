@@ -400,6 +400,31 @@ def test_ray_capsule_intervals_match_their_reference(caps, origin, dirs, along_t
 
 
 @settings(max_examples=60, deadline=None)
+@given(
+    arrays(np.float64, st.tuples(st.integers(0, 30), st.just(3)), elements=st.floats(-3.0, 3.0)),
+    st.sampled_from([(2.0, 0.0, 1.2), (0.0, -1.5, 0.8)]),
+)
+def test_depths_and_pixels_match_their_reference(points, position):
+    from softarm_env.perception.camera_model import PinholeCamera
+
+    cam = PinholeCamera(position, (0.3, 0.0, 0.5), (0.0, 0.0, 1.0), 60.0, 16, 12, 0.05, 4.0)
+    forward, right, up = cam.axes()
+    tan_v = cam.tan_half_fov
+    args = (points, np.array(position), forward, right, up, tan_v * cam.aspect, tan_v, 16, 12, 0.05)
+    depth, pix = kernels.depths_and_pixels(*args)
+    want_depth, want_pix = kernels.depths_and_pixels_reference(*args)
+    np.testing.assert_allclose(depth, want_depth, **TOL)
+    # the pixel may differ only where a point's image lies on a pixel border (to rounding)
+    rel = points - np.array(position)
+    row, col = kernels.image_coords_reference(rel @ forward, rel @ right, rel @ up, tan_v * cam.aspect, tan_v, 16, 12)
+    with np.errstate(invalid="ignore"):
+        border = (np.abs(np.abs(row % 1.0) - 0.5) < 1e-9) | (np.abs(np.abs(col % 1.0) - 0.5) < 1e-9)
+    assert np.array_equal(pix[~border], want_pix[~border])
+    got = cam.pixel_of(points)  # what the camera model answers
+    assert np.array_equal(got[1], pix) and np.array_equal(got[0], depth)
+
+
+@settings(max_examples=60, deadline=None)
 @given(st.integers(0, 8).flatmap(lambda n: st.tuples(*[arrays(np.float64, n, elements=finite_or_not)] * 3)))
 def test_image_coords_and_pixels_match_their_references(components):
     depth, right, up = components

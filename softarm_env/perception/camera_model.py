@@ -16,7 +16,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .kernels import image_coords, pixels_of
+from .kernels import depths_and_pixels, image_coords
 
 
 @dataclass(frozen=True)
@@ -95,9 +95,26 @@ class PinholeCamera:
     def pixel_of(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Depth (N,) of points (N, 3) and the flat index (N,) of the pixel each falls in,
         -1 outside the image or in front of the near plane."""
-        depth, right, up = self.view_components(points_m)
+        forward, right, up = self.axes()
         tan_v = self.tan_half_fov
-        return depth, pixels_of(depth, right, up, tan_v * self.aspect, tan_v, self.width_px, self.height_px, self.near_m)
+        return depths_and_pixels(
+            np.ascontiguousarray(points_m, dtype=np.float64).reshape(-1, 3),
+            self._origin,
+            forward,
+            right,
+            up,
+            tan_v * self.aspect,
+            tan_v,
+            self.width_px,
+            self.height_px,
+            self.near_m,
+        )
+
+    @cached_property
+    def _origin(self) -> np.ndarray:
+        origin = np.asarray(self.position_m, dtype=np.float64)
+        origin.setflags(write=False)
+        return origin
 
     def pixel_footprint_m(self, depth_m: float) -> float:
         """Side of one pixel's footprint at a given depth (m)."""

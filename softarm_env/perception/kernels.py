@@ -220,6 +220,39 @@ def pixels_of(
 
 
 @compiled
+def depths_and_pixels(
+    points: np.ndarray,
+    origin: np.ndarray,
+    forward: np.ndarray,
+    right: np.ndarray,
+    up: np.ndarray,
+    x_scale: float,
+    y_scale: float,
+    width_px: int,
+    height_px: int,
+    near_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """z-depth (N,) in m of world points (N, 3) seen from `origin` along the camera's unit
+    axes, and the flat index (N,) of the pixel each falls in (as pixels_of; -1 outside the
+    image or in front of the near plane): the view components and pixels_of in one pass."""
+    n = points.shape[0]
+    depth = np.empty(n)
+    out = np.full(n, -1, dtype=np.int64)
+    for i in range(n):
+        dx, dy, dz = points[i, 0] - origin[0], points[i, 1] - origin[1], points[i, 2] - origin[2]
+        d = dx * forward[0] + dy * forward[1] + dz * forward[2]
+        depth[i] = d
+        if d > near_m:
+            r_comp = dx * right[0] + dy * right[1] + dz * right[2]
+            u_comp = dx * up[0] + dy * up[1] + dz * up[2]
+            row, col = _row_col(d, r_comp, u_comp, x_scale, y_scale, width_px, height_px)
+            r, c = np.rint(row), np.rint(col)
+            if r >= 0 and r < height_px and c >= 0 and c < width_px:
+                out[i] = np.int64(r) * width_px + np.int64(c)
+    return depth, out
+
+
+@compiled
 def ray_samples(
     origin: np.ndarray, dirs: np.ndarray, t0: np.ndarray, t_end: np.ndarray, fractions: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -539,6 +572,23 @@ def pixels_of_reference(
     with np.errstate(invalid="ignore"):
         inside = (depth > near_m) & (r >= 0) & (r < height_px) & (c >= 0) & (c < width_px)
     return np.where(inside, np.where(inside, r, 0) * width_px + np.where(inside, c, 0), -1).astype(np.int64)
+
+
+def depths_and_pixels_reference(
+    points: np.ndarray,
+    origin: np.ndarray,
+    forward: np.ndarray,
+    right: np.ndarray,
+    up: np.ndarray,
+    x_scale: float,
+    y_scale: float,
+    width_px: int,
+    height_px: int,
+    near_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    rel = points - origin
+    depth = rel @ forward
+    return depth, pixels_of_reference(depth, rel @ right, rel @ up, x_scale, y_scale, width_px, height_px, near_m)
 
 
 def ray_samples_reference(
