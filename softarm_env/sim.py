@@ -244,7 +244,11 @@ class PhysicsClient:
         return min((p[8] for p in points), default=max_distance_m)
 
     def set_base_pose(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:
-        """Move a body's base (the lists are kept, for the primitive scene: do not modify them)."""
+        """Move a static body's base (the lists are kept, for the primitive scene: do not
+        modify them). A body already at exactly this pose is left alone: a static body does
+        not move by itself, so pybullet is not called and the scene stays as it was."""
+        if self._poses.get(body) == (position_m, quaternion_xyzw):
+            return
         self._reset_base(body, position_m, quaternion_xyzw)
         self._poses[body] = (position_m, quaternion_xyzw)
         self._scene_version += 1

@@ -163,6 +163,26 @@ def test_the_sim_records_static_bodies_and_poses_for_the_scene():
         sim.close()
 
 
+def test_a_static_body_posed_where_it_is_is_left_alone():
+    sim = PhysicsClient(0.001, 9.81, 10)
+    try:
+        ball = sim.create_static_body(Primitive("sphere", radius_m=0.1), (0.1, 0.2, 0.3), (1, 1, 1, 1), 1e4, 10.0, 0.5)
+        calls = []
+        reset = sim._reset_base
+        sim._reset_base = lambda *args: (calls.append(args), reset(*args))
+        pose = ([0.4, 0.5, 0.6], [0.0, 0.0, 0.0, 1.0])
+        sim.set_base_pose(ball, *pose)
+        scene = sim.primitive_scene()
+        sim.set_base_pose(ball, [0.4, 0.5, 0.6], [0.0, 0.0, 0.0, 1.0])  # the same pose again
+        assert len(calls) == 1 and sim.primitive_scene() is scene  # no pybullet call, the scene kept
+        sim.set_base_pose(ball, [0.4, 0.5, 0.7], [0.0, 0.0, 0.0, 1.0])
+        assert len(calls) == 2 and sim.primitive_scene().centres_m[0].tolist() == [0.4, 0.5, 0.7]
+        position, _ = sim.client.getBasePositionAndOrientation(ball)
+        assert np.allclose(position, [0.4, 0.5, 0.7])
+    finally:
+        sim.close()
+
+
 def test_the_env_uses_the_configured_renderer():
     for name in ("analytic", "tiny_renderer"):
         env = gym.make("SoftArmHRC-v0", config={"perception": {"renderer": name}})
