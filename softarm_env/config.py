@@ -341,10 +341,10 @@ class ControllerConfig(Settings):
     # False: the C-force only feeds the stiffness law (CF-VST) and is not added to the
     # torque -- the paper's VST crash tests, where the arm is meant to hit.
     cforce_in_torque: bool = True
-    # > 0: once the arm has been in contact for this long without a break (s, whole control
-    # steps), the baseline's command replaces the action for the rest of the episode: a
-    # policy that has come to rest against someone hands back to the baseline (0: never).
-    # The baseline itself is unchanged by it.
+    # > 0: once the arm has been in contact with anything for this long without a break (s,
+    # whole control steps), the baseline's command replaces the action for the rest of the
+    # episode: a policy that has come to rest against someone hands back to the baseline
+    # (0: never). The baseline policy's own episodes are unchanged by it.
     contact_latch_s: float = Field(0.0, ge=0.0, le=1e3)
     cforce: CForceConfig = CForceConfig()
     stiffness: StiffnessConfig = StiffnessConfig()

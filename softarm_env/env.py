@@ -158,8 +158,8 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             raise gym.error.ResetNeeded("call reset() before step()")
         base_action, base = self._base_action, self._base
         action = self.codec.check(action)
-        if self.contact_latch.latched:  # the baseline's command for the rest of the episode
-            command = base_action.copy()
+        if self.contact_latch.latched:  # the baseline's command (absolute: as BaselinePolicy sends it, float32)
+            command = base_action.copy() if self.codec.residual else self.codec.check(base_action.astype(np.float32))
         else:
             command = self.codec.mix(base_action, action, self._distance, base.cforce_nm, base.torque_nm)
         alloc = self.robot.command(*self.codec.decode(command))

@@ -4,6 +4,7 @@ to rest against something (`controller.contact_latch_s`)."""
 
 from __future__ import annotations
 
+import math
 from collections import deque
 
 
@@ -54,13 +55,14 @@ class ProgressMemory:
 
 
 class ContactLatch:
-    """Latches once the arm has been in contact for latch_s (s) without a break, counted in
-    whole control steps of dt_s (latch_s 0: never latches)."""
+    """Latches once the arm has been in contact for at least latch_s (s) without a break,
+    counted in whole control steps of dt_s (ceil(latch_s / dt_s), to rounding; latch_s 0:
+    never latches)."""
 
     def __init__(self, latch_s: float, dt_s: float) -> None:
-        if not latch_s >= 0 or dt_s <= 0:
-            raise ValueError(f"ContactLatch needs latch_s >= 0 and dt_s > 0; got {latch_s}, {dt_s}")
-        self.latch_steps = max(1, round(latch_s / dt_s)) if latch_s > 0 else 0
+        if not (math.isfinite(latch_s) and latch_s >= 0) or not (math.isfinite(dt_s) and dt_s > 0):
+            raise ValueError(f"ContactLatch needs a finite latch_s >= 0 and dt_s > 0; got {latch_s}, {dt_s}")
+        self.latch_steps = max(1, math.ceil(latch_s / dt_s - 1e-9)) if latch_s > 0 else 0
         self.reset()
 
     def reset(self) -> None:

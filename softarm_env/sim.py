@@ -244,9 +244,10 @@ class PhysicsClient:
         return min((p[8] for p in points), default=max_distance_m)
 
     def set_base_pose(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:
-        """Move a static body's base (the lists are kept, for the primitive scene: do not
-        modify them). A body already at exactly this pose is left alone: a static body does
-        not move by itself, so pybullet is not called and the scene stays as it was."""
+        """Move a static body's base (position (3,) m, quaternion (4,) xyzw; copied as lists
+        for the primitive scene). A body already at exactly this pose is left alone: a static
+        body does not move by itself, so pybullet is not called and the scene stays as it was."""
+        position_m, quaternion_xyzw = list(position_m), list(quaternion_xyzw)
         if self._poses.get(body) == (position_m, quaternion_xyzw):
             return
         self._reset_base(body, position_m, quaternion_xyzw)

@@ -257,38 +257,55 @@ def test_sb3_ppo_trains_on_the_residual_env(make_env):
     assert actions.shape == (2, 6) and np.all(np.abs(actions) <= 1.0)
 
 
-def _latch_episode(make_env, latch_s, policy_action=None):
-    """The arm lowered onto a clamped hand without C-force; ([(obs, info)] per step, final
-    info) of an episode whose actions are the baseline's (None) or a constant residual."""
+def _latch_env(make_env, latch_s, mode="residual", controller=None, cforce="none"):
+    """The arm lowered onto a clamped hand (no withdrawal) with the contact latch at latch_s."""
     cfg = merge(
-        scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 2.0, hold=True, cforce="none", stiffness="cf_vsta"),
-        {"controller": {"contact_latch_s": latch_s}},
+        scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 2.0, mode, True, cforce, "cf_vsta"),
+        {"controller": {"contact_latch_s": latch_s, **(controller or {})}},
     )
-    env = make_env(config=cfg)
+    return make_env(config=cfg)
+
+
+def _episode(env, action=None):
+    """[(obs, info)] per step of an episode of the baseline (action None) or a constant action."""
     obs, _ = env.reset(seed=0)
-    infos = []
+    steps = []
     while True:
-        action = BaselinePolicy(env).predict(obs)[0] if policy_action is None else policy_action
-        obs, _, terminated, truncated, info = env.step(action)
-        infos.append((obs, info))
+        obs, _, terminated, truncated, info = env.step(BaselinePolicy(env).predict(obs)[0] if action is None else action)
+        steps.append((obs, info))
         if terminated or truncated:
-            return infos, info
+            return steps
 
 
-def test_contact_latch_hands_back_to_the_baseline_and_leaves_the_baseline_alone(make_env):
+def test_contact_latch_hands_back_to_the_baseline_until_the_next_reset(make_env):
+    env = _latch_env(make_env, 0.05)
     push = np.array([0, 0, 0, -0.5, -0.5, -0.5], dtype=np.float32)  # softer: it still lowers onto the hand
-    infos, last = _latch_episode(make_env, 0.05, push)
-    assert last["contact_latched"]
-    contact = np.array([i["peak_contact_force_n"] > 0 for _, i in infos])
+    steps = _episode(env, push)
+    assert steps[-1][1]["contact_latched"]
+    contact = np.array([i["peak_contact_force_n"] > 0 for _, i in steps])
     # the first step ending five unbroken steps of contact (0.05 s); the next one is the baseline's
     latched_from = 1 + next(k for k in range(4, len(contact)) if contact[k - 4 : k + 1].all())
     assert contact[:latched_from].sum() > 5  # a broken contact came first and did not latch
-    for k, (_, info) in enumerate(infos):
+    for k, (_, info) in enumerate(steps):
         same = np.array_equal(info["final_action"], info["base_action"])
         assert same == (k >= latched_from), k  # the residual acts until the latch, then never
-    # the baseline's zero residual is what the latch gives: its episode does not change
-    base, base_last = _latch_episode(make_env, 0.0)
-    latched, latched_last = _latch_episode(make_env, 0.05)
-    assert latched_last["contact_latched"] and not base_last["contact_latched"]
-    assert len(base) == len(latched)
-    assert all(np.array_equal(a[0], b[0]) for a, b in zip(base, latched))
+    env.reset(seed=0)  # a new episode: the residual acts again
+    _, _, _, _, info = env.step(push)
+    assert not np.array_equal(info["final_action"], info["base_action"])
+
+
+@pytest.mark.parametrize(
+    "mode, controller, cforce",
+    [
+        ("residual", None, "none"),
+        ("residual", {"residual_torque": "cforce_gain", "residual_fade_rad": 0.2}, "md"),
+        ("absolute", None, "none"),
+    ],
+)
+def test_contact_latch_leaves_the_baseline_policy_alone(make_env, mode, controller, cforce):
+    """The baseline's episode with the latch is the one without it, step for step."""
+    without = _episode(_latch_env(make_env, 0.0, mode, controller, cforce))
+    latched = _episode(_latch_env(make_env, 0.05, mode, controller, cforce))
+    assert latched[-1][1]["contact_latched"] and not without[-1][1]["contact_latched"]
+    assert len(without) == len(latched)
+    assert all(np.array_equal(a[0], b[0]) for a, b in zip(without, latched))

@@ -422,6 +422,8 @@ def test_depths_and_pixels_match_their_reference(points, position):
     assert np.array_equal(pix[~border], want_pix[~border])
     got = cam.pixel_of(points)  # what the camera model answers
     assert np.array_equal(got[1], pix) and np.array_equal(got[0], depth)
+    with pytest.raises(ValueError, match=r"\(N, 3\)"):
+        cam.pixel_of(np.zeros((len(points) + 1, 2)))  # not points in 3-D: refused, not read as some
 
 
 @settings(max_examples=60, deadline=None)

@@ -167,5 +167,8 @@ def test_contact_latch_needs_an_unbroken_contact():
     for _ in range(100):
         never.update(True)
     assert not never.latched
-    with pytest.raises(ValueError, match="latch_s"):
-        ContactLatch(latch_s=-1.0, dt_s=0.01)
+    assert ContactLatch(latch_s=0.3, dt_s=0.01).latch_steps == 30  # 0.3 / 0.01 rounds below 30
+    assert ContactLatch(latch_s=0.025, dt_s=0.01).latch_steps == 3  # at least latch_s
+    for bad in ({"latch_s": -1.0, "dt_s": 0.01}, {"latch_s": np.inf, "dt_s": 0.01}, {"latch_s": 0.1, "dt_s": 0.0}):
+        with pytest.raises(ValueError, match="latch_s"):
+            ContactLatch(**bad)

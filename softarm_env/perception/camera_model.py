@@ -95,10 +95,13 @@ class PinholeCamera:
     def pixel_of(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Depth (N,) of points (N, 3) and the flat index (N,) of the pixel each falls in,
         -1 outside the image or in front of the near plane."""
+        points = np.ascontiguousarray(points_m, dtype=np.float64)
+        if points.ndim != 2 or points.shape[1] != 3:
+            raise ValueError(f"pixel_of needs points of shape (N, 3), got {points.shape}")
         forward, right, up = self.axes()
         tan_v = self.tan_half_fov
         return depths_and_pixels(
-            np.ascontiguousarray(points_m, dtype=np.float64).reshape(-1, 3),
+            points,
             self._origin,
             forward,
             right,
@@ -112,7 +115,7 @@ class PinholeCamera:
 
     @cached_property
     def _origin(self) -> np.ndarray:
-        origin = np.asarray(self.position_m, dtype=np.float64)
+        origin = np.array(self.position_m, dtype=np.float64)  # a copy: read-only, the caller's untouched
         origin.setflags(write=False)
         return origin
 
