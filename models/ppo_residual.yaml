@@ -1,4 +1,4 @@
-# the exact env config of the shipped model's training run (runs/dagger_s1/env.yaml, configs/train/gain_residual_bc.yaml seed 1): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
+# the env config of the shipped model's training run (runs/dagger_s1/env.yaml, configs/train/gain_residual_bc.yaml seed 1) plus controller.contact_latch_s: 0.3, the contact latch added after training (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
@@ -295,6 +295,7 @@ controller:
   residual_fade_rad: 0.0
   residual_torque: cforce_gain
   cforce_in_torque: true
+  contact_latch_s: 0.3
   cforce:
     variant: md
     influence_radius_rad: 0.35

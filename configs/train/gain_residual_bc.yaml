@@ -9,6 +9,9 @@
 # docs/training.md), so its observation has the seen-person distance slot. After the first
 # fit, two DAgger rounds: the clone drives, the teacher labels its states, and the policy
 # is fitted again on everything (a plain clone of this sharper rule drifted off it).
+# The env hands back to the baseline once the arm has been in contact for 0.3 s without a
+# break (controller.contact_latch_s, chosen on the validation split; the shipped model was
+# trained before it came and is run with it).
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -17,7 +20,7 @@ vec_env: dummy
 env:
   people: {scenario: random}
   observation: {info_level: minimal, progress_memory: true, seen_person_distance: true}
-  controller: {residual_torque: cforce_gain}
+  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3}
 eval_freq_steps: 25000
 eval_episodes: 30
 eval_per_named: 1
