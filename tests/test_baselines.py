@@ -257,10 +257,11 @@ def test_sb3_ppo_trains_on_the_residual_env(make_env):
     assert actions.shape == (2, 6) and np.all(np.abs(actions) <= 1.0)
 
 
-def _latch_env(make_env, latch_s, mode="residual", controller=None, cforce="none"):
-    """The arm lowered onto a clamped hand (no withdrawal) with the contact latch at latch_s."""
+def _latch_env(make_env, latch_s, mode="residual", controller=None, cforce="none", seconds=1.0):
+    """The arm lowered onto a clamped hand (no withdrawal) with the contact latch at latch_s
+    (without C-force it touches at 0.57 s and latches at 0.05 s by 0.76 s; with MD by 1.47 s)."""
     cfg = merge(
-        scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 2.0, mode, True, cforce, "cf_vsta"),
+        scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], seconds, mode, True, cforce, "cf_vsta"),
         {"controller": {"contact_latch_s": latch_s, **(controller or {})}},
     )
     return make_env(config=cfg)
@@ -295,17 +296,17 @@ def test_contact_latch_hands_back_to_the_baseline_until_the_next_reset(make_env)
 
 
 @pytest.mark.parametrize(
-    "mode, controller, cforce",
+    "mode, controller, cforce, seconds",
     [
-        ("residual", None, "none"),
-        ("residual", {"residual_torque": "cforce_gain", "residual_fade_rad": 0.2}, "md"),
-        ("absolute", None, "none"),
+        ("residual", None, "none", 1.0),
+        ("residual", {"residual_torque": "cforce_gain", "residual_fade_rad": 0.2}, "md", 1.6),
+        ("absolute", None, "none", 1.0),
     ],
 )
-def test_contact_latch_leaves_the_baseline_policy_alone(make_env, mode, controller, cforce):
+def test_contact_latch_leaves_the_baseline_policy_alone(make_env, mode, controller, cforce, seconds):
     """The baseline's episode with the latch is the one without it, step for step."""
-    without = _episode(_latch_env(make_env, 0.0, mode, controller, cforce))
-    latched = _episode(_latch_env(make_env, 0.05, mode, controller, cforce))
+    without = _episode(_latch_env(make_env, 0.0, mode, controller, cforce, seconds))
+    latched = _episode(_latch_env(make_env, 0.05, mode, controller, cforce, seconds))
     assert latched[-1][1]["contact_latched"] and not without[-1][1]["contact_latched"]
     assert len(without) == len(latched)
     assert all(np.array_equal(a[0], b[0]) for a, b in zip(without, latched))
