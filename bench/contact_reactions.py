@@ -51,14 +51,20 @@ def external_torque_nm(env) -> np.ndarray:
     u = env.unwrapped
     cid, arm = u.sim.client._client, u.robot.body.body_id
     tau = np.zeros(3)
-    for c in pb.getContactPoints(bodyA=arm, physicsClientId=cid):
+    contacts = pb.getContactPoints(bodyA=arm, physicsClientId=cid)
+    if not contacts:
+        return tau
+    axes, origins = [], []  # each joint's axis and origin in the world frame, once per call
+    for j in range(3):
+        state = pb.getLinkState(arm, j, computeForwardKinematics=True, physicsClientId=cid)
+        rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        axes.append(rotation @ np.array(pb.getJointInfo(arm, j, physicsClientId=cid)[13]))
+        origins.append(np.array(state[4]))
+    for c in contacts:
         link, point = c[3], np.array(c[5])
         force = c[9] * np.array(c[7]) + c[10] * np.array(c[11]) + c[12] * np.array(c[13])
         for j in range(min(link + 1, 3)):
-            axis_local = pb.getJointInfo(arm, j, physicsClientId=cid)[13]
-            state = pb.getLinkState(arm, j, computeForwardKinematics=True, physicsClientId=cid)
-            rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-            tau[j] += np.cross(rotation @ np.array(axis_local), point - np.array(state[4])) @ force
+            tau[j] += np.cross(axes[j], point - origins[j]) @ force
     return tau
 
 

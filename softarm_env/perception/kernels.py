@@ -197,6 +197,21 @@ def image_coords(
 
 
 @compiled
+def _pixel_index(
+    depth: float, right: float, up: float, x_scale: float, y_scale: float, width_px: int, height_px: int, near_m: float
+) -> int:
+    """Flat index of the pixel nearest (half to even) to a point's image, -1 outside the
+    image or in front of the near plane."""
+    if not depth > near_m:
+        return -1
+    row, col = _row_col(depth, right, up, x_scale, y_scale, width_px, height_px)
+    r, c = np.rint(row), np.rint(col)
+    if r >= 0 and r < height_px and c >= 0 and c < width_px:
+        return np.int64(r) * width_px + np.int64(c)
+    return -1
+
+
+@compiled
 def pixels_of(
     depth: np.ndarray,
     right: np.ndarray,
@@ -209,13 +224,9 @@ def pixels_of(
 ) -> np.ndarray:
     """Flat index (N,) of the pixel nearest (half to even) to each point's image (as
     image_coords), -1 outside the image or in front of the near plane."""
-    out = np.full(depth.shape[0], -1, dtype=np.int64)
+    out = np.empty(depth.shape[0], dtype=np.int64)
     for i in range(depth.shape[0]):
-        if depth[i] > near_m:
-            row, col = _row_col(depth[i], right[i], up[i], x_scale, y_scale, width_px, height_px)
-            r, c = np.rint(row), np.rint(col)
-            if r >= 0 and r < height_px and c >= 0 and c < width_px:
-                out[i] = np.int64(r) * width_px + np.int64(c)
+        out[i] = _pixel_index(depth[i], right[i], up[i], x_scale, y_scale, width_px, height_px, near_m)
     return out
 
 
@@ -237,18 +248,14 @@ def depths_and_pixels(
     image or in front of the near plane): the view components and pixels_of in one pass."""
     n = points.shape[0]
     depth = np.empty(n)
-    out = np.full(n, -1, dtype=np.int64)
+    out = np.empty(n, dtype=np.int64)
     for i in range(n):
         dx, dy, dz = points[i, 0] - origin[0], points[i, 1] - origin[1], points[i, 2] - origin[2]
         d = dx * forward[0] + dy * forward[1] + dz * forward[2]
         depth[i] = d
-        if d > near_m:
-            r_comp = dx * right[0] + dy * right[1] + dz * right[2]
-            u_comp = dx * up[0] + dy * up[1] + dz * up[2]
-            row, col = _row_col(d, r_comp, u_comp, x_scale, y_scale, width_px, height_px)
-            r, c = np.rint(row), np.rint(col)
-            if r >= 0 and r < height_px and c >= 0 and c < width_px:
-                out[i] = np.int64(r) * width_px + np.int64(c)
+        r_comp = dx * right[0] + dy * right[1] + dz * right[2]
+        u_comp = dx * up[0] + dy * up[1] + dz * up[2]
+        out[i] = _pixel_index(d, r_comp, u_comp, x_scale, y_scale, width_px, height_px, near_m)
     return depth, out
 
 
