@@ -19,9 +19,10 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from softarm_env.action import action_size
 from softarm_env.config import EnvConfig, load_config
 from softarm_env.control.stiffness import preset_fields
-from softarm_env.names import CFORCE_VARIANTS, N_ACTIONS, STIFFNESS_PRESETS
+from softarm_env.names import CFORCE_VARIANTS, STIFFNESS_PRESETS
 from softarm_env.observation import obs_slices
 
 
@@ -64,15 +65,16 @@ class BaselinePolicy:
     def __init__(self, env: Any) -> None:
         cfg = _config_of(env)
         self.action_mode = cfg.controller.action_mode
+        self.n_actions = action_size(cfg)  # 7 with the reflex entry, which the baseline leaves at 0
         self.base_slice = obs_slices()["base_action"]
         c = cfg.controller
         self.name = f"{c.cforce.variant}+{c.stiffness.policy}[{c.stiffness.min_fraction:g}-{c.stiffness.max_fraction:g}]"
 
     def action(self, observation: Any) -> np.ndarray:
-        """The action(s) (..., 6) for observation(s) (..., D) or a Dict observation."""
+        """The action(s) (..., 6 or 7) for observation(s) (..., D) or a Dict observation."""
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
         if self.action_mode == "residual":
-            return np.zeros(state.shape[:-1] + (N_ACTIONS,), dtype=np.float32)
+            return np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)
         return state[..., self.base_slice].astype(np.float32)
 
     def predict(
@@ -101,7 +103,9 @@ class EscapePolicy(BaselinePolicy):
     `clear_m` > 0 it lets go only while the arm is more than clear_m from every person the
     cameras see (`seen_person_distance_m`, not counting unseen space): it escapes from the
     grey area and the shadows, not from a seen person (an estimate from the frames in use,
-    not a safety bound: docs/training.md, "What the policy sees"). Needs an env with ESCAPE_OVERRIDES
+    not a safety bound: docs/training.md, "What the policy sees"). In an env with the reflex
+    entry (controller.residual_reflex_gain > 0) it always sets it to 1: it yields to any
+    contact at the configured gain. Needs an env with ESCAPE_OVERRIDES
     (residual mode), and with clear_m > 0 `observation.seen_person_distance`
     (escape_overrides(clear_m) gives both)."""
 
@@ -121,7 +125,7 @@ class EscapePolicy(BaselinePolicy):
                 "(escape_overrides(clear_m) sets it)"
             )
         if (
-            not (np.isfinite(after_s) and after_s >= 0)
+            not after_s >= 0  # inf: never escapes (the baseline, with the reflex if the env has it)
             or not 0.0 <= gain <= 2.0
             or not (np.isfinite(clear_m) and clear_m >= 0)
         ):
@@ -134,14 +138,16 @@ class EscapePolicy(BaselinePolicy):
         self.since = slots["time_since_progress_s"]
         self.clearance = slots.get("seen_person_distance_m")
         self.after_s, self.gain, self.clear_m = float(after_s), float(gain), float(clear_m)
+        self.n_actions = action_size(cfg)
 
     def action(self, observation: Any) -> np.ndarray:
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
         stuck = state[..., self.since] > self.after_s  # (..., 1)
         if self.clear_m > 0:
             stuck &= state[..., self.clearance] > self.clear_m
-        a = np.zeros(state.shape[:-1] + (N_ACTIONS,), dtype=np.float32)
+        a = np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)
         a[..., :3] = np.where(stuck, 1.0 - self.gain, 0.0)
+        a[..., 6:] = 1.0  # the env's contact reflex at full gain, if it has that entry
         return a
 
 

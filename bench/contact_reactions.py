@@ -1,8 +1,9 @@
 """Reactions to a felt contact, tried on top of a policy, on the validation episodes where
 someone was touched: what reacting to contact could buy (docs/training.md, "The contact
 latch"). An experiment, not a controller: the reaction reads the step's contact force from
-`info` and, for the reflex, the contact points from pybullet (a perfect external-torque
-sensor, which a momentum observer or a VSA's deflection approximates on the real arm).
+`info`; the reflex is the env's own (controller.residual_reflex_gain, the policy's reflex
+entry at 1), which reads the contact points from pybullet (an ideal external-torque sensor,
+which a momentum observer or a VSA's deflection approximates on the real arm).
 
     python bench/contact_reactions.py --episodes results/latch-val/episodes.csv
         [--policy escape:0.5:0:0.05 | baseline] [--reactions none soft reflex0.3 latch0.3 ...]
@@ -15,21 +16,21 @@ Prints success, mean impulse and mean peak force per reaction, and each episode'
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import pybullet as pb
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from agents.baselines import BaselinePolicy, EscapePolicy, escape_overrides  # noqa: E402
+from agents.baselines import EscapePolicy, escape_overrides  # noqa: E402
 from agents.episodes import SPLIT_SEEDS, Case, evaluate  # noqa: E402
 from softarm_env.config import load_config  # noqa: E402
 
-HOLD_S = 0.3  # a reaction lasts this long after the last step with contact
-# name -> (C-force gain action on contact, stiffness action on contact, torque reflex gain,
+HOLD_S = 0.3  # a reaction lasts this long after the last step with contact (the reflex's too)
+# name -> (C-force gain action on contact, stiffness action on contact, the env's reflex gain,
 #          no escaping for this long after a contact (s), latch after this long unbroken (s))
 REACTIONS = {
     "none": (None, None, 0.0, 0.0, 0.0),
@@ -45,65 +46,25 @@ REACTIONS = {
 }
 
 
-def external_torque_nm(env) -> np.ndarray:
-    """Joint torques (3,) N*m of the arm's contact forces at the last substep (sum of J^T f
-    over contact points, normal and friction forces)."""
-    u = env.unwrapped
-    cid, arm = u.sim.client._client, u.robot.body.body_id
-    tau = np.zeros(3)
-    contacts = pb.getContactPoints(bodyA=arm, physicsClientId=cid)
-    if not contacts:
-        return tau
-    axes, origins = [], []  # each joint's axis and origin in the world frame, once per call
-    for j in range(3):
-        state = pb.getLinkState(arm, j, computeForwardKinematics=True, physicsClientId=cid)
-        rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-        axes.append(rotation @ np.array(pb.getJointInfo(arm, j, physicsClientId=cid)[13]))
-        origins.append(np.array(state[4]))
-    for c in contacts:
-        link, point = c[3], np.array(c[5])
-        force = c[9] * np.array(c[7]) + c[10] * np.array(c[11]) + c[12] * np.array(c[13])
-        for j in range(min(link + 1, 3)):
-            tau[j] += np.cross(axes[j], point - origins[j]) @ force
-    return tau
-
-
 class Reacting:
     """A policy (BaselinePolicy or EscapePolicy) with a reaction to felt contact."""
 
-    def __init__(self, policy, gain, stiffness, reflex_gain, no_escape_s, latch_s) -> None:
+    def __init__(self, policy, gain, stiffness, no_escape_s, latch_s) -> None:
         self.policy, self.gain, self.stiffness = policy, gain, stiffness
-        self.reflex_gain, self.no_escape_s, self.latch_s = reflex_gain, no_escape_s, latch_s
-        self.patched = None
+        self.no_escape_s, self.latch_s = no_escape_s, latch_s
         self._reset()
 
     def _reset(self) -> None:
-        self.since_s, self.run_s, self.latched, self.tau = np.inf, 0.0, False, np.zeros(3)
+        self.since_s, self.run_s, self.latched = np.inf, 0.0, False
 
     def hook(self, env, obs, info) -> None:
         if "impulse_ns" not in info:  # a reset
             self._reset()
-            if self.reflex_gain and self.patched is not env:
-                self._patch(env)
             return
         dt = env.unwrapped.dt
         touched = info["peak_contact_force_n"] > 0
         self.since_s, self.run_s = (0.0, self.run_s + dt) if touched else (self.since_s + dt, 0.0)
         self.latched |= bool(self.latch_s) and self.run_s >= self.latch_s - 1e-9
-        if self.reflex_gain:
-            self.tau = external_torque_nm(env) if touched else self.tau
-
-    def _patch(self, env) -> None:
-        """Add reflex_gain * the felt external torque to the torque command while reacting."""
-        u, mix = env.unwrapped, env.unwrapped.codec.mix
-
-        def mixed(*args, **kwargs):
-            command = mix(*args, **kwargs)
-            if self.since_s < HOLD_S:
-                command[:3] = np.clip(command[:3] + self.reflex_gain * self.tau / u.robot.vsa.max_torque_nm, -1, 1)
-            return command
-
-        u.codec.mix, self.patched = mixed, env
 
     def predict(self, obs, state=None, episode_start=None, deterministic=True):
         a = self.policy.action(obs)
@@ -129,11 +90,14 @@ def main(argv: list[str] | None = None) -> None:
         raise SystemExit(f"--episodes {args.episodes}: not the validation split's seeds; choose on validation only")
     touched = rows[rows.impulse_ns > 0].drop_duplicates("seed").sort_values("seed")
     cases = [Case("random" if s < named0 else sc, int(s)) for s, sc in zip(touched.seed, touched.suite_scenario)]
-    cfg = load_config(None, escape_overrides(0.05))
     table = {}
     for name in args.reactions:
-        base = EscapePolicy(cfg, 0.5, 0.0, 0.05) if args.policy.startswith("escape") else BaselinePolicy(cfg)
-        policy = Reacting(base, *REACTIONS[name])
+        gain, stiffness, reflex_gain, no_escape_s, latch_s = REACTIONS[name]
+        overrides = escape_overrides(0.05)
+        cfg = load_config(None, {**overrides, "controller": {**overrides["controller"], "residual_reflex_gain": reflex_gain}})
+        # the baseline: the rule that never escapes (it sets the reflex entry if the env has one)
+        base = EscapePolicy(cfg, 0.5 if args.policy.startswith("escape") else math.inf, 0.0, 0.05)
+        policy = Reacting(base, gain, stiffness, no_escape_s, latch_s)
         out = pd.DataFrame(evaluate(policy, cfg, cases, name=name, hook=policy.hook))
         table[name] = out.set_index("seed")
         print(

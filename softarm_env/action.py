@@ -7,6 +7,9 @@ baseline controller's command in the same units; in "absolute" mode it is the ac
 With residual_torque "cforce_gain" the torque entries a_j instead set the C-force's gain
 1 - a_j in joint j's torque: u_tau = clip((tau_base - a_j F_R,j) / max torque), tau_base the
 base's torque before clipping (a = 0: the baseline).
+With controller.residual_reflex_gain k > 0 (residual mode) the action has a 7th entry r:
+the torque command gains k max(r, 0) tau_ext / max torque, tau_ext the contact reflex's
+held external torque (softarm_env.control.reflex; r <= 0: no reflex, the baseline).
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ class ActionCodec:
         fade_length_rad: float = 0.0,
         residual_torque: ResidualTorque = "additive",
         cforce_in_torque: bool = True,
+        reflex_gain: float = 0.0,
     ) -> None:
         self.max_torque_nm = np.asarray(max_torque_nm, float)
         self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
@@ -49,16 +53,22 @@ class ActionCodec:
         self.cforce_gain = residual_torque == "cforce_gain"
         # the gain scales the C-force inside the base's torque (none with cforce_in_torque False)
         self.cforce_share = 1.0 if cforce_in_torque else 0.0
-        self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS,), dtype=np.float32)
+        if not (np.isfinite(reflex_gain) and reflex_gain >= 0):
+            raise ValueError(f"reflex_gain {reflex_gain!r} must be a finite number >= 0")
+        # the reflex channel: a 7th action entry, in residual mode only
+        self.reflex_gain = float(reflex_gain) if self.residual else 0.0
+        self.reflex = self.reflex_gain > 0
+        self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS + self.reflex,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
-        """The action as a float64 array (6,) clipped to [-1, 1] (Gymnasium's convention for
+        """The action as a float64 array (6,) or (7,) with the reflex channel, clipped to [-1, 1] (Gymnasium's convention for
         finite out-of-range values). ValueError for a wrong shape, a complex, non-numeric or
         non-finite entry, naming it."""
         if isinstance(action, (Mapping, str, bytes)):
             raise ValueError(
-                f"an action is an array of {N_ACTIONS} real numbers in [-1, 1] (torque commands of joints 1-3, "
-                f"then stiffness commands), not a {type(action).__name__}: {action!r}"
+                f"an action is an array of {self.space.shape[0]} real numbers in [-1, 1] (torque commands of joints "
+                f"1-3, then stiffness commands{', then the reflex' if self.reflex else ''}), "
+                f"not a {type(action).__name__}: {action!r}"
             )
         raw = np.asarray(action)
         if raw.dtype.kind not in "biuf":
@@ -85,23 +95,32 @@ class ActionCodec:
         distance_to_target_rad: float = np.inf,
         cforce_nm: np.ndarray | None = None,
         base_torque_nm: np.ndarray | None = None,
+        reflex_nm: np.ndarray | None = None,
     ) -> np.ndarray:
         """The command (6,) an already checked action gives on top of the base command
         (distance_to_target_rad in rad sets the torque part's fade, see torque_gain). With
         "cforce_gain" the torque part is (base_torque_nm - w a F_R) / max torque, clipped:
-        base_torque_nm (3,) the base's torque before clipping, cforce_nm (3,) the C-force in it."""
+        base_torque_nm (3,) the base's torque before clipping, cforce_nm (3,) the C-force in it.
+        With the reflex channel, reflex_nm (3,) N*m: the reflex's held external torque."""
         if not self.residual:
             return action
+        reflex, action = (action[N_ACTIONS], action[:N_ACTIONS]) if self.reflex else (0.0, action)
         if not self.cforce_gain:
             if self.fade_length_rad > 0.0:
                 action = action.copy()
                 action[:N_JOINTS] *= self.torque_gain(distance_to_target_rad)
-            return _clip_unit(base_command + self.residual_scale * action)
-        if cforce_nm is None or base_torque_nm is None:
-            raise ValueError('residual_torque "cforce_gain" needs the base torque and its C-force (base_torque_nm, cforce_nm)')
-        weight = self.torque_gain(distance_to_target_rad) * self.cforce_share
-        command = base_command + self.residual_scale * action
-        command[:N_JOINTS] = (np.asarray(base_torque_nm, float) - weight * action[:N_JOINTS] * cforce_nm) / self.max_torque_nm
+            command = base_command + self.residual_scale * action
+        else:
+            if cforce_nm is None or base_torque_nm is None:
+                raise ValueError(
+                    'residual_torque "cforce_gain" needs the base torque and its C-force (base_torque_nm, cforce_nm)'
+                )
+            weight = self.torque_gain(distance_to_target_rad) * self.cforce_share
+            command = base_command + self.residual_scale * action
+            torque = np.asarray(base_torque_nm, float) - weight * action[:N_JOINTS] * cforce_nm
+            command[:N_JOINTS] = torque / self.max_torque_nm
+        if reflex > 0.0 and reflex_nm is not None:
+            command[:N_JOINTS] += self.reflex_gain * reflex * np.asarray(reflex_nm, float) / self.max_torque_nm
         return _clip_unit(command)
 
     def decode(self, command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -124,17 +143,24 @@ class ActionCodec:
 
     def action_for(self, command: np.ndarray, base_command: np.ndarray) -> np.ndarray:
         """The action (6,) that makes the env apply `command` given the base command (in
-        residual mode clipped to +-1, i.e. within +-beta of the base)."""
+        residual mode clipped to +-1, i.e. within +-beta of the base; the reflex entry 0)."""
         if not self.residual:
             return np.asarray(command, float)
         if self.residual_scale == 0:
-            return np.zeros(N_ACTIONS)
-        return np.clip((np.asarray(command) - base_command) / self.residual_scale, -1.0, 1.0)
+            return np.zeros(self.space.shape)
+        action = np.clip((np.asarray(command) - base_command) / self.residual_scale, -1.0, 1.0)
+        return np.append(action, 0.0) if self.reflex else action
 
 
 def _clip_unit(x: np.ndarray) -> np.ndarray:
     """np.clip(x, -1, 1) for a finite float array, without np.clip's dispatch overhead."""
     return np.minimum(np.maximum(x, -1.0), 1.0)
+
+
+def action_size(cfg) -> int:
+    """The number of action entries an EnvConfig's env takes: 6, or 7 with the reflex."""
+    c = cfg.controller
+    return N_ACTIONS + int(c.action_mode == "residual" and c.residual_reflex_gain > 0)
 
 
 def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: np.ndarray) -> ActionCodec:
@@ -150,4 +176,5 @@ def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: 
         fade_length_rad=cfg.controller.residual_fade_rad,
         residual_torque=cfg.controller.residual_torque,
         cforce_in_torque=cfg.controller.cforce_in_torque,
+        reflex_gain=cfg.controller.residual_reflex_gain,
     )

@@ -346,6 +346,13 @@ class ControllerConfig(Settings):
     # episode: a policy that has come to rest against someone hands back to the baseline
     # (0: never). The baseline policy's own episodes are unchanged by it.
     contact_latch_s: float = Field(0.0, ge=0.0, le=1e3)
+    # > 0 (residual mode): the action has a 7th entry r, the contact reflex: for
+    # reflex_hold_s after each step with contact the torque gains this gain * max(r, 0) *
+    # the felt external torque (the joint torques of the contact forces), so that the arm
+    # yields to what it touches (0: no such entry; r <= 0: the baseline). Gains near 1
+    # cancel the contact's resistance and go unstable (docs/training.md).
+    residual_reflex_gain: float = Field(0.0, ge=0.0, le=1.0)
+    reflex_hold_s: float = Field(0.3, ge=0.0, le=10.0)
     cforce: CForceConfig = CForceConfig()
     stiffness: StiffnessConfig = StiffnessConfig()
 
@@ -355,6 +362,11 @@ class ControllerConfig(Settings):
             raise ValueError(
                 f"residual_torque 'cforce_gain' acts on the baseline's C-force and needs action_mode 'residual', "
                 f"not {self.action_mode!r}"
+            )
+        if self.residual_reflex_gain > 0 and self.action_mode != "residual":
+            raise ValueError(
+                f"residual_reflex_gain {self.residual_reflex_gain} adds a residual action entry and needs action_mode "
+                f"'residual', not {self.action_mode!r}"
             )
         return self
 

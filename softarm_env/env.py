@@ -20,7 +20,9 @@ from gymnasium.utils import EzPickle
 from .action import codec_from_config
 from .config import ConfigSource, config_to_dict, load_config
 from .control import Command, baseline_from_config
+from .control.reflex import ContactReflex
 from .impact import ImpactMonitor
+from .names import N_ACTIONS
 from .observation import PROGRESS_STEP_RAD, BoundsContext, ObservationSpec, Readings, observation_space, slots_for
 from .progress import ContactLatch, ProgressMemory
 from .robot import SoftArmRobot
@@ -35,7 +37,7 @@ from .world.ground_truth import make_perception
 class SoftArmHRCEnv(gym.Env, EzPickle):
     """Point-to-point motion of the 3-DOF SoftArm with antagonistic VSA joints among people.
 
-    Action Box[-1, 1]^6 (see `softarm_env.action`); observation Box of the slots in
+    Action Box[-1, 1]^6, ^7 with the reflex entry (see `softarm_env.action`); observation Box of the slots in
     `softarm_env.observation` (or a Dict with camera 0's depth image). A pickle or deep copy
     holds the constructor arguments and rebuilds a fresh, independent env (reset it).
     `reset(options={"start_rad": ..., "target_rad": ...})` sets the task for one episode.
@@ -84,9 +86,10 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
 
         self._steps, self._time_s, self._distance = 0, 0.0, 0.0
         self.contact_latch = ContactLatch(cfg.controller.contact_latch_s, self.dt)
+        self.reflex = ContactReflex(cfg.controller.reflex_hold_s, self.dt) if self.codec.reflex else None
         self._percept: Percept | None = None
         self._base = Command(np.zeros(3), np.ones(3), np.zeros(3))
-        self._base_action = np.zeros(self.action_space.shape)
+        self._base_action = np.zeros(N_ACTIONS)
 
     # ------------------------------------------------------------------ accessors
     @property
@@ -139,6 +142,8 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             self.perception.reset(self.np_random)
         self.impact.reset()
         self.contact_latch.reset()
+        if self.reflex is not None:
+            self.reflex.reset()
         self.base_controller.reset()
         self._perceive_and_plan()
         self._needs_reset = False
@@ -161,7 +166,8 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         if self.contact_latch.latched:  # the baseline's command (absolute: as BaselinePolicy sends it, float32)
             command = base_action.copy() if self.codec.residual else self.codec.check(base_action.astype(np.float32))
         else:
-            command = self.codec.mix(base_action, action, self._distance, base.cforce_nm, base.torque_nm)
+            reflex_nm = None if self.reflex is None else self.reflex.torque_nm
+            command = self.codec.mix(base_action, action, self._distance, base.cforce_nm, base.torque_nm, reflex_nm)
         alloc = self.robot.command(*self.codec.decode(command))
         people = self.people if self.people.moving else None
         if people is not None:
@@ -171,7 +177,10 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         )
         touched = self.impact.step_peak_by_body_n
         impact = self.impact.end_step()
-        self.contact_latch.update(impact["peak_contact_force_n"] > 0.0)
+        in_contact = impact["peak_contact_force_n"] > 0.0
+        self.contact_latch.update(in_contact)
+        if self.reflex is not None:
+            self.reflex.update(in_contact, self.robot.body.external_torque_nm() if in_contact else None)
         if self.people.moving:
             self.people.feel(self._time_s, touched)
         self._steps += 1

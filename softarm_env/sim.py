@@ -233,6 +233,26 @@ class PhysicsClient:
         """Contacts of `body`'s links (not its base) from the last step."""
         return [Contact(c[2], c[4], c[3], c[9]) for c in self._get_contacts(bodyA=body) if c[3] >= 0]
 
+    def contact_forces(self, body: int) -> list[tuple[int, list[float], np.ndarray]]:
+        """Contacts of `body`'s links (not its base) from the last step as (link, point on
+        `body` (3,) m, force on `body` (3,) N: normal and both friction directions)."""
+        return [
+            (c[3], c[5], c[9] * np.array(c[7]) + c[10] * np.array(c[11]) + c[12] * np.array(c[13]))
+            for c in self._get_contacts(bodyA=body)
+            if c[3] >= 0
+        ]
+
+    def joint_axes_world(self, body: int, joints: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+        """Each joint's unit axis (J, 3) and a point on it (J, 3), in the world frame (m),
+        for revolute joints whose axis passes through the child link's frame origin."""
+        c = self.client
+        states = c.getLinkStates(body, list(joints), computeForwardKinematics=True)
+        axes = [
+            np.array(c.getMatrixFromQuaternion(s[5])).reshape(3, 3) @ np.array(c.getJointInfo(body, j)[13])
+            for s, j in zip(states, joints)
+        ]
+        return np.array(axes), np.array([s[4] for s in states])
+
     def closest_distance_m(self, body_a: int, link_a: int | None, body_b: int, max_distance_m: float) -> float:
         """Smallest signed distance (m; negative = penetration) between a link of body A
         (every link and the base if link_a is None) and body B, or max_distance_m if they

@@ -310,3 +310,59 @@ def test_contact_latch_leaves_the_baseline_policy_alone(make_env, mode, controll
     assert latched[-1][1]["contact_latched"] and not without[-1][1]["contact_latched"]
     assert len(without) == len(latched)
     assert all(np.array_equal(a[0], b[0]) for a, b in zip(without, latched))
+
+
+def _reflex_env(make_env, reflex_gain, seconds=2.0):
+    """The arm lowered onto a clamped hand (no C-force, no withdrawal), full info, with the
+    reflex entry at reflex_gain (0: a 6-entry action)."""
+    cfg = merge(
+        scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], seconds, "residual", True, "none", "cf_vsta"),
+        {"controller": {"residual_reflex_gain": reflex_gain}, "observation": {"info_level": "full"}},
+    )
+    return make_env(config=cfg)
+
+
+def test_reflex_entry_at_zero_is_the_baseline(make_env):
+    """With the reflex entry the baseline policy sends 7 zeros and its episode is the one of
+    the 6-entry env, step for step."""
+    plain, reflexive = _reflex_env(make_env, 0.0), _reflex_env(make_env, 0.3)
+    assert reflexive.action_space.shape == (7,) and BaselinePolicy(reflexive).action(np.zeros((2, 27))).shape == (2, 7)
+    a, b = _episode(plain), _episode(reflexive)
+    assert a[-1][1]["peak_contact_force_n"] > 3  # it does press on the hand
+    assert len(a) == len(b) and all(np.array_equal(x[0], y[0]) for x, y in zip(a, b))
+
+
+def test_reflex_yields_along_the_felt_torque_and_presses_less(make_env):
+    """r = 1: after a step with contact the torque command gains gain * the joint torques of
+    the contact forces / max torque; the steady force on the clamped hand drops."""
+    env = _reflex_env(make_env, 0.3)
+    u = env.unwrapped
+    env.reset(seed=0)
+    yielded, forces = 0, []
+    for _ in range(u.max_episode_steps):
+        held = u.reflex.torque_nm.copy()
+        _, _, terminated, truncated, info = env.step(np.array([0, 0, 0, 0, 0, 0, 1], dtype=np.float32))
+        extra = (info["final_action"][:3] - np.clip(info["base_action"][:3], -1, 1)) * u.robot.vsa.max_torque_nm
+        unclipped = np.abs(info["base_action"][:3] + 0.3 * held / u.robot.vsa.max_torque_nm) < 1
+        np.testing.assert_allclose(extra[unclipped], 0.3 * held[unclipped], atol=1e-9)
+        yielded += bool(np.any(held != 0))
+        forces.append(info["peak_contact_force_n"])
+        if terminated or truncated:
+            break
+    assert yielded > 10
+    baseline = [i["peak_contact_force_n"] for _, i in _episode(_reflex_env(make_env, 0.3))]
+    # at rest tau_ext = -(tau + 0.3 tau_ext): the force is 1 / (1 + 0.3) = 0.77 of the baseline's
+    assert baseline[-1] > 3 and 0.7 < forces[-1] / baseline[-1] < 0.85
+
+
+def test_external_torque_balances_the_arm_at_rest_on_a_hand(make_env):
+    """At rest on the clamped hand, VSA torque + contact torque = the gravity-holding torque."""
+    env = _reflex_env(make_env, 0.3)
+    steps = _episode(env)
+    u = env.unwrapped
+    q, qdot = u.robot.q, u.robot.qdot
+    assert steps[-1][1]["peak_contact_force_n"] > 3 and np.abs(qdot).max() < 1e-3
+    felt = u.robot.body.external_torque_nm()
+    balance = u.robot.vsa.torque(q, qdot) + felt - u.robot.kinematics.gravity_torque(q)
+    assert np.abs(felt[1:]).min() > 0.2  # the hand holds the arm up
+    np.testing.assert_allclose(balance, 0.0, atol=0.02 * np.abs(felt).max())

@@ -172,3 +172,41 @@ def test_contact_latch_needs_an_unbroken_contact():
     for bad in ({"latch_s": -1.0, "dt_s": 0.01}, {"latch_s": np.inf, "dt_s": 0.01}, {"latch_s": 0.1, "dt_s": 0.0}):
         with pytest.raises(ValueError, match="latch_s"):
             ContactLatch(**bad)
+
+
+def test_contact_reflex_holds_the_felt_torque_for_its_hold_then_lets_go():
+    from softarm_env.control.reflex import ContactReflex
+
+    reflex = ContactReflex(hold_s=0.03, dt_s=0.01)  # three steps
+    assert not reflex.torque_nm.any()
+    reflex.update(True, np.array([1.0, -2.0, 0.5]))
+    held = []
+    for _ in range(5):
+        held.append(reflex.torque_nm.copy())
+        reflex.update(False)
+    assert [h.tolist() for h in held[:3]] == [[1.0, -2.0, 0.5]] * 3 and not np.any(held[3:])
+    reflex.update(True, np.array([0.0, 1.0, 0.0]))
+    reflex.reset()
+    assert not reflex.torque_nm.any()
+    with pytest.raises(ValueError, match="hold_s"):
+        ContactReflex(hold_s=float("nan"), dt_s=0.01)
+
+
+def test_reflex_entry_only_where_the_codec_is_residual():
+    from softarm_env.action import ActionCodec
+
+    args = (np.full(3, 10.0), np.full(3, 5.0), 0.1)
+    residual = ActionCodec(*args, "residual", 0.3, reflex_gain=0.5)
+    assert residual.space.shape == (7,) and ActionCodec(*args, "absolute", 0.3, reflex_gain=0.5).space.shape == (6,)
+    base = np.array([0.1, 0.2, -0.3, 0.0, 0.5, 1.0])
+    felt = np.array([2.0, -4.0, 1.0])
+    a = residual.check(np.array([0.2, 0, 0, 0, 0, 0, -1.0]))  # r <= 0: no reflex
+    np.testing.assert_allclose(residual.mix(base, a, reflex_nm=felt), np.clip(base + 0.3 * a[:6], -1, 1))
+    a[6] = 0.5
+    expected = base + 0.3 * a[:6]
+    expected[:3] += 0.5 * 0.5 * felt / 10.0
+    np.testing.assert_allclose(residual.mix(base, a, reflex_nm=felt), np.clip(expected, -1, 1))
+    with pytest.raises(ValueError, match="shape"):
+        residual.check(np.zeros(6))
+    with pytest.raises(ValueError, match="reflex_gain"):
+        ActionCodec(*args, "residual", 0.3, reflex_gain=-1.0)

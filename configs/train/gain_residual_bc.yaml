@@ -12,6 +12,9 @@
 # The env hands back to the baseline once the arm has been in contact for 0.3 s without a
 # break (controller.contact_latch_s, chosen on the validation split; the shipped model was
 # trained before it came and is run with it).
+# The action has the contact reflex entry (controller.residual_reflex_gain 0.3, the gain
+# chosen on the validation split): set to 1, the torque yields along the felt contact torque
+# for 0.3 s after each contact; the teacher always sets it.
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -20,7 +23,7 @@ vec_env: dummy
 env:
   people: {scenario: random}
   observation: {info_level: minimal, progress_memory: true, seen_person_distance: true}
-  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3}
+  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3}
 eval_freq_steps: 25000
 eval_episodes: 30
 eval_per_named: 1

@@ -67,6 +67,22 @@ class ArmBody:
         """Link frame origins (3, 3) in the world frame (m)."""
         return self.sim.link_world_positions(self.body_id, self.joint_indices)
 
+    def external_torque_nm(self) -> np.ndarray:
+        """The joint torques (3,) N*m of the last step's contact forces on the links (the sum
+        of J^T f over the contact points, friction included): what an ideal joint-torque
+        sensor minus the arm's own dynamics reads. Zero without contact."""
+        torque = np.zeros(N_JOINTS)
+        contacts = self.sim.contact_forces(self.body_id)
+        if not contacts:
+            return torque
+        axes, origins = self.sim.joint_axes_world(self.body_id, self.joint_indices)
+        for link, point, force in contacts:
+            j = min(link + 1, N_JOINTS)  # joints 0..link move this link
+            torque[:j] += np.einsum(
+                "jk,jk->j", np.cross(axes[:j], np.asarray(point) - origins[:j]), np.broadcast_to(force, (j, 3))
+            )
+        return torque
+
 
 class SoftArmRobot:
     """The arm body, its VSA bank and kinematics; one control step = `substeps` physics
