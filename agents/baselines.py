@@ -132,6 +132,11 @@ class EscapePolicy(BaselinePolicy):
             raise ValueError(
                 f"EscapePolicy needs after_s >= 0, gain in [0, 2] and clear_m >= 0; got {after_s}, {gain}, {clear_m}"
             )
+        clip_m = cfg.observation.seen_person_distance_max_m
+        if clear_m > 0 and 0 < clip_m <= clear_m:
+            raise ValueError(
+                f"EscapePolicy with clear_m {clear_m} needs observation.seen_person_distance_max_m above it, not {clip_m}"
+            )
         from softarm_env.observation import slots_for
 
         slots = obs_slices(slots_for(cfg))

@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 import softarm_env  # noqa: F401
+from softarm_env.action import action_size
 from softarm_env.config import ConfigError, EnvConfig, load_config
 
 from .baselines import BaselinePolicy, EscapePolicy, baseline_overrides, escape_overrides
@@ -67,13 +68,13 @@ def suite(random_episodes: int = 40, per_named: int = 3, split: str = "test") ->
 
 
 class RandomPolicy:
-    """Uniform random actions in [-1, 1]^6 (seeded)."""
+    """Uniform random actions in [-1, 1]^n (seeded; n = 6, or 7 with the reflex entry)."""
 
-    def __init__(self, seed: int = 0) -> None:
-        self.rng = np.random.default_rng(seed)
+    def __init__(self, seed: int = 0, n_actions: int = 6) -> None:
+        self.rng, self.n_actions = np.random.default_rng(seed), n_actions
 
     def predict(self, obs, state=None, episode_start=None, deterministic=True):
-        return self.rng.uniform(-1, 1, size=6).astype(np.float32), state
+        return self.rng.uniform(-1, 1, size=self.n_actions).astype(np.float32), state
 
 
 def load_policy(spec: str, env_cfg: EnvConfig):
@@ -101,7 +102,7 @@ def load_policy(spec: str, env_cfg: EnvConfig):
         except (TypeError, ValueError) as exc:
             raise SystemExit(f"--policy {spec!r}: write escape[:<after s>[:<gain>[:<clear m>]]] ({exc})") from None
     if spec == "random":
-        return RandomPolicy(), env_cfg
+        return RandomPolicy(n_actions=action_size(env_cfg)), env_cfg
     path = Path(spec)
     if path.suffix != ".zip" or not path.is_file():
         raise SystemExit(

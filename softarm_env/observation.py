@@ -162,8 +162,9 @@ PROGRESS_SLOTS: tuple[Slot, ...] = (
 SEEN_PERSON_SLOT = Slot(
     "seen_person_distance_m",
     1,
-    "distance from the arm to the people's surfaces the cameras see (no unseen space), m",
-    lambda c: _box(0.0, c.max_range_m, 1),
+    "distance from the arm to the people's surfaces the cameras see (no unseen space), m "
+    "(clipped to observation.seen_person_distance_max_m if > 0)",
+    lambda c: _box(0.0, c.cfg.observation.seen_person_distance_max_m or c.max_range_m, 1),
     lambda r: r.seen_person_distance_m,
 )
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from softarm_env.action import ActionCodec
+from softarm_env.config import load_config
 from softarm_env.progress import ProgressMemory
 
 
@@ -148,6 +149,15 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     with pytest.raises(ValueError, match="seen_person_distance"):
         EscapePolicy(without_slot, clear_m=0.2)
     without_slot.close()
+    near = {**escape_overrides(0.2), "perception": {"enabled": False}}
+    near["observation"] = {**near["observation"], "seen_person_distance_max_m": 0.3}
+    clipped = gym.make("SoftArmHRC-v0", overrides=near)
+    obs, _ = clipped.reset(seed=0)  # nobody seen: the slot reads the clip, not the camera range
+    assert obs[-1] == pytest.approx(0.3) and clipped.observation_space.high[-1] == pytest.approx(0.3)
+    near["observation"]["seen_person_distance_max_m"] = 0.2
+    with pytest.raises(ValueError, match="seen_person_distance_max_m above it"):
+        EscapePolicy(load_config(None, near), clear_m=0.2)
+    clipped.close()
 
 
 def test_contact_latch_needs_an_unbroken_contact():

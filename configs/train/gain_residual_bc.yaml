@@ -14,7 +14,9 @@
 # trained before it came and is run with it).
 # The action has the contact reflex entry (controller.residual_reflex_gain 0.3, the gain
 # chosen on the validation split): set to 1, the torque yields along the felt contact torque
-# for 0.3 s after each contact; the teacher always sets it.
+# for 0.3 s after each contact; the teacher always sets it. The seen-person distance is
+# clipped to 0.3 m: normalised over the camera range, 0 and 5 cm lay 0.04 standard deviations
+# apart, and a clone escaped while touching a hand (docs/training.md, "The contact reflex").
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -22,7 +24,7 @@ n_envs: 1
 vec_env: dummy
 env:
   people: {scenario: random}
-  observation: {info_level: minimal, progress_memory: true, seen_person_distance: true}
+  observation: {info_level: minimal, progress_memory: true, seen_person_distance: true, seen_person_distance_max_m: 0.3}
   controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3}
 eval_freq_steps: 25000
 eval_episodes: 30
