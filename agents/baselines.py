@@ -111,6 +111,7 @@ class EscapePolicy(BaselinePolicy):
 
     def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0) -> None:
         cfg = _config_of(env)
+        super().__init__(cfg)
         c = cfg.controller
         if c.action_mode != "residual" or c.residual_torque != "cforce_gain":
             raise ValueError(
@@ -143,7 +144,6 @@ class EscapePolicy(BaselinePolicy):
         self.since = slots["time_since_progress_s"]
         self.clearance = slots.get("seen_person_distance_m")
         self.after_s, self.gain, self.clear_m = float(after_s), float(gain), float(clear_m)
-        self.n_actions = action_size(cfg)
 
     def action(self, observation: Any) -> np.ndarray:
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)

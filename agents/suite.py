@@ -40,6 +40,7 @@ import numpy as np
 import softarm_env  # noqa: F401
 from softarm_env.action import action_size
 from softarm_env.config import ConfigError, EnvConfig, load_config
+from softarm_env.observation import observation_spec
 
 from .baselines import BaselinePolicy, EscapePolicy, baseline_overrides, escape_overrides
 from .episodes import (
@@ -109,9 +110,31 @@ def load_policy(spec: str, env_cfg: EnvConfig):
             f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, escape[:s[:gain[:clear m]]], random or an existing .zip"
         )
     try:
-        return load_model(path), env_cfg
+        policy = load_model(path)
     except ValueError as exc:
         raise SystemExit(f"--policy {spec!r}: {exc}") from None
+    check_model_fits(spec, getattr(policy, "model", policy), env_cfg)
+    return policy, env_cfg
+
+
+def check_model_fits(spec: str, model, env_cfg: EnvConfig) -> None:
+    """SystemExit unless the SB3 model's action and state-observation spaces are the env's
+    (the reflex entry, the observation slots and their bounds), before any episode runs."""
+    actions = (action_size(env_cfg),)
+    if tuple(model.action_space.shape) != actions:
+        raise SystemExit(
+            f"--policy {spec!r}: its action has shape {tuple(model.action_space.shape)}, the env's {actions} "
+            "(controller.residual_reflex_gain > 0 adds a 7th entry); give the model's own env with --env-config"
+        )
+    if env_cfg.observation.include_depth_image:
+        return
+    state = observation_spec(env_cfg).space
+    theirs = model.observation_space
+    if theirs.shape != state.shape or not (np.allclose(theirs.low, state.low) and np.allclose(theirs.high, state.high)):
+        raise SystemExit(
+            f"--policy {spec!r}: its observation space {theirs} is not the env's {state} (the observation slots, "
+            "or their bounds such as observation.seen_person_distance_max_m); give the model's own env with --env-config"
+        )
 
 
 def write_table(results: dict[str, list[dict]], out: Path, baseline: str | None = None) -> str:

@@ -74,7 +74,7 @@ class Reacting:
             if self.gain is not None:
                 a[:3] = self.gain
             if self.stiffness is not None:
-                a[3:] = self.stiffness
+                a[3:6] = self.stiffness
         return a, state
 
 
@@ -94,7 +94,13 @@ def main(argv: list[str] | None = None) -> None:
     for name in args.reactions:
         gain, stiffness, reflex_gain, no_escape_s, latch_s = REACTIONS[name]
         overrides = escape_overrides(0.05)
-        cfg = load_config(None, {**overrides, "controller": {**overrides["controller"], "residual_reflex_gain": reflex_gain}})
+        cfg = load_config(
+            None,
+            {
+                **overrides,
+                "controller": {**overrides["controller"], "residual_reflex_gain": reflex_gain, "reflex_hold_s": HOLD_S},
+            },
+        )
         # the baseline: the rule that never escapes (it sets the reflex entry if the env has one)
         base = EscapePolicy(cfg, 0.5 if args.policy.startswith("escape") else math.inf, 0.0, 0.05)
         policy = Reacting(base, gain, stiffness, no_escape_s, latch_s)

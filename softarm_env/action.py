@@ -75,7 +75,8 @@ class ActionCodec:
             raise ValueError(f"action must be real numbers, got dtype {raw.dtype}: {action!r}")
         a = raw.astype(np.float64)
         if a.shape != self.space.shape:
-            raise ValueError(f"action has shape {a.shape}; expected {self.space.shape}")
+            entry = " with the reflex entry (controller.residual_reflex_gain > 0)" if self.reflex else ""
+            raise ValueError(f"action has shape {a.shape}; expected {self.space.shape}{entry}")
         if not np.isfinite(a).all():
             raise ValueError(f"action has non-finite entries at {np.flatnonzero(~np.isfinite(a)).tolist()}: {a}")
         return _clip_unit(a)

@@ -368,6 +368,10 @@ class ControllerConfig(Settings):
                 f"residual_reflex_gain {self.residual_reflex_gain} adds a residual action entry and needs action_mode "
                 f"'residual', not {self.action_mode!r}"
             )
+        if self.residual_reflex_gain > 0 and self.reflex_hold_s <= 0:
+            raise ValueError(
+                f"residual_reflex_gain {self.residual_reflex_gain} needs reflex_hold_s > 0, not {self.reflex_hold_s}"
+            )
         return self
 
 
@@ -404,6 +408,15 @@ class ObservationConfig(Settings):
     # convention read: impact and cost, percept, reward terms, success, distance, episode
     # ends; no command or actuator arrays: softarm_env.step_info.command_info)
     info_level: Literal["full", "minimal"] = "full"
+
+    @model_validator(mode="after")
+    def _clip_needs_the_slot(self) -> ObservationConfig:
+        if self.seen_person_distance_max_m > 0 and not self.seen_person_distance:
+            raise ValueError(
+                f"seen_person_distance_max_m {self.seen_person_distance_max_m} clips the seen-person slot; "
+                "set seen_person_distance: true"
+            )
+        return self
 
 
 class RewardConfig(Settings):

@@ -23,7 +23,7 @@ from .control import Command, baseline_from_config
 from .control.reflex import ContactReflex
 from .impact import ImpactMonitor
 from .names import N_ACTIONS
-from .observation import PROGRESS_STEP_RAD, BoundsContext, ObservationSpec, Readings, observation_space, slots_for
+from .observation import PROGRESS_STEP_RAD, Readings, camera_range_m, observation_space, observation_spec
 from .progress import ContactLatch, ProgressMemory
 from .robot import SoftArmRobot
 from .sensors import NO_PERCEPT_INFO, Percept
@@ -67,7 +67,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.task = PointToPointTask(cfg.task, cfg.reward, kin, self.robot.holdable)
         self.people = People.from_config(self.sim, cfg.people, cfg.sim.lateral_friction, kin.reach_sphere())
         self.perception = make_perception(self.sim, cfg, kin, self.people) if cfg.perception.enabled else None
-        self.max_range_m = max((c.max_range_m for c in cfg.perception.cameras), default=4.0)
+        self.max_range_m = camera_range_m(cfg)
         self.codec = codec_from_config(cfg, self.robot.vsa.max_torque_nm, self.robot.vsa.max_stiffness_nm_per_rad)
         self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.dt, self.cell_volume_rad3)
         self.impact = ImpactMonitor(
@@ -76,9 +76,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             cfg.sim.physics_dt_s,
             set(self.people.body_ids) | set(self.people.fixed_body_ids),
         )
-        self.obs_spec = ObservationSpec(
-            BoundsContext(kin.lower_limit_rad, kin.upper_limit_rad, self.max_range_m, cfg), slots_for(cfg)
-        )
+        self.obs_spec = observation_spec(cfg)
         self.progress = ProgressMemory(self.dt, step_rad=PROGRESS_STEP_RAD)
         self.obs_slices = self.obs_spec.slices
         self.action_space = self.codec.space

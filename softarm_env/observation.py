@@ -207,6 +207,18 @@ class ObservationSpec:
         return np.clip(obs, self.low, self.high).astype(np.float32)
 
 
+def camera_range_m(cfg: EnvConfig) -> float:
+    """The longest camera range (m): what the distance slots read when nothing is seen."""
+    return max((c.max_range_m for c in cfg.perception.cameras), default=4.0)
+
+
+def observation_spec(cfg: EnvConfig) -> ObservationSpec:
+    """The flat state observation an EnvConfig's env gives (its slots and bounds)."""
+    lower = np.array([j.lower_limit_rad for j in cfg.arm.joints])
+    upper = np.array([j.upper_limit_rad for j in cfg.arm.joints])
+    return ObservationSpec(BoundsContext(lower, upper, camera_range_m(cfg), cfg), slots_for(cfg))
+
+
 def observation_space(spec: ObservationSpec, cfg: EnvConfig, has_perception: bool, max_range_m: float) -> spaces.Space:
     """The state Box, or with observation.include_depth_image a Dict of it ("state") and
     camera 0's depth image ("depth", (1, H, W) in m)."""

@@ -235,7 +235,11 @@ class PhysicsClient:
 
     def contact_forces(self, body: int) -> list[tuple[int, list[float], np.ndarray]]:
         """Contacts of `body`'s links (not its base) from the last step as (link, point on
-        `body` (3,) m, force on `body` (3,) N: normal and both friction directions)."""
+        `body` (3,) m, force on `body` (3,) N: normal and both friction directions).
+        Caveat: where pybullet's manifold has `body` second, it flips the normal for this
+        query but not the friction directions; for the arm against the people and the floor
+        the signs are right (checked by the balance test on a hand), a new kind of body needs
+        the same check."""
         return [
             (c[3], c[5], c[9] * np.array(c[7]) + c[10] * np.array(c[11]) + c[12] * np.array(c[13]))
             for c in self._get_contacts(bodyA=body)

@@ -366,3 +366,17 @@ def test_external_torque_balances_the_arm_at_rest_on_a_hand(make_env):
     balance = u.robot.vsa.torque(q, qdot) + felt - u.robot.kinematics.gravity_torque(q)
     assert np.abs(felt[1:]).min() > 0.2  # the hand holds the arm up
     np.testing.assert_allclose(balance, 0.0, atol=0.02 * np.abs(felt).max())
+
+
+def test_the_latch_hands_back_to_the_baseline_without_the_reflex(make_env):
+    """Once latched, the command is the baseline's: the reflex entry no longer acts."""
+    cfg = merge(
+        scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 2.0, "residual", True, "none", "cf_vsta"),
+        {"controller": {"residual_reflex_gain": 0.3, "contact_latch_s": 0.05}, "observation": {"info_level": "full"}},
+    )
+    steps = _episode(make_env(config=cfg), np.array([0, 0, 0, 0, 0, 0, 1], dtype=np.float32))
+    assert steps[-1][1]["contact_latched"]
+    same = [np.array_equal(i["final_action"], i["base_action"]) for _, i in steps]
+    last_reflex = max(k for k, s in enumerate(same) if not s)  # the reflex acted ...
+    tail = steps[last_reflex + 1 :]
+    assert len(tail) > 50 and all(i["peak_contact_force_n"] > 0 for _, i in tail)  # ... then, still in contact, not

@@ -220,3 +220,32 @@ def test_reflex_entry_only_where_the_codec_is_residual():
         residual.check(np.zeros(6))
     with pytest.raises(ValueError, match="reflex_gain"):
         ActionCodec(*args, "residual", 0.3, reflex_gain=-1.0)
+
+
+def test_reflex_entry_in_the_gain_residual_and_in_the_rules():
+    """With cforce_gain the reflex adds to the gain-scaled torque; the escape rule sets r = 1,
+    escape:inf never escapes, and a config cannot ask for a reflex with no hold."""
+    from agents.baselines import EscapePolicy
+    from agents.suite import load_policy
+
+    codec = ActionCodec(
+        np.full(3, 10.0), np.full(3, 5.0), 0.1, "residual", 0.3, residual_torque="cforce_gain", reflex_gain=0.3
+    )
+    base, cforce, torque = np.zeros(6), np.array([2.0, -1.0, 0.5]), np.array([1.0, 2.0, -1.0])
+    felt = np.array([0.0, -3.0, 1.0])
+    a = codec.check(np.array([1.0, 0.5, 0.0, 0, 0, 0, 1.0]))
+    expected = (torque - a[:3] * cforce + 0.3 * felt) / 10.0
+    np.testing.assert_allclose(codec.mix(base, a, np.inf, cforce, torque, felt)[:3], expected)
+    overrides = {"observation": {"progress_memory": True, "seen_person_distance": True}, "perception": {"enabled": False}}
+    overrides["controller"] = {"residual_torque": "cforce_gain", "residual_reflex_gain": 0.3}
+    cfg = load_config(None, overrides)
+    obs = np.zeros(27, dtype=np.float32)
+    np.testing.assert_array_equal(EscapePolicy(cfg, 0.5, 0.0, 0.05).action(obs), [0, 0, 0, 0, 0, 0, 1])
+    never, _ = load_policy("escape:inf:0:0.05", cfg)
+    obs[21:24] = [1.0, 0.0, 100.0]  # stuck for 100 s, nobody near: still no escape
+    obs[24] = 4.0
+    np.testing.assert_array_equal(never.action(obs), [0, 0, 0, 0, 0, 0, 1])
+    with pytest.raises(ValueError, match="reflex_hold_s"):
+        load_config(None, {"controller": {"residual_reflex_gain": 0.3, "reflex_hold_s": 0.0}})
+    with pytest.raises(ValueError, match="seen_person_distance: true"):
+        load_config(None, {"observation": {"seen_person_distance_max_m": 0.3}})
