@@ -128,9 +128,15 @@ def check_model_fits(spec: str, model, env_cfg: EnvConfig) -> None:
         )
     if env_cfg.observation.include_depth_image:
         return
-    state = observation_spec(env_cfg).space
-    theirs = model.observation_space
-    if theirs.shape != state.shape or not (np.allclose(theirs.low, state.low) and np.allclose(theirs.high, state.high)):
+    spec = observation_spec(env_cfg)
+    state, theirs = spec.space, model.observation_space
+    same = np.ones(state.shape, bool)
+    if "time_since_progress_s" in spec.slices:  # bounded by the time limit, which an evaluation may lengthen
+        same[spec.slices["time_since_progress_s"]] = False
+    fits = theirs.shape == state.shape and all(
+        np.allclose(np.asarray(x)[same], np.asarray(y)[same]) for x, y in ((theirs.low, state.low), (theirs.high, state.high))
+    )
+    if not fits:
         raise SystemExit(
             f"--policy {spec!r}: its observation space {theirs} is not the env's {state} (the observation slots, "
             "or their bounds such as observation.seen_person_distance_max_m); give the model's own env with --env-config"

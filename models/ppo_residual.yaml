@@ -1,4 +1,4 @@
-# the env config of the shipped model's training run (runs/dagger_s1/env.yaml, configs/train/gain_residual_bc.yaml seed 1) plus controller.contact_latch_s: 0.3, the contact latch added after training (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
+# the env config of the shipped model's training run (runs/reflexclip_s0/env.yaml: configs/train/gain_residual_bc.yaml, seed 0): the C-force-gain residual with the contact reflex entry (controller.residual_reflex_gain 0.3), the contact latch at 0.3 s and the seen-person slot clipped at 0.3 m (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
@@ -296,6 +296,8 @@ controller:
   residual_torque: cforce_gain
   cforce_in_torque: true
   contact_latch_s: 0.3
+  residual_reflex_gain: 0.3
+  reflex_hold_s: 0.3
   cforce:
     variant: md
     influence_radius_rad: 0.35
@@ -322,4 +324,5 @@ observation:
   joint_angle_slack_rad: 0.2
   progress_memory: true
   seen_person_distance: true
+  seen_person_distance_max_m: 0.3
   info_level: minimal

@@ -249,3 +249,16 @@ def test_reflex_entry_in_the_gain_residual_and_in_the_rules():
         load_config(None, {"controller": {"residual_reflex_gain": 0.3, "reflex_hold_s": 0.0}})
     with pytest.raises(ValueError, match="seen_person_distance: true"):
         load_config(None, {"observation": {"seen_person_distance_max_m": 0.3}})
+
+
+def test_the_suite_refuses_a_model_in_an_env_of_other_spaces():
+    """The shipped model (7 entries, the seen-person slot clipped at 0.3 m) runs in its own
+    env, also with longer episodes, and is refused, before any episode, elsewhere."""
+    from agents.suite import load_policy
+
+    own = load_config("models/ppo_residual.yaml", {"task": {"time_limit_s": 8.0}})
+    load_policy("models/ppo_residual.zip", own)
+    with pytest.raises(SystemExit, match="residual_reflex_gain"):
+        load_policy("models/ppo_residual.zip", load_config(None))
+    with pytest.raises(SystemExit, match="seen_person_distance_max_m"):
+        load_policy("models/ppo_residual.zip", load_config(own, {"observation": {"seen_person_distance_max_m": 1.0}}))
