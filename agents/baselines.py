@@ -22,7 +22,7 @@ import numpy as np
 from softarm_env.action import action_size
 from softarm_env.config import EnvConfig, load_config
 from softarm_env.control.stiffness import preset_fields
-from softarm_env.names import CFORCE_VARIANTS, STIFFNESS_PRESETS
+from softarm_env.names import CFORCE_VARIANTS, N_ACTIONS, STIFFNESS_PRESETS
 from softarm_env.observation import obs_slices
 
 
@@ -152,7 +152,7 @@ class EscapePolicy(BaselinePolicy):
             stuck &= state[..., self.clearance] > self.clear_m
         a = np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)
         a[..., :3] = np.where(stuck, 1.0 - self.gain, 0.0)
-        a[..., 6:] = 1.0  # the env's contact reflex at full gain, if it has that entry
+        a[..., N_ACTIONS:] = 1.0  # the env's contact reflex at full gain, if it has that entry
         return a
 
 

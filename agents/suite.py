@@ -128,11 +128,11 @@ def check_model_fits(spec: str, model, env_cfg: EnvConfig) -> None:
         )
     if env_cfg.observation.include_depth_image:
         return
-    spec = observation_spec(env_cfg)
-    state, theirs = spec.space, model.observation_space
+    obs_spec = observation_spec(env_cfg)
+    state, theirs = obs_spec.space, model.observation_space
     same = np.ones(state.shape, bool)
-    if "time_since_progress_s" in spec.slices:  # bounded by the time limit, which an evaluation may lengthen
-        same[spec.slices["time_since_progress_s"]] = False
+    if "time_since_progress_s" in obs_spec.slices:  # bounded by the time limit, which an evaluation may lengthen
+        same[obs_spec.slices["time_since_progress_s"]] = False
     fits = theirs.shape == state.shape and all(
         np.allclose(np.asarray(x)[same], np.asarray(y)[same]) for x, y in ((theirs.low, state.low), (theirs.high, state.high))
     )

@@ -55,9 +55,8 @@ class ActionCodec:
         self.cforce_share = 1.0 if cforce_in_torque else 0.0
         if not (np.isfinite(reflex_gain) and reflex_gain >= 0):
             raise ValueError(f"reflex_gain {reflex_gain!r} must be a finite number >= 0")
-        # the reflex channel: a 7th action entry, in residual mode only
-        self.reflex_gain = float(reflex_gain) if self.residual else 0.0
-        self.reflex = self.reflex_gain > 0
+        self.reflex = has_reflex_entry(mode, reflex_gain)  # a 7th action entry
+        self.reflex_gain = float(reflex_gain) if self.reflex else 0.0
         self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS + self.reflex,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
@@ -158,10 +157,14 @@ def _clip_unit(x: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(x, -1.0), 1.0)
 
 
+def has_reflex_entry(mode: ActionMode, reflex_gain: float) -> bool:
+    """Whether the action has the 7th, reflex entry: in residual mode with a gain > 0."""
+    return mode == "residual" and reflex_gain > 0
+
+
 def action_size(cfg) -> int:
     """The number of action entries an EnvConfig's env takes: 6, or 7 with the reflex."""
-    c = cfg.controller
-    return N_ACTIONS + int(c.action_mode == "residual" and c.residual_reflex_gain > 0)
+    return N_ACTIONS + int(has_reflex_entry(cfg.controller.action_mode, cfg.controller.residual_reflex_gain))
 
 
 def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: np.ndarray) -> ActionCodec:

@@ -78,9 +78,7 @@ class ArmBody:
         axes, origins = self.sim.joint_axes_world(self.body_id, self.joint_indices)
         for link, point, force in contacts:
             j = min(link + 1, N_JOINTS)  # joints 0..link move this link
-            torque[:j] += np.einsum(
-                "jk,jk->j", np.cross(axes[:j], np.asarray(point) - origins[:j]), np.broadcast_to(force, (j, 3))
-            )
+            torque[:j] += np.cross(axes[:j], np.asarray(point) - origins[:j]) @ force
         return torque
 
 
