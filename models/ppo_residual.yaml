@@ -1,4 +1,4 @@
-# the env config of the shipped model's training run (runs/reflexclip_s0/env.yaml: configs/train/gain_residual_bc.yaml, seed 0): the C-force-gain residual with the contact reflex entry (controller.residual_reflex_gain 0.3), the contact latch at 0.3 s and the seen-person slot clipped at 0.3 m (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
+# the env config of the shipped model: its training run's (runs/reflexclip_s0/env.yaml: configs/train/gain_residual_bc.yaml, seed 0) with controller.reflex_after_latch set true afterwards (chosen on the validation split; the latch acts after the policy, so the model is unchanged): the C-force-gain residual with the contact reflex entry (controller.residual_reflex_gain 0.3), the contact latch at 0.3 s keeping the reflex, and the seen-person slot clipped at 0.3 m (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
@@ -298,6 +298,7 @@ controller:
   contact_latch_s: 0.3
   residual_reflex_gain: 0.3
   reflex_hold_s: 0.3
+  reflex_after_latch: true
   cforce:
     variant: md
     influence_radius_rad: 0.35

@@ -119,7 +119,14 @@ class ActionCodec:
             command = base_command + self.residual_scale * action
             torque = np.asarray(base_torque_nm, float) - weight * action[:N_JOINTS] * cforce_nm
             command[:N_JOINTS] = torque / self.max_torque_nm
+        return self.add_reflex(command, reflex, reflex_nm)
+
+    def add_reflex(self, command: np.ndarray, reflex: float, reflex_nm: np.ndarray | None) -> np.ndarray:
+        """command (6,) with the reflex's torque added, gain * max(reflex, 0) * reflex_nm (3,)
+        N*m / max torque (none for reflex <= 0 or reflex_nm None), clipped to [-1, 1]."""
+        command = np.asarray(command, float)
         if reflex > 0.0 and reflex_nm is not None:
+            command = command.copy()
             command[:N_JOINTS] += self.reflex_gain * reflex * np.asarray(reflex_nm, float) / self.max_torque_nm
         return _clip_unit(command)
 

@@ -353,6 +353,10 @@ class ControllerConfig(Settings):
     # cancel the contact's resistance and go unstable (docs/training.md).
     residual_reflex_gain: float = Field(0.0, ge=0.0, le=1.0)
     reflex_hold_s: float = Field(0.3, ge=0.0, le=10.0)
+    # True: the contact latch keeps the action's reflex entry, so that a policy resting
+    # against someone still yields to the felt torque on top of the baseline's command
+    # (False: once latched, the baseline's command alone).
+    reflex_after_latch: bool = False
     cforce: CForceConfig = CForceConfig()
     stiffness: StiffnessConfig = StiffnessConfig()
 
@@ -372,6 +376,8 @@ class ControllerConfig(Settings):
             raise ValueError(
                 f"residual_reflex_gain {self.residual_reflex_gain} needs reflex_hold_s > 0, not {self.reflex_hold_s}"
             )
+        if self.reflex_after_latch and self.residual_reflex_gain <= 0:
+            raise ValueError("reflex_after_latch keeps the reflex entry and needs residual_reflex_gain > 0, not 0")
         return self
 
 

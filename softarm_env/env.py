@@ -161,10 +161,12 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             raise gym.error.ResetNeeded("call reset() before step()")
         base_action, base = self._base_action, self._base
         action = self.codec.check(action)
+        reflex_nm = None if self.reflex is None else self.reflex.torque_nm
         if self.contact_latch.latched:  # the baseline's command (absolute: as BaselinePolicy sends it, float32)
             command = base_action.copy() if self.codec.residual else self.codec.check(base_action.astype(np.float32))
+            if self.config.controller.reflex_after_latch:
+                command = self.codec.add_reflex(command, action[N_ACTIONS], reflex_nm)
         else:
-            reflex_nm = None if self.reflex is None else self.reflex.torque_nm
             command = self.codec.mix(base_action, action, self._distance, base.cforce_nm, base.torque_nm, reflex_nm)
         alloc = self.robot.command(*self.codec.decode(command))
         people = self.people if self.people.moving else None

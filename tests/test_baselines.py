@@ -380,3 +380,31 @@ def test_the_latch_hands_back_to_the_baseline_without_the_reflex(make_env):
     last_reflex = max(k for k, s in enumerate(same) if not s)  # the reflex acted ...
     tail = steps[last_reflex + 1 :]
     assert len(tail) > 50 and all(i["peak_contact_force_n"] > 0 for _, i in tail)  # ... then, still in contact, not
+
+
+@pytest.mark.slow
+def test_reflex_after_latch_keeps_yielding_on_top_of_the_baseline(make_env):
+    """With controller.reflex_after_latch the latched command is the baseline's plus the
+    reflex's torque, so the arm rests on the hand with less force than when latched without."""
+    runs = {}
+    for after in (False, True):
+        cfg = merge(
+            scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 2.0, "residual", True, "none", "cf_vsta"),
+            {
+                "controller": {"residual_reflex_gain": 0.3, "contact_latch_s": 0.05, "reflex_after_latch": after},
+                "observation": {"info_level": "full"},
+            },
+        )
+        env = make_env(config=cfg)
+        runs[after] = _episode(env, np.array([0, 0, 0, 0, 0, 0, 1], dtype=np.float32))
+        max_torque_nm = env.unwrapped.robot.vsa.max_torque_nm
+    assert runs[True][-1][1]["contact_latched"]
+    contact = np.array([i["peak_contact_force_n"] > 0 for _, i in runs[True]])
+    latched_from = 1 + next(k for k in range(4, len(contact)) if contact[k - 4 : k + 1].all())  # 0.05 s unbroken
+    latched = [i for _, i in runs[True][latched_from:]]
+    assert len(latched) > 50 and contact[latched_from:].all()
+    extra = [(i["final_action"][:3] - i["base_action"][:3]) * max_torque_nm for i in latched]
+    assert all(np.abs(e).max() > 1e-3 for e in extra)  # the reflex acts on every latched step
+    np.testing.assert_array_equal([i["final_action"][3:] for i in latched], [i["base_action"][3:] for i in latched])
+    force = {after: steps[-1][1]["peak_contact_force_n"] for after, steps in runs.items()}
+    assert force[False] > 3 and force[True] < 0.9 * force[False]

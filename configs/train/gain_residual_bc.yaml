@@ -17,6 +17,8 @@
 # for 0.3 s after each contact; the teacher always sets it. The seen-person distance is
 # clipped to 0.3 m: normalised over the camera range, 0 and 5 cm lay 0.04 standard deviations
 # apart, and a clone escaped while touching a hand (docs/training.md, "The contact reflex").
+# The latch keeps the reflex (controller.reflex_after_latch, chosen on the validation split
+# after the shipped model was trained: the latch acts after the policy).
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -25,7 +27,7 @@ vec_env: dummy
 env:
   people: {scenario: random}
   observation: {info_level: minimal, progress_memory: true, seen_person_distance: true, seen_person_distance_max_m: 0.3}
-  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3}
+  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3, reflex_after_latch: true}
 eval_freq_steps: 25000
 eval_episodes: 30
 eval_per_named: 1
