@@ -299,6 +299,9 @@ controller:
   residual_torque: additive
   cforce_in_torque: true
   contact_latch_s: 0.0
+  residual_reflex_gain: 0.0
+  reflex_hold_s: 0.3
+  reflex_after_latch: false
   cforce:
     variant: md
     influence_radius_rad: 0.35
@@ -324,4 +327,6 @@ observation:
   cforce_limit_nm: 100.0
   joint_angle_slack_rad: 0.2
   progress_memory: false
+  seen_person_distance: false
+  seen_person_distance_max_m: 0.0
   info_level: full

@@ -378,6 +378,8 @@ class ControllerConfig(Settings):
             )
         if self.reflex_after_latch and self.residual_reflex_gain <= 0:
             raise ValueError("reflex_after_latch keeps the reflex entry and needs residual_reflex_gain > 0, not 0")
+        if self.reflex_after_latch and self.contact_latch_s <= 0:
+            raise ValueError("reflex_after_latch acts once the contact latch fires and needs contact_latch_s > 0, not 0")
         return self
 
 

@@ -385,7 +385,9 @@ def test_the_latch_hands_back_to_the_baseline_without_the_reflex(make_env):
 @pytest.mark.slow
 def test_reflex_after_latch_keeps_yielding_on_top_of_the_baseline(make_env):
     """With controller.reflex_after_latch the latched command is the baseline's plus the
-    reflex's torque, so the arm rests on the hand with less force than when latched without."""
+    reflex's torque (the residual's softer stiffness gone), so the arm rests on the hand with
+    less force than when latched without it."""
+    soft = np.array([0, 0, 0, -0.5, -0.5, -0.5, 1], dtype=np.float32)  # softer: it still lowers onto the hand
     runs = {}
     for after in (False, True):
         cfg = merge(
@@ -396,15 +398,28 @@ def test_reflex_after_latch_keeps_yielding_on_top_of_the_baseline(make_env):
             },
         )
         env = make_env(config=cfg)
-        runs[after] = _episode(env, np.array([0, 0, 0, 0, 0, 0, 1], dtype=np.float32))
-        max_torque_nm = env.unwrapped.robot.vsa.max_torque_nm
-    assert runs[True][-1][1]["contact_latched"]
+        u = env.unwrapped
+        env.reset(seed=0)
+        steps = []
+        for _ in range(u.max_episode_steps):
+            held = u.reflex.torque_nm.copy()
+            _, _, terminated, truncated, info = env.step(soft)
+            steps.append((held, info))
+            if terminated or truncated:
+                break
+        runs[after] = steps
+    max_torque_nm = u.robot.vsa.max_torque_nm
     contact = np.array([i["peak_contact_force_n"] > 0 for _, i in runs[True]])
     latched_from = 1 + next(k for k in range(4, len(contact)) if contact[k - 4 : k + 1].all())  # 0.05 s unbroken
-    latched = [i for _, i in runs[True][latched_from:]]
-    assert len(latched) > 50 and contact[latched_from:].all()
-    extra = [(i["final_action"][:3] - i["base_action"][:3]) * max_torque_nm for i in latched]
-    assert all(np.abs(e).max() > 1e-3 for e in extra)  # the reflex acts on every latched step
-    np.testing.assert_array_equal([i["final_action"][3:] for i in latched], [i["base_action"][3:] for i in latched])
+    assert runs[True][-1][1]["contact_latched"] and contact[latched_from:].all()
+    before, latched = runs[True][:latched_from], runs[True][latched_from:]
+    assert len(latched) > 50
+    assert all(np.all(i["final_action"][3:] < i["base_action"][3:]) for _, i in before)  # the residual softens ...
+    for held, i in latched:  # ... until the latch; then the baseline's stiffness, its torque + the reflex
+        np.testing.assert_array_equal(i["final_action"][3:], i["base_action"][3:])
+        extra = (i["final_action"][:3] - i["base_action"][:3]) * max_torque_nm
+        unclipped = np.abs(i["base_action"][:3] + 0.3 * held / max_torque_nm) < 1
+        np.testing.assert_allclose(extra[unclipped], 0.3 * held[unclipped], atol=1e-9)
+        assert np.abs(held).max() > 1e-3
     force = {after: steps[-1][1]["peak_contact_force_n"] for after, steps in runs.items()}
     assert force[False] > 3 and force[True] < 0.9 * force[False]

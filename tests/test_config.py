@@ -2,13 +2,17 @@ from pathlib import Path
 
 import pytest
 
-from softarm_env.config import ConfigError, EnvConfig, load_config
+from softarm_env.config import ConfigError, EnvConfig, default_yaml, load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_default_yaml_equals_dataclass_defaults():
-    assert load_config(ROOT / "configs" / "default.yaml") == EnvConfig()
+    """The file lists every key (as generated), not only the loaded config's equality: a key
+    missing from it would fall back to its default unseen."""
+    path = ROOT / "configs" / "default.yaml"
+    assert load_config(path) == EnvConfig()
+    assert path.read_text() == default_yaml(), "regenerate: python -m softarm_env.config > configs/default.yaml"
 
 
 def test_dict_overrides_nested_and_joint_list():

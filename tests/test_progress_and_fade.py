@@ -247,8 +247,10 @@ def test_reflex_entry_in_the_gain_residual_and_in_the_rules():
     np.testing.assert_array_equal(never.action(obs), [0, 0, 0, 0, 0, 0, 1])
     with pytest.raises(ValueError, match="reflex_hold_s"):
         load_config(None, {"controller": {"residual_reflex_gain": 0.3, "reflex_hold_s": 0.0}})
-    with pytest.raises(ValueError, match="reflex_after_latch"):
-        load_config(None, {"controller": {"reflex_after_latch": True}})
+    with pytest.raises(ValueError, match="residual_reflex_gain > 0"):
+        load_config(None, {"controller": {"reflex_after_latch": True, "contact_latch_s": 0.3}})
+    with pytest.raises(ValueError, match="contact_latch_s > 0"):
+        load_config(None, {"controller": {"reflex_after_latch": True, "residual_reflex_gain": 0.3}})
     with pytest.raises(ValueError, match="seen_person_distance: true"):
         load_config(None, {"observation": {"seen_person_distance_max_m": 0.3}})
 

@@ -10,15 +10,15 @@
 # fit, two DAgger rounds: the clone drives, the teacher labels its states, and the policy
 # is fitted again on everything (a plain clone of this sharper rule drifted off it).
 # The env hands back to the baseline once the arm has been in contact for 0.3 s without a
-# break (controller.contact_latch_s, chosen on the validation split; the shipped model was
-# trained before it came and is run with it).
+# break (controller.contact_latch_s, chosen on the validation split).
 # The action has the contact reflex entry (controller.residual_reflex_gain 0.3, the gain
 # chosen on the validation split): set to 1, the torque yields along the felt contact torque
 # for 0.3 s after each contact; the teacher always sets it. The seen-person distance is
 # clipped to 0.3 m: normalised over the camera range, 0 and 5 cm lay 0.04 standard deviations
 # apart, and a clone escaped while touching a hand (docs/training.md, "The contact reflex").
-# The latch keeps the reflex (controller.reflex_after_latch, chosen on the validation split
-# after the shipped model was trained: the latch acts after the policy).
+# The shipped model was trained with this file as it is; its env (models/ppo_residual.yaml)
+# adds controller.reflex_after_latch: true, chosen afterwards on the validation split (the
+# latch acts after the policy, so the network is the same). Training with it set is untried.
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -27,7 +27,7 @@ vec_env: dummy
 env:
   people: {scenario: random}
   observation: {info_level: minimal, progress_memory: true, seen_person_distance: true, seen_person_distance_max_m: 0.3}
-  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3, reflex_after_latch: true}
+  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3}
 eval_freq_steps: 25000
 eval_episodes: 30
 eval_per_named: 1
