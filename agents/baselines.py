@@ -103,13 +103,18 @@ class EscapePolicy(BaselinePolicy):
     `clear_m` > 0 it lets go only while the arm is more than clear_m from every person the
     cameras see (`seen_person_distance_m`, not counting unseen space): it escapes from the
     grey area and the shadows, not from a seen person (an estimate from the frames in use,
-    not a safety bound: docs/training.md, "What the policy sees"). In an env with the reflex
+    not a safety bound: docs/training.md, "What the policy sees"). With `near_rad` > 0 it
+    also lets go (under the same clearance) while the arm is within near_rad (joint-space
+    distance, rad) of the target, so a target in the grey area is reached rather than
+    escaped towards and pushed back from in turns. In an env with the reflex
     entry (controller.residual_reflex_gain > 0) it always sets it to 1: it yields to any
     contact at the configured gain. Needs an env with ESCAPE_OVERRIDES
     (residual mode), and with clear_m > 0 `observation.seen_person_distance`
     (escape_overrides(clear_m) gives both)."""
 
-    def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0) -> None:
+    def __init__(
+        self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0, near_rad: float = 0.0
+    ) -> None:
         cfg = _config_of(env)
         super().__init__(cfg)
         c = cfg.controller
@@ -129,9 +134,11 @@ class EscapePolicy(BaselinePolicy):
             not after_s >= 0  # inf: never escapes (the baseline, with the reflex if the env has it)
             or not 0.0 <= gain <= 2.0
             or not (np.isfinite(clear_m) and clear_m >= 0)
+            or not (np.isfinite(near_rad) and near_rad >= 0)
         ):
             raise ValueError(
-                f"EscapePolicy needs after_s >= 0, gain in [0, 2] and clear_m >= 0; got {after_s}, {gain}, {clear_m}"
+                "EscapePolicy needs after_s >= 0, gain in [0, 2], clear_m >= 0 and near_rad >= 0; "
+                f"got {after_s}, {gain}, {clear_m}, {near_rad}"
             )
         clip_m = cfg.observation.seen_person_distance_max_m
         if clear_m > 0 and 0 < clip_m <= clear_m:
@@ -142,12 +149,15 @@ class EscapePolicy(BaselinePolicy):
 
         slots = obs_slices(slots_for(cfg))
         self.since = slots["time_since_progress_s"]
+        self.to_target = slots["distance_to_target_rad"]
         self.clearance = slots.get("seen_person_distance_m")
-        self.after_s, self.gain, self.clear_m = float(after_s), float(gain), float(clear_m)
+        self.after_s, self.gain, self.clear_m, self.near_rad = float(after_s), float(gain), float(clear_m), float(near_rad)
 
     def action(self, observation: Any) -> np.ndarray:
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
         stuck = state[..., self.since] > self.after_s  # (..., 1)
+        if self.near_rad > 0:
+            stuck |= state[..., self.to_target] < self.near_rad
         if self.clear_m > 0:
             stuck &= state[..., self.clearance] > self.clear_m
         a = np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)

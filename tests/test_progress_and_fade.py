@@ -134,6 +134,18 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     ]:
         obs[slots["time_since_progress_s"]], obs[slots["seen_person_distance_m"]] = since_s, near_m
         np.testing.assert_allclose(rule.action(obs), [gain_drop] * 3 + [0, 0, 0])
+    settle = EscapePolicy(env, after_s=0.5, gain=0.0, clear_m=0.2, near_rad=0.3)  # also lets go near the target
+    for to_target_rad, since_s, near_m, gain_drop in [
+        (0.2, 0.1, 0.3, 1.0),  # near the target, making progress, nobody seen close: gain 0
+        (0.2, 0.1, 0.1, 0.0),  # near the target, but a person within 0.2 m
+        (0.5, 0.1, 0.3, 0.0),  # far from the target and not stuck: the baseline
+        (0.5, 0.7, 0.3, 1.0),  # far and stuck: the escape as before
+    ]:
+        obs[slots["distance_to_target_rad"]], obs[slots["time_since_progress_s"]] = to_target_rad, since_s
+        obs[slots["seen_person_distance_m"]] = near_m
+        np.testing.assert_allclose(settle.action(obs), [gain_drop] * 3 + [0, 0, 0])
+    with pytest.raises(ValueError, match="-0.3"):
+        EscapePolicy(env, near_rad=-0.3)
     with pytest.raises(ValueError, match="nan"):
         EscapePolicy(env, after_s=float("nan"))
     with pytest.raises(ValueError, match="-0.1"):
