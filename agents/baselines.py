@@ -112,9 +112,7 @@ class EscapePolicy(BaselinePolicy):
     (residual mode), and with clear_m > 0 `observation.seen_person_distance`
     (escape_overrides(clear_m) gives both)."""
 
-    def __init__(
-        self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0, near_rad: float = 0.0
-    ) -> None:
+    def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0, near_rad: float = 0.0) -> None:
         cfg = _config_of(env)
         super().__init__(cfg)
         c = cfg.controller

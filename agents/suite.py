@@ -101,7 +101,9 @@ def load_policy(spec: str, env_cfg: EnvConfig):
             cfg = load_config(env_cfg, escape_overrides(values[2] if len(values) > 2 else 0.0))
             return EscapePolicy(cfg, *values), cfg
         except (TypeError, ValueError) as exc:
-            raise SystemExit(f"--policy {spec!r}: write escape[:<after s>[:<gain>[:<clear m>[:<near rad>]]]] ({exc})") from None
+            raise SystemExit(
+                f"--policy {spec!r}: write escape[:<after s>[:<gain>[:<clear m>[:<near rad>]]]] ({exc})"
+            ) from None
     if spec == "random":
         return RandomPolicy(n_actions=action_size(env_cfg)), env_cfg
     path = Path(spec)
