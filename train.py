@@ -18,7 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from agents.training import load_train_config, plot_run, prepare_run_dir, train
+from agents.training import load_train_config, plot_run, prepare_run_dir, resume_stats_path, train
 from softarm_env.config import ConfigError
 
 DEFAULT_CONFIG = Path(__file__).resolve().parent / "configs" / "train" / "default.yaml"
@@ -46,6 +46,11 @@ def main(argv: list[str] | None = None) -> Path:
     run_dir = Path(args.out or f"runs/{cfg.algo}_seed{cfg.seed}")
     if args.resume is not None and not Path(args.resume).is_file():
         raise SystemExit(f"--resume {args.resume!r}: no such checkpoint")
+    if args.resume is not None and cfg.normalize:
+        try:
+            resume_stats_path(args.resume)
+        except FileNotFoundError as exc:
+            raise SystemExit(f"--resume: {exc}") from None
     try:
         prepare_run_dir(run_dir, args.overwrite, resume=args.resume is not None)
     except FileExistsError as exc:

@@ -149,6 +149,22 @@ def stats_path(model_path: str | os.PathLike) -> Path:
     return p.with_name(p.stem + "_vecnormalize.pkl")
 
 
+def resume_stats_path(model_path: str | os.PathLike) -> Path:
+    """The VecNormalize statistics to resume `model_path` with: a checkpoint's
+    (checkpoints/model_vecnormalize_<N>_steps.pkl) or a saved model's (stats_path); raises
+    FileNotFoundError naming both when neither exists, rather than resuming with fresh
+    statistics the policy was not trained on."""
+    p = Path(model_path)
+    candidates = [p.with_name(p.name.replace("model_", "model_vecnormalize_", 1)).with_suffix(".pkl"), stats_path(p)]
+    for c in candidates:
+        if c.name != p.with_suffix(".pkl").name and c.is_file():
+            return c
+    raise FileNotFoundError(
+        f"resuming {os.fspath(p)!r} with normalize: true needs its VecNormalize statistics, "
+        f"and neither {os.fspath(candidates[0])!r} nor {os.fspath(candidates[1])!r} exists"
+    )
+
+
 class NormalizedPolicy:
     """An SB3 model fed observations normalised with saved VecNormalize statistics."""
 
@@ -406,11 +422,10 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed, cfg.normalize, gamma)
     try:
         if resume is not None:
-            saved_stats = Path(str(resume).replace("model_", "model_vecnormalize_").replace(".zip", ".pkl"))
-            if cfg.normalize and saved_stats.is_file():
+            if cfg.normalize:
                 from stable_baselines3.common.vec_env import VecNormalize
 
-                vec = VecNormalize.load(str(saved_stats), vec.venv)
+                vec = VecNormalize.load(str(resume_stats_path(resume)), vec.venv)
             model = (PPO if cfg.algo == "ppo" else SAC).load(
                 resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb")
             )

@@ -237,3 +237,19 @@ def test_seed_curves_average_the_checks_every_run_reached(tmp_path):
         main(["curves", *map(str, runs), "--out", str(out)])
     with pytest.raises(SystemExit, match="no eval.csv"):
         main(["curves", str(tmp_path / "missing"), "--out", str(tmp_path / "other.png")])
+
+
+def test_a_resume_finds_the_statistics_of_a_checkpoint_or_a_saved_model_or_refuses(tmp_path):
+    from agents.training import resume_stats_path
+
+    checkpoint = tmp_path / "checkpoints" / "model_50000_steps.zip"
+    checkpoint.parent.mkdir()
+    checkpoint.write_text("")
+    (tmp_path / "checkpoints" / "model_vecnormalize_50000_steps.pkl").write_text("")
+    assert resume_stats_path(checkpoint).name == "model_vecnormalize_50000_steps.pkl"
+    final = tmp_path / "final_model.zip"
+    final.write_text("")
+    with pytest.raises(FileNotFoundError, match="final_model_vecnormalize.pkl"):
+        resume_stats_path(final)  # fresh statistics would not be what the policy was trained on
+    (tmp_path / "final_model_vecnormalize.pkl").write_text("")
+    assert resume_stats_path(final).name == "final_model_vecnormalize.pkl"
