@@ -104,15 +104,23 @@ class EscapePolicy(BaselinePolicy):
     cameras see (`seen_person_distance_m`, not counting unseen space): it escapes from the
     grey area and the shadows, not from a seen person (an estimate from the frames in use,
     not a safety bound: docs/training.md, "What the policy sees"). With `near_rad` > 0 it
-    also lets go (under the same clearance) while the arm is within near_rad (joint-space
-    distance, rad) of the target, so a target in the grey area is reached rather than
+    also lets go while the arm is within near_rad (joint-space distance, rad) of the target,
+    under the clearance `near_clear_m` (default: clear_m), so a target in the grey area is reached rather than
     escaped towards and pushed back from in turns. In an env with the reflex
     entry (controller.residual_reflex_gain > 0) it always sets it to 1: it yields to any
     contact at the configured gain. Needs an env with ESCAPE_OVERRIDES
     (residual mode), and with clear_m > 0 `observation.seen_person_distance`
     (escape_overrides(clear_m) gives both)."""
 
-    def __init__(self, env: Any, after_s: float = 0.5, gain: float = 0.0, clear_m: float = 0.0, near_rad: float = 0.0) -> None:
+    def __init__(
+        self,
+        env: Any,
+        after_s: float = 0.5,
+        gain: float = 0.0,
+        clear_m: float = 0.0,
+        near_rad: float = 0.0,
+        near_clear_m: float | None = None,
+    ) -> None:
         cfg = _config_of(env)
         super().__init__(cfg)
         c = cfg.controller
@@ -123,7 +131,8 @@ class EscapePolicy(BaselinePolicy):
             )
         if not cfg.observation.progress_memory:
             raise ValueError("EscapePolicy needs observation.progress_memory: true (ESCAPE_OVERRIDES sets it)")
-        if clear_m > 0 and not cfg.observation.seen_person_distance:
+        near_clear_m = clear_m if near_clear_m is None else near_clear_m
+        if max(clear_m, near_clear_m) > 0 and not cfg.observation.seen_person_distance:
             raise ValueError(
                 f"EscapePolicy with clear_m {clear_m} > 0 needs observation.seen_person_distance: true "
                 "(escape_overrides(clear_m) sets it)"
@@ -133,15 +142,17 @@ class EscapePolicy(BaselinePolicy):
             or not 0.0 <= gain <= 2.0
             or not (np.isfinite(clear_m) and clear_m >= 0)
             or not (np.isfinite(near_rad) and near_rad >= 0)
+            or not (np.isfinite(near_clear_m) and near_clear_m >= 0)
         ):
             raise ValueError(
-                "EscapePolicy needs after_s >= 0, gain in [0, 2], clear_m >= 0 and near_rad >= 0; "
-                f"got {after_s}, {gain}, {clear_m}, {near_rad}"
+                "EscapePolicy needs after_s >= 0, gain in [0, 2], clear_m, near_rad and near_clear_m >= 0; "
+                f"got {after_s}, {gain}, {clear_m}, {near_rad}, {near_clear_m}"
             )
         clip_m = cfg.observation.seen_person_distance_max_m
-        if clear_m > 0 and 0 < clip_m <= clear_m:
+        if 0 < clip_m <= max(clear_m, near_clear_m):
             raise ValueError(
-                f"EscapePolicy with clear_m {clear_m} needs observation.seen_person_distance_max_m above it, not {clip_m}"
+                f"EscapePolicy with clear_m {clear_m} and near_clear_m {near_clear_m} needs "
+                f"observation.seen_person_distance_max_m above both, not {clip_m}"
             )
         from softarm_env.observation import slots_for
 
@@ -149,15 +160,19 @@ class EscapePolicy(BaselinePolicy):
         self.since = slots["time_since_progress_s"]
         self.to_target = slots["distance_to_target_rad"]
         self.clearance = slots.get("seen_person_distance_m")
-        self.after_s, self.gain, self.clear_m, self.near_rad = float(after_s), float(gain), float(clear_m), float(near_rad)
+        self.after_s, self.gain, self.clear_m = float(after_s), float(gain), float(clear_m)
+        self.near_rad, self.near_clear_m = float(near_rad), float(near_clear_m)
 
     def action(self, observation: Any) -> np.ndarray:
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
         stuck = state[..., self.since] > self.after_s  # (..., 1)
-        if self.near_rad > 0:
-            stuck |= state[..., self.to_target] < self.near_rad
         if self.clear_m > 0:
             stuck &= state[..., self.clearance] > self.clear_m
+        if self.near_rad > 0:
+            near = state[..., self.to_target] < self.near_rad
+            if self.near_clear_m > 0:
+                near &= state[..., self.clearance] > self.near_clear_m
+            stuck |= near
         a = np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)
         a[..., :3] = np.where(stuck, 1.0 - self.gain, 0.0)
         a[..., N_ACTIONS:] = 1.0  # the env's contact reflex at full gain, if it has that entry

@@ -98,18 +98,18 @@ def load_policy(spec: str, env_cfg: EnvConfig):
         parts = spec.split(":")[1:]
         try:
             values = [float(x) for x in parts]
-            cfg = load_config(env_cfg, escape_overrides(values[2] if len(values) > 2 else 0.0))
+            cfg = load_config(env_cfg, escape_overrides(max([0.0] + values[2:3] + values[4:5])))  # the clearances
             return EscapePolicy(cfg, *values), cfg
         except (TypeError, ValueError) as exc:
             raise SystemExit(
-                f"--policy {spec!r}: write escape[:<after s>[:<gain>[:<clear m>[:<near rad>]]]] ({exc})"
+                f"--policy {spec!r}: write escape[:<after s>[:<gain>[:<clear m>[:<near rad>[:<near clear m>]]]]] ({exc})"
             ) from None
     if spec == "random":
         return RandomPolicy(n_actions=action_size(env_cfg)), env_cfg
     path = Path(spec)
     if path.suffix != ".zip" or not path.is_file():
         raise SystemExit(
-            f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, escape[:s[:gain[:clear m[:near rad]]]], random or an existing .zip"
+            f"--policy {spec!r}: not baseline[:cforce:stiffness], privileged, zero, escape[:s[:gain[:clear m[:near rad[:near clear m]]]]], random or an existing .zip"
         )
     try:
         policy = load_model(path)

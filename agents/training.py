@@ -110,10 +110,28 @@ class TrainConfig(Settings):
         return load_config(self.env_config or None, self.env or None)
 
 
+def read_train_yaml(path: str | os.PathLike, seen: tuple[str, ...] = ()) -> dict:
+    """A training config file's keys; a file with `base: <path>` (relative to the file's
+    folder) is that config with this file's keys merged on top, so a recipe that differs
+    from another in a few keys says only those."""
+    here = os.path.realpath(path)
+    if here in seen:
+        raise ConfigError(f"training config {os.fspath(path)!r} is its own base (through {' -> '.join(seen)})")
+    data = read_yaml(path, "training config") or {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"training config {os.fspath(path)!r} is not a mapping of keys")
+    if "base" not in data:
+        return data
+    base = data.pop("base")
+    if not isinstance(base, str):
+        raise ConfigError(f"training config {os.fspath(path)!r}: base must be a path, not {base!r}")
+    return merge(read_train_yaml(os.path.join(os.path.dirname(here), base), seen + (here,)), data)
+
+
 def load_train_config(path: str | os.PathLike | None, overrides: dict | None = None) -> TrainConfig:
     """TrainConfig from a YAML file (None = defaults) with overrides; the env config is
     checked too, so a bad config fails before training starts."""
-    data = {} if path is None else (read_yaml(path, "training config") or {})
+    data = {} if path is None else read_train_yaml(path)
     if "eval_seed" in data:  # older configs: the validation split now fixes the seeds
         if data["eval_seed"] != 1_000_000:
             raise ConfigError(

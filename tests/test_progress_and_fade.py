@@ -144,6 +144,15 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
         obs[slots["distance_to_target_rad"]], obs[slots["time_since_progress_s"]] = to_target_rad, since_s
         obs[slots["seen_person_distance_m"]] = near_m
         np.testing.assert_allclose(settle.action(obs), [gain_drop] * 3 + [0, 0, 0])
+    wary = EscapePolicy(env, after_s=0.5, gain=0.0, clear_m=0.05, near_rad=0.3, near_clear_m=0.2)
+    for to_target_rad, since_s, near_m, gain_drop in [
+        (0.2, 0.1, 0.1, 0.0),  # near the target, a person seen within the near clearance
+        (0.2, 0.1, 0.25, 1.0),  # near the target, nobody within 0.2 m
+        (0.5, 0.7, 0.1, 1.0),  # far and stuck: the escape's own clearance of 5 cm
+    ]:
+        obs[slots["distance_to_target_rad"]], obs[slots["time_since_progress_s"]] = to_target_rad, since_s
+        obs[slots["seen_person_distance_m"]] = near_m
+        np.testing.assert_allclose(wary.action(obs), [gain_drop] * 3 + [0, 0, 0])
     with pytest.raises(ValueError, match="-0.3"):
         EscapePolicy(env, near_rad=-0.3)
     with pytest.raises(ValueError, match="nan"):
@@ -167,7 +176,7 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     obs, _ = clipped.reset(seed=0)  # nobody seen: the slot reads the clip, not the camera range
     assert obs[-1] == pytest.approx(0.3) and clipped.observation_space.high[-1] == pytest.approx(0.3)
     near["observation"]["seen_person_distance_max_m"] = 0.2
-    with pytest.raises(ValueError, match="seen_person_distance_max_m above it"):
+    with pytest.raises(ValueError, match="seen_person_distance_max_m above both"):
         EscapePolicy(load_config(None, near), clear_m=0.2)
     clipped.close()
 

@@ -253,3 +253,22 @@ def test_a_resume_finds_the_statistics_of_a_checkpoint_or_a_saved_model_or_refus
         resume_stats_path(final)  # fresh statistics would not be what the policy was trained on
     (tmp_path / "final_model_vecnormalize.pkl").write_text("")
     assert resume_stats_path(final).name == "final_model_vecnormalize.pkl"
+
+
+def test_a_training_config_can_name_a_base_and_change_a_few_keys(tmp_path):
+    (tmp_path / "base.yaml").write_text("seed: 3\nenv: {task: {time_limit_s: 2.0}, people: {scenario: random}}\n")
+    (tmp_path / "child.yaml").write_text("base: base.yaml\nenv: {task: {time_limit_s: 4.0}}\n")
+    cfg = load_train_config(tmp_path / "child.yaml")
+    assert cfg.seed == 3 and cfg.env == {"task": {"time_limit_s": 4.0}, "people": {"scenario": "random"}}
+    (tmp_path / "loop.yaml").write_text("base: loop.yaml\n")
+    with pytest.raises(ConfigError, match="its own base"):
+        load_train_config(tmp_path / "loop.yaml")
+    (tmp_path / "missing.yaml").write_text("base: nowhere.yaml\n")
+    with pytest.raises(ConfigError, match="nowhere.yaml"):
+        load_train_config(tmp_path / "missing.yaml")
+    near = load_train_config(ROOT / "configs" / "train" / "near_target_bc.yaml")
+    shipped = load_train_config(ROOT / "configs" / "train" / "gain_residual_bc.yaml")
+    assert near.warm_start.teacher == "escape:0.5:0:0.05:1.0" and near.ppo == shipped.ppo
+    assert (
+        near.env_config_model().controller.reflex_after_latch and not shipped.env_config_model().controller.reflex_after_latch
+    )

@@ -16,12 +16,9 @@
 # for 0.3 s after each contact; the teacher always sets it. The seen-person distance is
 # clipped to 0.3 m: normalised over the camera range, 0 and 5 cm lay 0.04 standard deviations
 # apart, and a clone escaped while touching a hand (docs/training.md, "The contact reflex").
-# The teacher also lets go within 1 rad of the target (escape:0.5:0:0.05:1.0, its fourth
-# field near_rad): a target in the grey area is then reached instead of escaped towards and
-# pushed back from in turns. Chosen on the validation split over near_rad 0, 0.2, 0.3, 0.5
-# and 100 (docs/training.md, "Letting go near the target").
-# The latch keeps the action's reflex entry on top of the baseline's command
-# (controller.reflex_after_latch, chosen on the validation split for the previous model).
+# The shipped model was trained with this file as it is; its env (models/ppo_residual.yaml)
+# adds controller.reflex_after_latch: true, chosen afterwards on the validation split (the
+# latch acts after the policy, so the network is the same). Training with it set is untried.
 algo: ppo
 total_timesteps: 1000000
 seed: 0
@@ -30,7 +27,7 @@ vec_env: dummy
 env:
   people: {scenario: random}
   observation: {info_level: minimal, progress_memory: true, seen_person_distance: true, seen_person_distance_max_m: 0.3}
-  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3, reflex_after_latch: true}
+  controller: {residual_torque: cforce_gain, contact_latch_s: 0.3, residual_reflex_gain: 0.3}
 eval_freq_steps: 25000
 eval_episodes: 30
 eval_per_named: 1
@@ -38,7 +35,7 @@ checkpoint_freq_steps: 25000
 normalize: true
 select_by: success
 warm_start:
-  teacher: escape:0.5:0:0.05:1.0
+  teacher: escape:0.5:0:0.05
   steps: 30000
   epochs: 40
   batch_size: 256
