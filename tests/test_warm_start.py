@@ -157,7 +157,7 @@ def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
     from agents.training import train
 
     cfg = load_train_config(
-        "configs/train/gain_residual_bc.yaml",
+        "configs/train/near_target_bc.yaml",
         {
             "total_timesteps": 64,
             "eval_episodes": 2,
@@ -170,7 +170,7 @@ def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
     )
     train(cfg, tmp_path)
     summary = json.loads((tmp_path / "warm_start.json").read_text())
-    assert summary["teacher"] == "escape:0.5:0:0.05" and summary["teacher_steps"] == 400
+    assert summary["teacher"] == "escape:0.5:0:0.05:1.0" and summary["teacher_steps"] == 400
     assert len(summary["dagger_rounds"]) == 1 and summary["samples"] == 600  # the clone's own 200 states added
     rows = (tmp_path / "eval.csv").read_text().splitlines()
     assert rows[1].endswith("baseline") and rows[2].startswith("0,")  # the clone, checked before PPO's first update

@@ -1,4 +1,4 @@
-# the env config of near_clone_v8, a candidate (models/ppo_residual.md, "Other models"): its training run's (runs/near_s0/env.yaml: python train.py --config configs/train/near_target_bc.yaml --seed 0): the C-force-gain residual with the contact reflex entry, the contact latch at 0.3 s keeping the reflex, and the seen-person slot clipped at 0.3 m; the same env as models/ppo_residual.yaml
+# the env config of reflex_clone_v7, the model shipped in sessions 10-11 (models/ppo_residual.md, "Other models"): its training run's (runs/reflexclip_s0/env.yaml: configs/train/gain_residual_bc.yaml, teacher escape:0.5:0:0.05, seed 0) with controller.reflex_after_latch set true afterwards (chosen on the validation split; the latch acts after the policy, so the model is unchanged): the C-force-gain residual with the contact reflex entry (controller.residual_reflex_gain 0.3), the contact latch at 0.3 s keeping the reflex, and the seen-person slot clipped at 0.3 m (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
