@@ -132,10 +132,13 @@ class EscapePolicy(BaselinePolicy):
         if not cfg.observation.progress_memory:
             raise ValueError("EscapePolicy needs observation.progress_memory: true (ESCAPE_OVERRIDES sets it)")
         near_clear_m = clear_m if near_clear_m is None else near_clear_m
-        if max(clear_m, near_clear_m) > 0 and not cfg.observation.seen_person_distance:
+        # the clearances in use: the near-target one only with near_rad > 0
+        clearances = {"clear_m": clear_m} | ({"near_clear_m": near_clear_m} if near_rad > 0 else {})
+        used = {k: v for k, v in clearances.items() if v > 0}
+        if used and not cfg.observation.seen_person_distance:
             raise ValueError(
-                f"EscapePolicy with clear_m {clear_m} > 0 needs observation.seen_person_distance: true "
-                "(escape_overrides(clear_m) sets it)"
+                f"EscapePolicy with {', '.join(f'{k} {v}' for k, v in used.items())} > 0 needs "
+                "observation.seen_person_distance: true (escape_overrides(clear_m) sets it)"
             )
         if (
             not after_s >= 0  # inf: never escapes (the baseline, with the reflex if the env has it)
@@ -149,10 +152,10 @@ class EscapePolicy(BaselinePolicy):
                 f"got {after_s}, {gain}, {clear_m}, {near_rad}, {near_clear_m}"
             )
         clip_m = cfg.observation.seen_person_distance_max_m
-        if 0 < clip_m <= max(clear_m, near_clear_m):
+        if used and 0 < clip_m <= max(used.values()):
             raise ValueError(
-                f"EscapePolicy with clear_m {clear_m} and near_clear_m {near_clear_m} needs "
-                f"observation.seen_person_distance_max_m above both, not {clip_m}"
+                f"EscapePolicy with {', '.join(f'{k} {v}' for k, v in used.items())} needs "
+                f"observation.seen_person_distance_max_m above it, not {clip_m}"
             )
         from softarm_env.observation import slots_for
 

@@ -135,18 +135,32 @@ class Case:
     seed: int
 
 
-def cases(split: Split = "test", random_episodes: int = 40, per_named: int = 3, named: Sequence[str] = NAMED) -> list[Case]:
+def cases(
+    split: Split = "test",
+    random_episodes: int = 40,
+    per_named: int = 3,
+    named: Sequence[str] = NAMED,
+    first_random: int = 0,
+    first_named: int = 0,
+) -> list[Case]:
     """The suite's episodes of a split: random_episodes of the training distribution, then
-    per_named of each named scenario (seeds of the two splits never meet)."""
+    per_named of each named scenario (seeds of the two splits never meet), from the
+    first_random-th random episode and the first_named-th of each named scenario (0: the
+    suite's own; later ones are episodes the suite has not run)."""
     if split not in SPLIT_SEEDS:
         raise ValueError(f"split {split!r} is not one of {list(SPLIT_SEEDS)}")
-    if not 0 <= random_episodes <= MAX_RANDOM_EPISODES:
-        raise ValueError(f"random_episodes {random_episodes} is out of range; allowed [0, {MAX_RANDOM_EPISODES}]")
-    if not 0 <= per_named <= NAMED_STRIDE:
-        raise ValueError(f"per_named {per_named} is out of range; allowed [0, {NAMED_STRIDE}]")
+    if not (0 <= first_random and 0 <= random_episodes and first_random + random_episodes <= MAX_RANDOM_EPISODES):
+        raise ValueError(
+            f"random episodes {first_random} to {first_random + random_episodes} are out of range; "
+            f"allowed 0 to {MAX_RANDOM_EPISODES}"
+        )
+    if not (0 <= first_named and 0 <= per_named and first_named + per_named <= NAMED_STRIDE):
+        raise ValueError(
+            f"named episodes {first_named} to {first_named + per_named} are out of range; allowed 0 to {NAMED_STRIDE}"
+        )
     random0, named0 = SPLIT_SEEDS[split]
-    out = [Case("random", random0 + i) for i in range(random_episodes)]
-    out += [Case(name, named0 + NAMED_STRIDE * k + j) for k, name in enumerate(named) for j in range(per_named)]
+    out = [Case("random", random0 + first_random + i) for i in range(random_episodes)]
+    out += [Case(name, named0 + NAMED_STRIDE * k + first_named + j) for k, name in enumerate(named) for j in range(per_named)]
     return out
 
 

@@ -9,9 +9,11 @@ Policies: `baseline` (the env's configured baseline: the zero residual), `baseli
 <stiffness preset>` (another combination; `baseline:none:max` is no avoidance at all),
 `privileged` (the baseline fed the geometric C-obstacle of the people, no camera:
 `perception.source: ground_truth`), `zero` (the zero residual, = baseline), `escape[:<after s>
-[:<gain>[:<clear m>]]]` (a hand-written rule in the C-force-gain residual's action space: the
-C-force's gain drops to <gain>, default 0, after <after s>, default 0.5, without progress;
-with <clear m>, only while no person the cameras see is within that distance of the arm), `random`, or an
+[:<gain>[:<clear m>[:<near rad>[:<near clear m>]]]]]` (a hand-written rule in the C-force-gain
+residual's action space: the C-force's gain drops to <gain>, default 0, after <after s>,
+default 0.5, without progress, and within <near rad> of the target; with <clear m>, only while
+no person the cameras see is within that distance of the arm, <near clear m> for the near
+part), `random`, or an
 SB3 model file `.zip` (PPO or SAC; its env config is the `.yaml` of the same name next to
 it, e.g. models/ppo_residual.yaml, or the run folder's env.yaml, unless --env-config is given).
 
@@ -63,9 +65,11 @@ RANDOM_SEED0, NAMED_SEED0 = SPLIT_SEEDS["test"]
 OUTPUTS = ("suite.md", "suite.csv", "paired.csv", "episodes.csv", "impulse_vs_time.png", "per_scenario.png")
 
 
-def suite(random_episodes: int = 40, per_named: int = 3, split: str = "test") -> list[Case]:
+def suite(
+    random_episodes: int = 40, per_named: int = 3, split: str = "test", first_random: int = 0, first_named: int = 0
+) -> list[Case]:
     """The held-out suite's episodes (the test split; "validation" for model selection)."""
-    return cases(split, random_episodes, per_named)
+    return cases(split, random_episodes, per_named, first_random=first_random, first_named=first_named)
 
 
 class RandomPolicy:
@@ -98,7 +102,9 @@ def load_policy(spec: str, env_cfg: EnvConfig):
         parts = spec.split(":")[1:]
         try:
             values = [float(x) for x in parts]
-            cfg = load_config(env_cfg, escape_overrides(max([0.0] + values[2:3] + values[4:5])))  # the clearances
+            near = values[3] if len(values) > 3 else 0.0  # the near-target clearance counts only with near rad > 0
+            clear = max([0.0] + values[2:3] + (values[4:5] if near > 0 else []))
+            cfg = load_config(env_cfg, escape_overrides(clear))
             return EscapePolicy(cfg, *values), cfg
         except (TypeError, ValueError) as exc:
             raise SystemExit(
@@ -231,6 +237,10 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     parser.add_argument("--episodes", type=int, default=40, help="episodes from the random distribution")
     parser.add_argument("--per-named", type=int, default=3, help="episodes per named scenario")
     parser.add_argument("--split", choices=tuple(SPLIT_SEEDS), default="test", help="test: the held-out suite (default)")
+    parser.add_argument(
+        "--first-random", type=int, default=0, help="index of the first random episode (0: the suite's; 400: seed +400)"
+    )
+    parser.add_argument("--first-named", type=int, default=0, help="index of the first episode of each named scenario")
     parser.add_argument("--baseline", default=None, help="the policy the others are paired against (default: the first)")
     parser.add_argument("--out", type=Path, default=Path("results") / "suite")
     parser.add_argument("--overwrite", action="store_true")
@@ -263,7 +273,7 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     )
     try:
         env_cfg = load_config(env_path)
-        suite_cases = suite(args.episodes, args.per_named, args.split)
+        suite_cases = suite(args.episodes, args.per_named, args.split, args.first_random, args.first_named)
     except (ConfigError, ValueError) as exc:
         raise SystemExit(str(exc)) from None
     policies = {spec: load_policy(spec, env_cfg) for spec in args.policy}  # every policy checked before any episode

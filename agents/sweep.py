@@ -37,7 +37,7 @@ from pydantic import Field, model_validator
 from softarm_env.config import ConfigError, Settings, merge, read_yaml, validate
 
 from .suite import METRICS, evaluate, suite, summarise
-from .training import TrainConfig, load_model, prepare_run_dir, train
+from .training import TrainConfig, load_model, prepare_run_dir, read_train_yaml, train
 
 ROOT = Path(__file__).resolve().parents[1]
 # two-sided 95 % Student-t quantiles for 1..30 degrees of freedom (then the normal 1.96)
@@ -196,7 +196,7 @@ def resolve(path: str) -> str:
 
 def base_train_data(cfg: SweepConfig) -> dict:
     """The training config data every trial starts from, its paths made absolute."""
-    base = read_yaml(resolve(cfg.train_config), "training config") or {}
+    base = read_train_yaml(resolve(cfg.train_config))
     if base.get("env_config"):
         base["env_config"] = resolve(base["env_config"])
     for key in ("scenarios_file", "cache_dir"):

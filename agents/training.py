@@ -112,12 +112,14 @@ class TrainConfig(Settings):
 
 def read_train_yaml(path: str | os.PathLike, seen: tuple[str, ...] = ()) -> dict:
     """A training config file's keys; a file with `base: <path>` (relative to the file's
-    folder) is that config with this file's keys merged on top, so a recipe that differs
-    from another in a few keys says only those."""
+    folder, symlinks resolved) is that config with this file's keys merged on top, so a
+    recipe that differs from another in a few keys says only those. Other paths inside
+    (env_config, scenarios_file) stay as written: relative to the working folder."""
     here = os.path.realpath(path)
     if here in seen:
         raise ConfigError(f"training config {os.fspath(path)!r} is its own base (through {' -> '.join(seen)})")
-    data = read_yaml(path, "training config") or {}
+    data = read_yaml(path, "training config")
+    data = {} if data is None else data
     if not isinstance(data, dict):
         raise ConfigError(f"training config {os.fspath(path)!r} is not a mapping of keys")
     if "base" not in data:
@@ -173,13 +175,15 @@ def resume_stats_path(model_path: str | os.PathLike) -> Path:
     FileNotFoundError naming both when neither exists, rather than resuming with fresh
     statistics the policy was not trained on."""
     p = Path(model_path)
-    candidates = [p.with_name(p.name.replace("model_", "model_vecnormalize_", 1)).with_suffix(".pkl"), stats_path(p)]
+    candidates = [stats_path(p)]
+    if "model_" in p.name:  # a checkpoint: SB3's CheckpointCallback names its statistics so
+        candidates.insert(0, p.with_name(p.name.replace("model_", "model_vecnormalize_", 1)).with_suffix(".pkl"))
     for c in candidates:
-        if c.name != p.with_suffix(".pkl").name and c.is_file():
+        if c.is_file():
             return c
     raise FileNotFoundError(
-        f"resuming {os.fspath(p)!r} with normalize: true needs its VecNormalize statistics, "
-        f"and neither {os.fspath(candidates[0])!r} nor {os.fspath(candidates[1])!r} exists"
+        f"resuming {os.fspath(p)!r} with normalize: true needs its VecNormalize statistics; "
+        f"none of {[os.fspath(c) for c in candidates]} exists"
     )
 
 

@@ -85,10 +85,22 @@ def test_validation_and_test_splits_never_share_an_episode():
     assert len(val) == 500 + 700 and len(test) == 1200 and not val & test
     assert {c.seed for c in val}.isdisjoint({c.seed for c in test})
     assert cases("test", 2, 1)[0] == Case("random", SPLIT_SEEDS["test"][0])
-    with pytest.raises(ValueError, match="per_named 101"):
+    with pytest.raises(ValueError, match="named episodes 0 to 101"):
         cases("test", 1, 101)
     with pytest.raises(ValueError, match="'train'"):
         cases("train", 1, 1)
+
+
+def test_later_episodes_of_a_split_follow_the_suites_own_and_never_meet_them():
+    suite_cases = set(cases("test", 400, 3))
+    later = cases("test", 400, 3, first_random=400, first_named=3)
+    assert len(later) == 421 and not suite_cases & set(later)
+    assert later[0] == Case("random", SPLIT_SEEDS["test"][0] + 400)
+    assert set(cases("test", 800, 6)) == suite_cases | set(later)  # the same episodes, in two runs
+    with pytest.raises(ValueError, match="named episodes 98 to 101"):
+        cases("test", 1, 3, first_named=98)
+    with pytest.raises(ValueError, match="random episodes -1"):
+        cases("test", 1, 1, first_random=-1)
 
 
 # ---------------------------------------------------------------------------- summaries

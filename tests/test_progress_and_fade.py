@@ -156,6 +156,8 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     with pytest.raises(ValueError, match="-0.3"):
         EscapePolicy(env, near_rad=-0.3)
     with pytest.raises(ValueError, match="nan"):
+        EscapePolicy(env, near_rad=0.3, near_clear_m=float("nan"))
+    with pytest.raises(ValueError, match="nan"):
         EscapePolicy(env, after_s=float("nan"))
     with pytest.raises(ValueError, match="-0.1"):
         EscapePolicy(env, clear_m=-0.1)
@@ -176,8 +178,10 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     obs, _ = clipped.reset(seed=0)  # nobody seen: the slot reads the clip, not the camera range
     assert obs[-1] == pytest.approx(0.3) and clipped.observation_space.high[-1] == pytest.approx(0.3)
     near["observation"]["seen_person_distance_max_m"] = 0.2
-    with pytest.raises(ValueError, match="seen_person_distance_max_m above both"):
+    with pytest.raises(ValueError, match="seen_person_distance_max_m above it"):
         EscapePolicy(load_config(None, near), clear_m=0.2)
+    with pytest.raises(ValueError, match="near_clear_m 0.25 needs observation.seen_person_distance_max_m above it"):
+        EscapePolicy(load_config(None, near), clear_m=0.05, near_rad=1.0, near_clear_m=0.25)
     clipped.close()
 
 
@@ -287,3 +291,17 @@ def test_the_suite_refuses_a_model_in_an_env_of_other_spaces():
         load_policy("models/ppo_residual.zip", load_config(None))
     with pytest.raises(SystemExit, match="seen_person_distance_max_m"):
         load_policy("models/ppo_residual.zip", load_config(own, {"observation": {"seen_person_distance_max_m": 1.0}}))
+
+
+def test_the_suites_escape_spec_turns_on_the_slot_its_clearances_read():
+    from agents.suite import load_policy
+
+    plain = load_config(None, {"perception": {"enabled": False}})
+    rule, cfg = load_policy("escape:0.5:0:0:1.0:0.1", plain)  # near the target, clear of 0.1 m
+    assert cfg.observation.seen_person_distance and (rule.near_rad, rule.near_clear_m, rule.clear_m) == (1.0, 0.1, 0.0)
+    rule, cfg = load_policy("escape:0.5:0:0:0:0.1", plain)  # no near part: its clearance is unused
+    assert not cfg.observation.seen_person_distance and cfg.observation.progress_memory
+    rule, cfg = load_policy("escape:0.5:0:0.05:1.0", plain)  # the teacher of the shipped model
+    assert cfg.observation.seen_person_distance and rule.near_clear_m == 0.05
+    with pytest.raises(SystemExit, match="near clear m"):
+        load_policy("escape:0.5:0:0.05:1.0:0.1:7", plain)
