@@ -87,10 +87,18 @@ class BaselinePolicy:
 ESCAPE_OVERRIDES = {"observation": {"progress_memory": True}, "controller": {"residual_torque": "cforce_gain"}}
 
 
-def escape_overrides(clear_m: float = 0.0) -> dict:
-    """The env settings EscapePolicy(clear_m=clear_m) runs in: ESCAPE_OVERRIDES, and with
-    clear_m > 0 the seen-person distance slot it reads."""
-    if clear_m > 0:
+def escape_clearances(clear_m: float = 0.0, near_rad: float = 0.0, near_clear_m: float | None = None) -> dict[str, float]:
+    """The clearances (m) an EscapePolicy with these arguments reads, by name: clear_m, and
+    near_clear_m (default clear_m) only with near_rad > 0; those > 0 only."""
+    near_clear_m = clear_m if near_clear_m is None else near_clear_m
+    clearances = {"clear_m": clear_m} | ({"near_clear_m": near_clear_m} if near_rad > 0 else {})
+    return {k: v for k, v in clearances.items() if v > 0}
+
+
+def escape_overrides(clear_m: float = 0.0, near_rad: float = 0.0, near_clear_m: float | None = None) -> dict:
+    """The env settings EscapePolicy(clear_m=..., near_rad=..., near_clear_m=...) runs in:
+    ESCAPE_OVERRIDES, and with a clearance in use the seen-person distance slot it reads."""
+    if escape_clearances(clear_m, near_rad, near_clear_m):
         return {**ESCAPE_OVERRIDES, "observation": {**ESCAPE_OVERRIDES["observation"], "seen_person_distance": True}}
     return ESCAPE_OVERRIDES
 
@@ -109,8 +117,8 @@ class EscapePolicy(BaselinePolicy):
     escaped towards and pushed back from in turns. In an env with the reflex
     entry (controller.residual_reflex_gain > 0) it always sets it to 1: it yields to any
     contact at the configured gain. Needs an env with ESCAPE_OVERRIDES
-    (residual mode), and with clear_m > 0 `observation.seen_person_distance`
-    (escape_overrides(clear_m) gives both)."""
+    (residual mode), and with a clearance in use `observation.seen_person_distance`
+    (escape_overrides with the same arguments gives both)."""
 
     def __init__(
         self,
@@ -131,14 +139,12 @@ class EscapePolicy(BaselinePolicy):
             )
         if not cfg.observation.progress_memory:
             raise ValueError("EscapePolicy needs observation.progress_memory: true (ESCAPE_OVERRIDES sets it)")
+        used = escape_clearances(clear_m, near_rad, near_clear_m)
         near_clear_m = clear_m if near_clear_m is None else near_clear_m
-        # the clearances in use: the near-target one only with near_rad > 0
-        clearances = {"clear_m": clear_m} | ({"near_clear_m": near_clear_m} if near_rad > 0 else {})
-        used = {k: v for k, v in clearances.items() if v > 0}
         if used and not cfg.observation.seen_person_distance:
             raise ValueError(
                 f"EscapePolicy with {', '.join(f'{k} {v}' for k, v in used.items())} > 0 needs "
-                "observation.seen_person_distance: true (escape_overrides(clear_m) sets it)"
+                "observation.seen_person_distance: true (escape_overrides with the same arguments sets it)"
             )
         if (
             not after_s >= 0  # inf: never escapes (the baseline, with the reflex if the env has it)

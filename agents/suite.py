@@ -102,9 +102,7 @@ def load_policy(spec: str, env_cfg: EnvConfig):
         parts = spec.split(":")[1:]
         try:
             values = [float(x) for x in parts]
-            near = values[3] if len(values) > 3 else 0.0  # the near-target clearance counts only with near rad > 0
-            clear = max([0.0] + values[2:3] + (values[4:5] if near > 0 else []))
-            cfg = load_config(env_cfg, escape_overrides(clear))
+            cfg = load_config(env_cfg, escape_overrides(*values[2:]))
             return EscapePolicy(cfg, *values), cfg
         except (TypeError, ValueError) as exc:
             raise SystemExit(

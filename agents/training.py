@@ -172,7 +172,7 @@ def stats_path(model_path: str | os.PathLike) -> Path:
 def resume_stats_path(model_path: str | os.PathLike) -> Path:
     """The VecNormalize statistics to resume `model_path` with: a checkpoint's
     (checkpoints/model_vecnormalize_<N>_steps.pkl) or a saved model's (stats_path); raises
-    FileNotFoundError naming both when neither exists, rather than resuming with fresh
+    FileNotFoundError naming the files looked for when none exists, rather than resuming with fresh
     statistics the policy was not trained on."""
     p = Path(model_path)
     candidates = [stats_path(p)]
