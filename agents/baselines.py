@@ -2,8 +2,11 @@
 
 The env computes its configured baseline (Arimoto + C-force + stiffness law) at every
 step and puts its command in the observation (`base_action` slot). A `BaselinePolicy`
-replays it: the zero action in "residual" mode (exactly the baseline), the observed
-command in "absolute" mode (rounded to float32 by the observation). It reads only the
+replays it: the zero action in "residual" mode (exactly the baseline, whatever the action
+interface), the observed command in "absolute" mode (rounded to float32 by the observation).
+With an absolute joint interface there is no baseline under the action; the policy is then
+the PD toward the task's target at the stiffness law's stiffness, without the C-force
+("joint_position": the target itself; "joint_delta": the largest increment toward it). It reads only the
 observation, so it drives any VecEnv (Dummy or Subproc, any number of envs) through
 `stable_baselines3.common.evaluation.evaluate_policy`.
 
@@ -65,8 +68,18 @@ class BaselinePolicy:
     def __init__(self, env: Any) -> None:
         cfg = _config_of(env)
         self.action_mode = cfg.controller.action_mode
-        self.n_actions = action_size(cfg)  # 7 with the reflex entry, which the baseline leaves at 0
-        self.base_slice = obs_slices()["base_action"]
+        self.interface = cfg.controller.action_interface
+        self.n_actions = action_size(cfg)  # the reflex entry, if any, the baseline leaves at 0
+        slots = obs_slices()
+        self.base_slice, self.q_slice, self.target_slice = (
+            slots["base_action"],
+            slots["joint_angle_rad"],
+            slots["target_angle_rad"],
+        )
+        joints = cfg.arm.joints
+        self.lower_rad = np.array([j.lower_limit_rad for j in joints])
+        self.upper_rad = np.array([j.upper_limit_rad for j in joints])
+        self.delta_max_rad = cfg.controller.joint_delta_max_rad
         c = cfg.controller
         self.name = f"{c.cforce.variant}+{c.stiffness.policy}[{c.stiffness.min_fraction:g}-{c.stiffness.max_fraction:g}]"
 
@@ -75,6 +88,12 @@ class BaselinePolicy:
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
         if self.action_mode == "residual":
             return np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)
+        if self.interface == "joint_position":
+            target = state[..., self.target_slice]
+            return (2.0 * (target - self.lower_rad) / (self.upper_rad - self.lower_rad) - 1.0).astype(np.float32)
+        if self.interface == "joint_delta":
+            error = state[..., self.target_slice] - state[..., self.q_slice]
+            return np.clip(error / self.delta_max_rad, -1.0, 1.0).astype(np.float32)
         return state[..., self.base_slice].astype(np.float32)
 
     def predict(

@@ -66,12 +66,12 @@ def run_episode(
     if hook is not None:
         hook(env, obs, info)
     state, start = None, np.ones((1,), dtype=bool)
-    steps, ret, impulse, peak, cost = 0, 0.0, 0.0, 0.0, 0.0
+    decisions, ret, impulse, peak, cost = 0, 0.0, 0.0, 0.0, 0.0
     while True:
         action, state = policy.predict(obs, state=state, episode_start=start, deterministic=deterministic)
         start = np.zeros((1,), dtype=bool)
         obs, reward, terminated, truncated, info = env.step(action)
-        steps += 1
+        decisions += 1
         ret += float(reward)
         impulse += info["impulse_ns"]
         peak = max(peak, info["peak_contact_force_n"])
@@ -80,15 +80,17 @@ def run_episode(
             hook(env, obs, info)
         if terminated or truncated:
             break
-    dt = env.unwrapped.dt
+    base = env.unwrapped
+    steps = base.elapsed_steps  # control steps (a decision holds controller.decision_steps of them)
     success = bool(info["is_success"])
     return {
         "seed": int(seed),
         "scenario": scenario,
         "success": success,
         "steps": steps,
-        "time_s": steps * dt,
-        "time_to_target_s": steps * dt if success else math.nan,
+        "decisions": decisions,
+        "time_s": steps * base.control_dt_s,
+        "time_to_target_s": steps * base.control_dt_s if success else math.nan,
         "impulse_ns": impulse,
         "peak_force_n": peak,
         "cost": cost,

@@ -66,6 +66,7 @@ class TrainConfig(Settings):
     """One training run (`configs/train/default.yaml`)."""
 
     algo: Literal["ppo", "sac"] = "ppo"
+    # SB3's timesteps are the env's steps: decisions, each controller.decision_steps control steps
     total_timesteps: int = Field(150_000, ge=1)
     seed: int = Field(0, ge=0)
     n_envs: int = Field(2, ge=1, le=64)
@@ -73,9 +74,14 @@ class TrainConfig(Settings):
     # the learner's torch threads; None: with SubprocVecEnv workers the cores they leave free
     # (at least 1: agents/cores.py), else torch's own choice
     torch_threads: int | None = Field(None, ge=1, le=256)
-    # env config: a YAML path ("" = defaults) and overrides on top (scenario distribution, reward, ...)
+    # env config: a registered variant (softarm_env.variants), a YAML path ("" = defaults)
+    # under the variant's preset, and overrides on top (scenario distribution, reward, ...)
+    env_id: str = "SoftArmHRC-v0"
     env_config: str = ""
     env: dict[str, Any] = {}
+    # > 0: the discount as a horizon in seconds, gamma = exp(-decision_dt_s / horizon_s), so a
+    # change of the decision rate keeps the horizon (replaces ppo.gamma / sac.gamma); 0: those
+    horizon_s: float = Field(0.0, ge=0.0, le=1e4)
     # model selection on the suite's validation split (agents/episodes.py `cases`; never the
     # test suite's seeds): eval_episodes of the training distribution plus eval_per_named of
     # each named scenario, episodes of eval_episode_s as in the suite, every eval_freq_steps
@@ -110,8 +116,22 @@ class TrainConfig(Settings):
         return self
 
     def env_config_model(self) -> EnvConfig:
-        """The exact env config the run trains on (raises ConfigError naming bad keys)."""
-        return load_config(self.env_config or None, self.env or None)
+        """The exact env config the run trains on: the variant's preset on env_config, under
+        env (raises ConfigError naming bad keys or a variant that is not registered)."""
+        from softarm_env.variants import preset
+
+        try:
+            variant = preset(self.env_id)
+        except ValueError as exc:
+            raise ConfigError(f"env_id: {exc}") from None
+        return load_config(self.env_config or None, merge(variant, self.env) or None)
+
+    def gamma(self, env_cfg: EnvConfig) -> float:
+        """The discount per decision: from horizon_s if set, else the algorithm's gamma."""
+        if self.horizon_s > 0:
+            decision_dt_s = env_cfg.sim.control_dt_s * env_cfg.controller.decision_steps
+            return float(np.exp(-decision_dt_s / self.horizon_s))
+        return self.ppo.gamma if self.algo == "ppo" else self.sac.gamma
 
 
 def read_train_yaml(path: str | os.PathLike, seen: tuple[str, ...] = ()) -> dict:
@@ -314,8 +334,8 @@ class SafetyEvalCallback:
                 self._save_selection()
                 with self.csv.open("w", newline="") as fh:
                     w = csv.writer(fh)
-                    w.writerow(["timesteps", *EVAL_COLUMNS, *PAIRED_COLUMNS, "wall_s", "best"])
-                    w.writerow([0, *self._row(self.baseline_rows), round(time.time() - T0, 1), "baseline"])
+                    w.writerow(["timesteps", "control_steps", *EVAL_COLUMNS, *PAIRED_COLUMNS, "wall_s", "best"])
+                    w.writerow([0, 0, *self._row(self.baseline_rows), round(time.time() - T0, 1), "baseline"])
                 if check_at_start:  # a warm-started model: its starting point is a candidate too
                     self._check()
 
@@ -358,7 +378,13 @@ class SafetyEvalCallback:
                     self.logger.record(f"validation/{name}", value)
                 with self.csv.open("a", newline="") as fh:
                     csv.writer(fh).writerow(
-                        [self.num_timesteps, *self._row(rows), round(time.time() - T0, 1), "yes" if better else ""]
+                        [
+                            self.num_timesteps,
+                            self.num_timesteps * env_cfg.controller.decision_steps,
+                            *self._row(rows),
+                            round(time.time() - T0, 1),
+                            "yes" if better else "",
+                        ]
                     )
 
             def _on_training_end(self) -> None:
@@ -381,8 +407,8 @@ def learner_threads(cfg: TrainConfig) -> int | None:
     return None
 
 
-def build_model(cfg: TrainConfig, vec, run_dir: Path):
-    """A new PPO or SAC model on `vec` logging to run_dir/tb."""
+def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
+    """A new PPO or SAC model on `vec` logging to run_dir/tb, discounting by gamma per decision."""
     from stable_baselines3 import PPO, SAC
 
     tb = str(run_dir / "tb")
@@ -395,7 +421,7 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path):
             batch_size=p.batch_size,
             n_epochs=p.n_epochs,
             learning_rate=p.learning_rate,
-            gamma=p.gamma,
+            gamma=gamma,
             gae_lambda=p.gae_lambda,
             clip_range=p.clip_range,
             target_kl=p.target_kl,
@@ -416,7 +442,7 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path):
         buffer_size=p.buffer_size,
         batch_size=p.batch_size,
         learning_starts=p.learning_starts,
-        gamma=p.gamma,
+        gamma=gamma,
         seed=cfg.seed,
         device="cpu",
         tensorboard_log=tb,
@@ -447,7 +473,7 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 
     env_cfg = write_run_configs(cfg, run_dir)
-    gamma = cfg.ppo.gamma if cfg.algo == "ppo" else cfg.sac.gamma
+    gamma = cfg.gamma(env_cfg)
     threads_before = set_torch_threads(learner_threads(cfg))  # restored at the end
     vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed, cfg.normalize, gamma)
     try:
@@ -463,7 +489,7 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
             if cfg.algo == "sac" and buffer.is_file():
                 model.load_replay_buffer(buffer)
         else:
-            model = build_model(cfg, vec, run_dir)
+            model = build_model(cfg, vec, run_dir, gamma)
             if cfg.warm_start.teacher:
                 from .warm_start import warm_start
 
@@ -520,6 +546,11 @@ def write_run_configs(cfg: TrainConfig, run_dir: Path) -> EnvConfig:
 OLD_EVAL_NAMES = {"success_rate": "success", "mean_impulse_ns": "impulse_ns"}  # eval.csv before the validation split
 
 
+def control_steps(row: dict) -> int:
+    """An eval.csv row's training budget in control steps (older files: their timesteps)."""
+    return int(row.get("control_steps") or row["timesteps"])
+
+
 def plot_run(run_dir: Path, out: Path | None = None) -> Path:
     """learning_curve.png of a run: the validation checks (success rate, mean impulse, time
     to target) against training steps, the baseline as a dashed line."""
@@ -531,7 +562,7 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
     rows = [{OLD_EVAL_NAMES.get(k, k): v for k, v in r.items()} for r in csv.DictReader((Path(run_dir) / "eval.csv").open())]
     base = next(r for r in rows if r["best"] == "baseline")
     rows = [r for r in rows if r["best"] != "baseline"]
-    steps = [int(r["timesteps"]) for r in rows]
+    steps = [control_steps(r) for r in rows]
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
     time_key = "time_to_target_s" if "time_to_target_s" in base else "mean_time_s"
     for ax, key, label in zip(
@@ -541,10 +572,10 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
     ):
         ax.plot(steps, [float(r[key]) for r in rows], "o-", label="residual policy")
         ax.axhline(float(base[key]), ls="--", color="k", label="baseline")
-        best = [(int(r["timesteps"]), float(r[key])) for r in rows if r["best"] == "yes"]
+        best = [(control_steps(r), float(r[key])) for r in rows if r["best"] == "yes"]
         if best:
             ax.plot(*best[-1], "r*", ms=12, label="best model")
-        ax.set_xlabel("training steps")
+        ax.set_xlabel("training control steps")
         ax.set_title(label)
     axes[0].legend(fontsize=8)
     fig.suptitle(f"validation checks of {run_dir}")
@@ -569,7 +600,7 @@ def seed_table(run_dirs: list[Path]) -> tuple[list[int], dict[str, float], dict[
     base_row = next((r for r in runs[0] if r["best"] == "baseline"), None)
     if base_row is None:
         raise ValueError(f"{Path(run_dirs[0]) / 'eval.csv'}: no baseline row (the run's first line of checks)")
-    by_step = [{int(r["timesteps"]): r for r in rows if r["best"] != "baseline"} for rows in runs]
+    by_step = [{control_steps(r): r for r in rows if r["best"] != "baseline"} for rows in runs]
     steps = sorted(set.intersection(*(set(b) for b in by_step)))
     keys = ("success", "impulse_ns")
     table = {k: np.array([[float(b[s][k]) for s in steps] for b in by_step]).reshape(len(runs), len(steps)) for k in keys}
@@ -596,7 +627,7 @@ def plot_seeds(run_dirs: list[Path], out: Path, title: str = "") -> Path:
         if steps:
             ax.fill_between(steps, values.min(0), values.max(0), alpha=0.25, label=f"lowest-highest of {n} seeds")
             ax.plot(steps, values.mean(0), "o-", label=f"mean of {n} seeds")
-        ax.set_xlabel("training steps")
+        ax.set_xlabel("training control steps")
         ax.set_title(f"validation {label}")
     axes[0].legend(fontsize=8)
     fig.suptitle(title or f"validation checks of {', '.join(str(d) for d in run_dirs)}", fontsize=9)

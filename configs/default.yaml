@@ -294,6 +294,10 @@ people:
     pause_s: 1.0
 controller:
   action_mode: residual
+  action_interface: command
+  joint_delta_max_rad: 0.05
+  joint_offset_max_rad: 0.5
+  decision_steps: 1
   residual_scale: 0.3
   residual_fade_rad: 0.0
   residual_torque: additive

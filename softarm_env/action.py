@@ -7,7 +7,11 @@ baseline controller's command in the same units; in "absolute" mode it is the ac
 With residual_torque "cforce_gain" the torque entries a_j instead set the C-force's gain
 1 - a_j in joint j's torque: u_tau = clip((tau_base - a_j F_R,j) / max torque), tau_base the
 base's torque before clipping (a = 0: the baseline).
-With controller.residual_reflex_gain k > 0 (residual mode) the action has a 7th entry r:
+Other action interfaces (controller.action_interface): "shared_gain", one entry a, the
+C-force gain 1 - a of every joint, the stiffness the baseline's; "joint_position" and
+"joint_delta", three entries that set the target the arm's PD tracks
+(softarm_env.commander, which decides every step's command).
+With controller.residual_reflex_gain k > 0 (residual mode) the action has a last entry r:
 the torque command gains k max(r, 0) tau_ext / max torque, tau_ext the contact reflex's
 held external torque (softarm_env.control.reflex; r <= 0: no reflex, the baseline).
 """
@@ -20,7 +24,16 @@ from typing import Any, get_args
 import numpy as np
 from gymnasium import spaces
 
-from .names import N_ACTIONS, N_JOINTS, ActionMode, ResidualTorque
+from .names import N_ACTIONS, N_JOINTS, ActionInterface, ActionMode, ResidualTorque
+
+# the entries each interface's action has before the reflex entry
+INTERFACE_SIZES: dict[str, int] = {"command": N_ACTIONS, "shared_gain": 1, "joint_position": N_JOINTS, "joint_delta": N_JOINTS}
+INTERFACE_MEANINGS: dict[str, str] = {
+    "command": "torque commands of joints 1-3, then stiffness commands",
+    "shared_gain": "the C-force gain residual of every joint",
+    "joint_position": "joint-position targets of joints 1-3",
+    "joint_delta": "joint-position target increments of joints 1-3",
+}
 
 
 class ActionCodec:
@@ -38,6 +51,7 @@ class ActionCodec:
         residual_torque: ResidualTorque = "additive",
         cforce_in_torque: bool = True,
         reflex_gain: float = 0.0,
+        interface: ActionInterface = "command",
     ) -> None:
         self.max_torque_nm = np.asarray(max_torque_nm, float)
         self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
@@ -50,14 +64,18 @@ class ActionCodec:
         self.fade_length_rad = float(fade_length_rad)
         if residual_torque not in get_args(ResidualTorque):
             raise ValueError(f"residual_torque {residual_torque!r} is not one of {list(get_args(ResidualTorque))}")
-        self.cforce_gain = residual_torque == "cforce_gain"
+        if interface not in INTERFACE_SIZES:
+            raise ValueError(f"action interface {interface!r} is not one of {list(INTERFACE_SIZES)}")
+        self.interface = interface
+        self.n_main = INTERFACE_SIZES[interface]  # entries before the reflex entry
+        self.cforce_gain = residual_torque == "cforce_gain" or interface == "shared_gain"
         # the gain scales the C-force inside the base's torque (none with cforce_in_torque False)
         self.cforce_share = 1.0 if cforce_in_torque else 0.0
         if not (np.isfinite(reflex_gain) and reflex_gain >= 0):
             raise ValueError(f"reflex_gain {reflex_gain!r} must be a finite number >= 0")
         self.reflex = has_reflex_entry(mode, reflex_gain)  # a 7th action entry
         self.reflex_gain = float(reflex_gain) if self.reflex else 0.0
-        self.space = spaces.Box(-1.0, 1.0, shape=(N_ACTIONS + self.reflex,), dtype=np.float32)
+        self.space = spaces.Box(-1.0, 1.0, shape=(self.n_main + self.reflex,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
         """The action as a float64 array (6,) or (7,) with the reflex channel, clipped to [-1, 1] (Gymnasium's convention for
@@ -65,8 +83,8 @@ class ActionCodec:
         non-finite entry, naming it."""
         if isinstance(action, (Mapping, str, bytes)):
             raise ValueError(
-                f"an action is an array of {self.space.shape[0]} real numbers in [-1, 1] (torque commands of joints "
-                f"1-3, then stiffness commands{', then the reflex' if self.reflex else ''}), "
+                f"an action is an array of {self.space.shape[0]} real numbers in [-1, 1] "
+                f"({INTERFACE_MEANINGS[self.interface]}{', then the reflex' if self.reflex else ''}), "
                 f"not a {type(action).__name__}: {action!r}"
             )
         raw = np.asarray(action)
@@ -75,7 +93,9 @@ class ActionCodec:
         a = raw.astype(np.float64)
         if a.shape != self.space.shape:
             entry = " with the reflex entry (controller.residual_reflex_gain > 0)" if self.reflex else ""
-            raise ValueError(f"action has shape {a.shape}; expected {self.space.shape}{entry}")
+            raise ValueError(
+                f"action has shape {a.shape}; expected {self.space.shape} for action_interface {self.interface!r}{entry}"
+            )
         if not np.isfinite(a).all():
             raise ValueError(f"action has non-finite entries at {np.flatnonzero(~np.isfinite(a)).tolist()}: {a}")
         return _clip_unit(a)
@@ -104,7 +124,9 @@ class ActionCodec:
         With the reflex channel, reflex_nm (3,) N*m: the reflex's held external torque."""
         if not self.residual:
             return action
-        reflex, action = (action[N_ACTIONS], action[:N_ACTIONS]) if self.reflex else (0.0, action)
+        reflex, action = (action[self.n_main], action[: self.n_main]) if self.reflex else (0.0, action)
+        if self.interface == "shared_gain":  # one gain for every joint, the stiffness the baseline's
+            action = np.concatenate([np.full(N_JOINTS, action[0]), np.zeros(N_JOINTS)])
         if not self.cforce_gain:
             if self.fade_length_rad > 0.0:
                 action = action.copy()
@@ -150,7 +172,10 @@ class ActionCodec:
 
     def action_for(self, command: np.ndarray, base_command: np.ndarray) -> np.ndarray:
         """The action (6,) that makes the env apply `command` given the base command (in
-        residual mode clipped to +-1, i.e. within +-beta of the base; the reflex entry 0)."""
+        residual mode clipped to +-1, i.e. within +-beta of the base; the reflex entry 0);
+        action_interface "command" only."""
+        if self.interface != "command":
+            raise ValueError(f"action_for maps commands to actions of action_interface 'command', not {self.interface!r}")
         if not self.residual:
             return np.asarray(command, float)
         if self.residual_scale == 0:
@@ -170,8 +195,9 @@ def has_reflex_entry(mode: ActionMode, reflex_gain: float) -> bool:
 
 
 def action_size(cfg) -> int:
-    """The number of action entries an EnvConfig's env takes: 6, or 7 with the reflex."""
-    return N_ACTIONS + int(has_reflex_entry(cfg.controller.action_mode, cfg.controller.residual_reflex_gain))
+    """The number of action entries an EnvConfig's env takes: its interface's, plus 1 with the reflex."""
+    c = cfg.controller
+    return INTERFACE_SIZES[c.action_interface] + int(has_reflex_entry(c.action_mode, c.residual_reflex_gain))
 
 
 def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: np.ndarray) -> ActionCodec:
@@ -188,4 +214,5 @@ def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: 
         residual_torque=cfg.controller.residual_torque,
         cforce_in_torque=cfg.controller.cforce_in_torque,
         reflex_gain=cfg.controller.residual_reflex_gain,
+        interface=cfg.controller.action_interface,
     )

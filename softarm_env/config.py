@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from .names import (
     BODY_PART_NAMES,
     N_JOINTS,
+    ActionInterface,
     ActionMode,
     BodyPartName,
     BodyPartShape,
@@ -327,6 +328,19 @@ class ControllerConfig(Settings):
     """
 
     action_mode: ActionMode = "residual"
+    # what the action's entries are (softarm_env.action): "command" (torque and stiffness
+    # commands, 6), "shared_gain" (residual only: one C-force gain 1 - a for every joint,
+    # stiffness the law's, 1), "joint_position" (3 targets the arm's PD tracks; absolute: the
+    # joint range, residual: the task target + joint_offset_max_rad * a), "joint_delta" (3
+    # increments of that target per decision, joint_delta_max_rad * a); with the joint
+    # interfaces the stiffness is the stiffness law's and the PD is the Arimoto law's
+    action_interface: ActionInterface = "command"
+    joint_delta_max_rad: float = Field(0.05, gt=0.0, le=1.0)
+    joint_offset_max_rad: float = Field(0.5, gt=0.0, le=3.2)
+    # the policy acts every decision_steps control steps; the baseline, perception, the
+    # reflex and the impact monitor run at the control rate beneath it (the env's step is
+    # one decision: its reward the sum over the control steps, its info merged)
+    decision_steps: int = Field(1, ge=1, le=1000)
     residual_scale: float = Field(0.3, ge=0.0, le=2.0)
     # > 0: the residual's torque part fades out near the target, linearly from full weight at
     # task.success_tolerance_rad + this distance (rad) to zero at the success tolerance, so
@@ -362,6 +376,16 @@ class ControllerConfig(Settings):
 
     @model_validator(mode="after")
     def _gain_needs_residual(self) -> ControllerConfig:
+        if self.action_interface == "shared_gain" and self.action_mode != "residual":
+            raise ValueError(
+                f"action_interface 'shared_gain' acts on the baseline's C-force and needs action_mode 'residual', "
+                f"not {self.action_mode!r}"
+            )
+        if self.action_interface != "command" and self.residual_torque != "additive":
+            raise ValueError(
+                f"residual_torque {self.residual_torque!r} shapes the torque entries of action_interface 'command'; "
+                f"action_interface {self.action_interface!r} has none (leave residual_torque 'additive')"
+            )
         if self.residual_torque == "cforce_gain" and self.action_mode != "residual":
             raise ValueError(
                 f"residual_torque 'cforce_gain' acts on the baseline's C-force and needs action_mode 'residual', "

@@ -1,12 +1,15 @@
 """SoftArmHRCEnv: the SoftArm with variable-stiffness joints among people, as a Gymnasium env.
 
-The env composes its parts; one control step (control_dt_s) is
-    check action -> mix with the baseline's command -> decode -> allocate pressures
+The env composes its parts; a step is one decision of the policy: the action is checked and
+held (StepCommander.decide) for controller.decision_steps control steps, each of them
+    the step's command (StepCommander: the action with the baseline's command, the latch,
+    the reflex) -> decode -> allocate pressures
     -> robot substeps (people posed, VSA torque re-applied, contacts to the impact monitor)
-    -> people feel the step's contacts (withdrawal reflex)
-    -> perceive (cameras due, C-obstacle near q) -> baseline's next command
-    -> observe -> reward terms.
-The env owns its time limit (task.time_limit_s); the registry adds no TimeLimit wrapper.
+    -> the commander and the people feel the step's contacts (latch, reflex, withdrawal)
+    -> perceive (cameras due, C-obstacle near q) -> baseline's next command -> reward terms;
+then observe. The decision's reward is the sum over its control steps, its info merged
+(`step_info.merge_step_infos`). The env owns its time limit (task.time_limit_s); the
+registry adds no TimeLimit wrapper.
 """
 
 from __future__ import annotations
@@ -18,18 +21,19 @@ import numpy as np
 from gymnasium.utils import EzPickle
 
 from .action import codec_from_config
-from .config import ConfigSource, config_to_dict, load_config
+from .commander import commander_from_config
+from .config import ConfigSource, config_to_dict, load_config, merge
 from .control import Command, baseline_from_config
-from .control.reflex import ContactReflex
 from .impact import ImpactMonitor
 from .names import N_ACTIONS
 from .observation import PROGRESS_STEP_RAD, Readings, camera_range_m, observation_space, observation_spec
-from .progress import ContactLatch, ProgressMemory
+from .progress import ProgressMemory
 from .robot import SoftArmRobot
 from .sensors import NO_PERCEPT_INFO, Percept
 from .sim import PhysicsClient
-from .step_info import command_info
+from .step_info import command_info, merge_step_infos
 from .task import PointToPointTask
+from .variants import preset
 from .world import People
 from .world.ground_truth import make_perception
 
@@ -45,17 +49,22 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 100}
 
-    def __init__(self, config: ConfigSource = None, render_mode: str | None = None, overrides: dict | None = None) -> None:
+    def __init__(
+        self, config: ConfigSource = None, render_mode: str | None = None, overrides: dict | None = None, variant: str = ""
+    ) -> None:
         super().__init__()
         self._closed, self._needs_reset = False, True
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']}")
-        cfg = self.config = load_config(config, overrides)
+        # a registered variant's preset on the given config, under the overrides
+        cfg = self.config = load_config(config, merge(preset(variant), overrides or {}) if variant else overrides)
         # a pickle or copy rebuilds from the resolved config (no file paths to go stale)
         EzPickle.__init__(self, config=config_to_dict(cfg), render_mode=render_mode)
         self.render_mode = render_mode
         self.metadata = {**type(self).metadata, "render_fps": round(1.0 / cfg.sim.control_dt_s)}
-        self.dt = cfg.sim.control_dt_s
+        self.control_dt_s = cfg.sim.control_dt_s
+        self.decision_steps = cfg.controller.decision_steps
+        self.dt = self.control_dt_s * self.decision_steps  # s per env.step (one decision)
         self.max_episode_steps = cfg.max_episode_steps
         self._full_info = cfg.observation.info_level == "full"
 
@@ -69,7 +78,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.perception = make_perception(self.sim, cfg, kin, self.people) if cfg.perception.enabled else None
         self.max_range_m = camera_range_m(cfg)
         self.codec = codec_from_config(cfg, self.robot.vsa.max_torque_nm, self.robot.vsa.max_stiffness_nm_per_rad)
-        self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.dt, self.cell_volume_rad3)
+        self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.control_dt_s, self.cell_volume_rad3)
         self.impact = ImpactMonitor(
             cfg.impact,
             {b: p.part for b, p in self.people.part_of_body.items()},
@@ -77,14 +86,13 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             set(self.people.body_ids) | set(self.people.fixed_body_ids),
         )
         self.obs_spec = observation_spec(cfg)
-        self.progress = ProgressMemory(self.dt, step_rad=PROGRESS_STEP_RAD)
+        self.progress = ProgressMemory(self.control_dt_s, step_rad=PROGRESS_STEP_RAD)
         self.obs_slices = self.obs_spec.slices
         self.action_space = self.codec.space
         self.observation_space = observation_space(self.obs_spec, cfg, self.perception is not None, self.max_range_m)
 
         self._steps, self._time_s, self._distance = 0, 0.0, 0.0
-        self.contact_latch = ContactLatch(cfg.controller.contact_latch_s, self.dt)
-        self.reflex = ContactReflex(cfg.controller.reflex_hold_s, self.dt) if self.codec.reflex else None
+        self.commander = commander_from_config(cfg, self.codec, self.base_controller, kin.lower_limit_rad, kin.upper_limit_rad)
         self._percept: Percept | None = None
         self._near_centres: tuple[object, np.ndarray] = (None, np.empty((0, 3)))  # (neighbourhood, its cells' centres)
         self._base = Command(np.zeros(3), np.ones(3), np.zeros(3))
@@ -103,7 +111,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
 
     @property
     def elapsed_steps(self) -> int:
-        """Control steps since the last reset."""
+        """Control steps since the last reset (decision_steps per env.step, fewer at an episode's end)."""
         return self._steps
 
     @property
@@ -143,9 +151,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         if self.perception is not None:
             self.perception.reset(self.np_random)
         self.impact.reset()
-        self.contact_latch.reset()
-        if self.reflex is not None:
-            self.reflex.reset()
+        self.commander.reset(self.robot.q)
         self.base_controller.reset()
         self._perceive_and_plan()
         self._needs_reset = False
@@ -163,15 +169,23 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self._check_open()
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step()")
-        base_action, base = self._base_action, self._base
-        action = self.codec.check(action)
-        reflex_nm = None if self.reflex is None else self.reflex.torque_nm
-        if self.contact_latch.latched:  # the baseline's command (absolute: as BaselinePolicy sends it, float32)
-            command = base_action.copy() if self.codec.residual else self.codec.check(base_action.astype(np.float32))
-            if self.config.controller.reflex_after_latch:
-                command = self.codec.add_reflex(command, action[N_ACTIONS], reflex_nm)
-        else:
-            command = self.codec.mix(base_action, action, self._distance, base.cforce_nm, base.torque_nm, reflex_nm)
+        self.commander.decide(action)
+        info, reward = None, 0.0
+        for _ in range(self.decision_steps):
+            step_reward, terminated, truncated, step_info = self._control_step()
+            reward += step_reward
+            info = step_info if info is None else merge_step_infos(info, step_info)
+            if terminated or truncated:
+                break
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), reward, terminated, truncated, info
+
+    # ------------------------------------------------------------------ parts of a step
+    def _control_step(self) -> tuple[float, bool, bool, dict[str, Any]]:
+        """One control step under the held action: (reward, terminated, truncated, info)."""
+        base_action, base, q = self._base_action, self._base, self.robot.q
+        command = self.commander.command(base, base_action, self._distance, q, self.robot.qdot, self.task.target_rad)
         alloc = self.robot.command(*self.codec.decode(command))
         people = self.people if self.people.moving else None
         if people is not None:
@@ -182,9 +196,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         touched = self.impact.step_peak_by_body_n
         impact = self.impact.end_step()
         in_contact = impact["peak_contact_force_n"] > 0.0
-        self.contact_latch.update(in_contact)
-        if self.reflex is not None:
-            self.reflex.update(in_contact, self.robot.body.external_torque_nm() if in_contact else None)
+        self.commander.feel(in_contact, self.robot.body.external_torque_nm() if in_contact else None)
         if self.people.moving:
             self.people.feel(self._time_s, touched)
         self._steps += 1
@@ -193,7 +205,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         q, qdot = self.robot.q, self.robot.qdot
         distance = self._distance if blowup else self.task.distance_rad(q)
         success = not blowup and self.task.is_success(q, qdot)
-        terms = self.task.reward_terms(self._distance, distance, success, impact["impulse_ns"], self.dt)
+        terms = self.task.reward_terms(self._distance, distance, success, impact["impulse_ns"], self.control_dt_s)
         self._distance = distance
         self.progress.update(distance)
         terminated = success and self.config.task.terminate_on_success
@@ -212,12 +224,9 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             info["truncation_reason"] = reason
         if terminated or reason is not None:
             info["episode_impact"] = self.impact.episode.as_dict()
-            info["people_withdrawals"], info["contact_latched"] = self.people.withdrawals, self.contact_latch.latched
-        if self.render_mode == "human":
-            self.render()
-        return self._observation(), float(sum(terms.values())), terminated, reason is not None, info
+            info["people_withdrawals"], info["contact_latched"] = self.people.withdrawals, self.commander.latch.latched
+        return float(sum(terms.values())), terminated, reason is not None, info
 
-    # ------------------------------------------------------------------ parts of a step
     def _perceive_and_plan(self) -> None:
         """Capture due camera frames, evaluate the C-obstacle near q, and compute the
         baseline controller's command for the present state."""

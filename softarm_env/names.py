@@ -16,6 +16,11 @@ ActionMode = Literal["absolute", "residual"]
 # what the residual's torque entries act on: added to the torque command, or the gain of the
 # C-force inside it (controller.residual_torque)
 ResidualTorque = Literal["additive", "cforce_gain"]
+# what an action's entries are (controller.action_interface): "command", the actuators'
+# torque and stiffness commands; "shared_gain", one C-force gain for every joint (residual
+# only); "joint_position", joint-position targets the arm's PD tracks; "joint_delta",
+# increments of that target per decision
+ActionInterface = Literal["command", "shared_gain", "joint_position", "joint_delta"]
 CForceVariant = Literal["none", "static", "md", "pd", "cog"]
 StiffnessPolicy = Literal["max", "min", "v_vst", "cf_vst", "combined"]
 # Named stiffness set-ups of the paper's Table I (plus the combined law): see control.stiffness.PRESETS
@@ -40,3 +45,4 @@ STIFFNESS_POLICIES: tuple[str, ...] = get_args(StiffnessPolicy)
 STIFFNESS_PRESETS: tuple[str, ...] = get_args(StiffnessPreset)
 BODY_PART_NAMES: tuple[str, ...] = get_args(BodyPartName)
 ACTION_MODES: tuple[str, ...] = get_args(ActionMode)
+ACTION_INTERFACES: tuple[str, ...] = get_args(ActionInterface)

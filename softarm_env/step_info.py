@@ -27,3 +27,22 @@ def command_info(base_action: np.ndarray, command: np.ndarray, base: Command, al
         "stiffness_nm_per_rad": vsa.stiffness_nm_per_rad.copy(),
         "pressures_pa": np.stack([vsa.p1_pa, vsa.p2_pa]),
     }
+
+
+SUMMED_KEYS = ("impulse_ns", "cost", "reward_progress", "reward_success", "reward_impact", "reward_time")
+MAX_KEYS = ("peak_contact_force_n",)
+MAX_BY_PART_KEYS = ("peak_force_by_part_n", "force_limit_ratio_by_part")
+
+
+def merge_step_infos(earlier: dict[str, Any], later: dict[str, Any]) -> dict[str, Any]:
+    """The info of two consecutive control steps as one decision's: impulse, cost and reward
+    terms summed, peak forces (also per body part) the maximum, every other key the later
+    step's (success and the episode's end are where they happened: the decision stops there)."""
+    out = dict(later)
+    for key in SUMMED_KEYS:
+        out[key] = earlier[key] + later[key]
+    for key in MAX_KEYS:
+        out[key] = max(earlier[key], later[key])
+    for key in MAX_BY_PART_KEYS:
+        out[key] = {p: max(earlier[key].get(p, 0.0), later[key].get(p, 0.0)) for p in {**earlier[key], **later[key]}}
+    return out

@@ -340,7 +340,7 @@ def test_reflex_yields_along_the_felt_torque_and_presses_less(make_env):
     env.reset(seed=0)
     yielded, forces = 0, []
     for _ in range(u.max_episode_steps):
-        held = u.reflex.torque_nm.copy()
+        held = u.commander.reflex.torque_nm.copy()
         _, _, terminated, truncated, info = env.step(np.array([0, 0, 0, 0, 0, 0, 1], dtype=np.float32))
         extra = (info["final_action"][:3] - np.clip(info["base_action"][:3], -1, 1)) * u.robot.vsa.max_torque_nm
         unclipped = np.abs(info["base_action"][:3] + 0.3 * held / u.robot.vsa.max_torque_nm) < 1
@@ -402,7 +402,7 @@ def test_reflex_after_latch_keeps_yielding_on_top_of_the_baseline(make_env):
         env.reset(seed=0)
         steps = []
         for _ in range(u.max_episode_steps):
-            held = u.reflex.torque_nm.copy()
+            held = u.commander.reflex.torque_nm.copy()
             _, _, terminated, truncated, info = env.step(soft)
             steps.append((held, info))
             if terminated or truncated:

@@ -163,7 +163,7 @@ def test_a_run_shorter_than_eval_freq_steps_still_has_a_checked_best_model(tmp_p
     assert (run / "best_model.zip").is_file()
     rows = (run / "eval.csv").read_text().splitlines()
     header = rows[0].split(",")
-    assert header[:3] == ["timesteps", "success", "time_to_target_s"] and "d_success_mean" in header
+    assert header[:4] == ["timesteps", "control_steps", "success", "time_to_target_s"] and "d_success_mean" in header
     assert len(rows) == 3 and rows[2].split(",")[0] == "64" and rows[2].endswith("yes")  # the end's check
 
 

@@ -65,6 +65,12 @@ class BaselineController:
             tau = tau + f
         return Command(torque_nm=tau, stiffness_fraction=s, cforce_nm=f, risk_nm=risk)
 
+    def track(self, q: np.ndarray, qdot: np.ndarray, q_target: np.ndarray, base: Command, cforce: bool) -> np.ndarray:
+        """Torque (3,) N*m of the same law toward another target: the Arimoto PD to q_target at
+        base's stiffness fraction, plus base's C-force if `cforce` (and cforce_in_torque)."""
+        tau = self.arimoto.torque(q, qdot, q_target, base.stiffness_fraction if self.scale_kp_with_stiffness else 1.0)
+        return tau + base.cforce_nm if cforce and self.cforce_in_torque else tau
+
 
 def baseline_from_config(
     cfg: EnvConfig,
