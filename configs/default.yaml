@@ -3,8 +3,10 @@
 # Joint numbers are plausible values for the UNIPI SoftArm, not measurements: see README.
 # Body-part force limits and spring constants: ISO/TS 15066 figures from secondary sources, TO VERIFY.
 sim:
-  physics_dt_s: 0.001
+  physics_dt_s: 0.0025
   control_dt_s: 0.01
+  contact_physics_dt_s: 0.0005
+  contact_margin_m: 0.03
   gravity_m_per_s2: 9.81
   solver_iterations: 50
   blowup_joint_speed_rad_per_s: 50.0
@@ -334,3 +336,4 @@ observation:
   seen_person_distance: false
   seen_person_distance_max_m: 0.0
   info_level: full
+

@@ -68,8 +68,13 @@ PerJoint = tuple[Range(0.0, 1e4), Range(0.0, 1e4), Range(0.0, 1e4)]
 class SimConfig(Settings):
     """Physics and control timing, and the world's contact friction."""
 
-    physics_dt_s: float = Field(0.001, ge=1e-5, le=0.01)
+    physics_dt_s: float = Field(0.0025, ge=1e-5, le=0.01)
     control_dt_s: float = Field(0.01, ge=1e-4, le=0.1)
+    # > 0: the physics step of a control step that starts in contact or with a person or a
+    # fixed body within contact_margin_m of the arm (the contact's spring is stiff: its peak
+    # force converges only at a fine step, docs/physics.md); 0: physics_dt_s always
+    contact_physics_dt_s: float = Field(0.0005, ge=0.0, le=0.01)
+    contact_margin_m: float = Field(0.03, ge=0.0, le=1.0)
     gravity_m_per_s2: float = Field(9.81, ge=0.0, le=20.0)
     solver_iterations: int = Field(50, ge=1, le=1000)
     # Joint speed above which the state is a physics blow-up (rad/s); pybullet caps at 100.
@@ -82,14 +87,22 @@ class SimConfig(Settings):
         """Physics steps per control step."""
         return int(round(self.control_dt_s / self.physics_dt_s))
 
+    @property
+    def contact_substeps(self) -> int:
+        """Physics steps per control step near contact (substeps without a contact step)."""
+        return int(round(self.control_dt_s / self.contact_physics_dt_s)) if self.contact_physics_dt_s > 0 else self.substeps
+
     @model_validator(mode="after")
     def _whole_substeps(self) -> SimConfig:
-        ratio = self.control_dt_s / self.physics_dt_s
-        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
-            raise ValueError(
-                f"control_dt_s = {self.control_dt_s} must be a whole multiple of "
-                f"physics_dt_s = {self.physics_dt_s} (ratio {ratio:.6g})"
-            )
+        for name in ("physics_dt_s", "contact_physics_dt_s"):
+            dt = getattr(self, name)
+            if name == "contact_physics_dt_s" and dt == 0:
+                continue
+            ratio = self.control_dt_s / dt
+            if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+                raise ValueError(
+                    f"control_dt_s = {self.control_dt_s} must be a whole multiple of {name} = {dt} (ratio {ratio:.6g})"
+                )
         return self
 
 

@@ -91,7 +91,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.action_space = self.codec.space
         self.observation_space = observation_space(self.obs_spec, cfg, self.perception is not None, self.max_range_m)
 
-        self._steps, self._time_s, self._distance = 0, 0.0, 0.0
+        self._steps, self._time_s, self._distance, self._in_contact = 0, 0.0, 0.0, False
         self.commander = commander_from_config(cfg, self.codec, self.base_controller, kin.lower_limit_rad, kin.upper_limit_rad)
         self._percept: Percept | None = None
         self._near_centres: tuple[object, np.ndarray] = (None, np.empty((0, 3)))  # (neighbourhood, its cells' centres)
@@ -146,7 +146,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.robot.reset(start)
         self._distance = self.task.distance_rad(self.robot.q)
         self.progress.reset(self._distance)
-        self._steps, self._time_s = 0, 0.0
+        self._steps, self._time_s, self._in_contact = 0, 0.0, False
         self.people.reset(self.np_random, self.robot.body.body_id, self.robot.kinematics.path_points_m(start, _target))
         if self.perception is not None:
             self.perception.reset(self.np_random)
@@ -187,6 +187,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         base_action, base, q = self._base_action, self._base, self.robot.q
         command = self.commander.command(base, base_action, self._distance, q, self.robot.qdot, self.task.target_rad)
         alloc = self.robot.command(*self.codec.decode(command))
+        self._choose_physics_step()
         people = self.people if self.people.moving else None
         if people is not None:
             people.plan(self._time_s + self.robot.physics_dt_s * np.arange(1, self.robot.substeps + 1))
@@ -195,7 +196,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         )
         touched = self.impact.step_peak_by_body_n
         impact = self.impact.end_step()
-        in_contact = impact["peak_contact_force_n"] > 0.0
+        in_contact = self._in_contact = impact["peak_contact_force_n"] > 0.0
         self.commander.feel(in_contact, self.robot.body.external_torque_nm() if in_contact else None)
         if self.people.moving:
             self.people.feel(self._time_s, touched)
@@ -236,6 +237,18 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             self._percept = self.perception.percept(q)
         self._base = self.base_controller.command(q, qdot, self.task.target_rad, self.obstacle_cells_near())
         self._base_action = self.codec.encode(self._base.torque_nm, self._base.stiffness_fraction)
+
+    def _choose_physics_step(self) -> None:
+        """The contact physics step (sim.contact_physics_dt_s) for a control step that starts
+        in contact or with a person or fixed body within sim.contact_margin_m of the arm."""
+        sim = self.config.sim
+        if sim.contact_physics_dt_s > 0:
+            near = self._in_contact or (
+                bool(self.people.parts or self.people.fixed_body_ids)
+                and self.people.clearance_m(self.robot.body.body_id, sim.contact_margin_m) < sim.contact_margin_m
+            )
+            self.robot.use_contact_step(near)
+            self.impact.dt_s = self.robot.physics_dt_s
 
     def _percept_info(self) -> dict[str, Any]:
         return dict(NO_PERCEPT_INFO) if self._percept is None else self._percept.info()

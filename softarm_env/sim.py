@@ -332,6 +332,10 @@ class PhysicsClient:
     def step(self) -> None:
         self._step()
 
+    def set_time_step(self, dt_s: float) -> None:
+        """The physics step (s) of the following steps."""
+        self.client.setTimeStep(dt_s)
+
     # ------------------------------------------------------------------ rendering
     def view_matrix(self, eye_m: Sequence[float], target_m: Sequence[float], up: Sequence[float]) -> tuple:
         return self.client.computeViewMatrix(list(eye_m), list(target_m), list(up))

@@ -92,11 +92,16 @@ class SoftArmRobot:
         self.kinematics = ArmKinematics(arm_cfg, sim_cfg.gravity_m_per_s2)
         self.vsa = VSABank(arm_cfg.joints)
         self.body = ArmBody(sim, arm_cfg, sim_cfg.lateral_friction)
-        self.physics_dt_s = sim_cfg.physics_dt_s
-        self.substeps = sim_cfg.substeps
         self.blowup_speed_rad_per_s = sim_cfg.blowup_joint_speed_rad_per_s
         self.holdable_torque_fraction = holdable_torque_fraction
-        self._lag = self.vsa.lag_factor(sim_cfg.physics_dt_s)
+        # (physics step s, substeps per control step, pressure lag factor): free motion, near contact
+        contact_dt = sim_cfg.contact_physics_dt_s or sim_cfg.physics_dt_s
+        self._timing = {
+            False: (sim_cfg.physics_dt_s, sim_cfg.substeps, self.vsa.lag_factor(sim_cfg.physics_dt_s)),
+            True: (contact_dt, sim_cfg.contact_substeps, self.vsa.lag_factor(contact_dt)),
+        }
+        self.fine = False  # whether the next control step runs at the contact step
+        self.physics_dt_s, self.substeps, self._lag = self._timing[False]
         self.q = np.zeros(N_JOINTS)
         self.qdot = np.zeros(N_JOINTS)
 
@@ -119,6 +124,13 @@ class SoftArmRobot:
         alloc = self.vsa.allocate(torque_nm, stiffness_nm_per_rad, self.q)
         self.vsa.command(alloc)
         return alloc
+
+    def use_contact_step(self, fine: bool) -> None:
+        """Run the next control steps at the contact physics step (fine) or the free one."""
+        if fine != self.fine:
+            self.fine = fine
+            self.physics_dt_s, self.substeps, self._lag = self._timing[fine]
+            self.sim.set_time_step(self.physics_dt_s)
 
     def run_control_step(
         self, t0_s: float, before_substep: BeforeSubstep | None, on_contacts: ContactSink
