@@ -5,7 +5,7 @@
     python train.py --out runs/my_run --resume runs/my_run/checkpoints/model_100000_steps.zip
     tensorboard --logdir runs/my_run/tb
 
-The run folder (see agents/training.py) gets the training and env configs first, then
+The run folder (see agents/training/run.py) gets the training and env configs first, then
 TensorBoard logs, checkpoints, held-out evaluations (eval.csv), best_model.zip (lowest
 impulse at the baseline's success rate minus 0.05) and final_model.zip. An existing run folder is
 never overwritten unless --overwrite is given. Evaluate a model on the held-out suite with
@@ -18,7 +18,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from agents.training import load_train_config, plot_run, prepare_run_dir, resume_stats_path, train
+from agents.training.config import load_train_config
+from agents.training.curves import plot_run
+from agents.training.run import prepare_run_dir, resume_stats_path, train
 from softarm_env.config import ConfigError
 
 DEFAULT_CONFIG = Path(__file__).resolve().parent / "configs" / "train" / "default.yaml"

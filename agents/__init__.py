@@ -1,5 +1,12 @@
-"""Policies users run on the SoftArm environments: baselines with an SB3-style predict()."""
+"""Everything that runs a policy on the SoftArm environments, in four subpackages, each
+importing only those before it: policies (the baselines and the one policy loader),
+evaluation (episodes, the held-out suite, headroom, rollout, videos), training (config, run,
+warm start, sweeps) and paper (the paper's reproduction). The modules at this level are the
+commands (`python -m agents.suite`, ...), each a thin call of its subpackage's `main`.
 
-from .baselines import BaselinePolicy, arimoto_overrides, baseline_overrides
+`agents.BaselinePolicy`, `agents.baseline_overrides` and `agents.arimoto_overrides` are
+agents.policies.baselines' (for `import agents` in a notebook)."""
+
+from .policies.baselines import BaselinePolicy, arimoto_overrides, baseline_overrides
 
 __all__ = ["BaselinePolicy", "arimoto_overrides", "baseline_overrides"]

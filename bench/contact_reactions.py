@@ -25,8 +25,8 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from agents.baselines import EscapePolicy, escape_overrides  # noqa: E402
-from agents.episodes import SPLIT_SEEDS, Case, evaluate  # noqa: E402
+from agents.evaluation.episodes import SPLIT_SEEDS, Case, evaluate  # noqa: E402
+from agents.policies.baselines import EscapePolicy, escape_overrides  # noqa: E402
 from softarm_env.config import load_config  # noqa: E402
 
 HOLD_S = 0.3  # a reaction lasts this long after the last step with contact (the reflex's too)

@@ -9,7 +9,7 @@ spell of a shared machine slows both alike; the ratio is that of their total tim
 the range of the per-round ratios.
 
 --torch-threads sets torch's intra-op threads in the learner process (default: the training
-CLI's rule, agents/cores.py: with SubprocVecEnv workers the cores they leave free, at least
+CLI's rule, agents/policies/cores.py: with SubprocVecEnv workers the cores they leave free, at least
 1; with one env one per core). torch's own choice, one thread per core, makes the learner
 spin against its SubprocVecEnv workers: on 2 cores 2 envs ran 1.2-1.7x slower.
 --info-level is SoftArmHRC-v0's observation.info_level (default minimal: the keys training reads, fewer to pickle across
@@ -25,7 +25,7 @@ import warnings
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the checkout's agents/
-from agents.cores import threads_beside, usable_cores  # noqa: E402
+from agents.policies.cores import threads_beside, usable_cores  # noqa: E402
 
 
 def make_model(env_id: str, n_envs: int, env_kwargs: dict | None = None):

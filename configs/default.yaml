@@ -336,4 +336,3 @@ observation:
   seen_person_distance: false
   seen_person_distance_max_m: 0.0
   info_level: full
-

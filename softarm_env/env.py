@@ -3,8 +3,8 @@
 The env composes its parts; a step is one decision of the policy: the action is checked and
 held (StepCommander.decide) for controller.decision_steps control steps, each of them
     the step's command (StepCommander: the action with the baseline's command, the latch,
-    the reflex) -> decode -> allocate pressures
-    -> robot substeps (people posed, VSA torque re-applied, contacts to the impact monitor)
+    the reflex) -> decode -> allocate pressures -> the physics step (sim.contact_physics_dt_s
+    in or near contact, else sim.physics_dt_s) -> robot substeps (people posed, VSA torque re-applied, contacts to the impact monitor)
     -> the commander and the people feel the step's contacts (latch, reflex, withdrawal)
     -> perceive (cameras due, C-obstacle near q) -> baseline's next command -> reward terms;
 then observe. The decision's reward is the sum over its control steps, its info merged
@@ -29,23 +29,22 @@ from .names import N_ACTIONS
 from .observation import PROGRESS_STEP_RAD, Readings, camera_range_m, observation_space, observation_spec
 from .progress import ProgressMemory
 from .robot import SoftArmRobot
-from .sensors import NO_PERCEPT_INFO, Percept
+from .sensors import NO_PERCEPT_INFO, ObstacleCentres, Percept
 from .sim import PhysicsClient
-from .step_info import command_info, merge_step_infos
+from .step_info import command_info, episode_end_info, merge_step_infos
 from .task import PointToPointTask
 from .variants import preset
 from .world import People
 from .world.ground_truth import make_perception
 
+NO_PERCEPT = Percept(None, np.inf, np.inf, np.nan)  # what the observation reads without perception
+
 
 class SoftArmHRCEnv(gym.Env, EzPickle):
-    """Point-to-point motion of the 3-DOF SoftArm with antagonistic VSA joints among people.
-
-    Action Box[-1, 1]^6, ^7 with the reflex entry (see `softarm_env.action`); observation Box of the slots in
-    `softarm_env.observation` (or a Dict with camera 0's depth image). A pickle or deep copy
-    holds the constructor arguments and rebuilds a fresh, independent env (reset it).
-    `reset(options={"start_rad": ..., "target_rad": ...})` sets the task for one episode.
-    """
+    """Point-to-point motion of the 3-DOF SoftArm (VSA joints) among people. Action: the action
+    interface's Box (`softarm_env.action`); observation: the slots of `softarm_env.observation`
+    (or a Dict with camera 0's depth). A pickle or copy rebuilds a fresh env (reset it);
+    `reset(options={"start_rad": ..., "target_rad": ...})` sets one episode's task."""
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 100}
 
@@ -62,15 +61,12 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         EzPickle.__init__(self, config=config_to_dict(cfg), render_mode=render_mode)
         self.render_mode = render_mode
         self.metadata = {**type(self).metadata, "render_fps": round(1.0 / cfg.sim.control_dt_s)}
-        self.control_dt_s = cfg.sim.control_dt_s
-        self.decision_steps = cfg.controller.decision_steps
+        self.control_dt_s, self.decision_steps = cfg.sim.control_dt_s, cfg.controller.decision_steps
         self.dt = self.control_dt_s * self.decision_steps  # s per env.step (one decision)
         self.max_episode_steps = cfg.max_episode_steps
         self._full_info = cfg.observation.info_level == "full"
-
-        self.sim = PhysicsClient(
-            cfg.sim.physics_dt_s, cfg.sim.gravity_m_per_s2, cfg.sim.solver_iterations, gui=(render_mode == "human")
-        )
+        s = cfg.sim
+        self.sim = PhysicsClient(s.physics_dt_s, s.gravity_m_per_s2, s.solver_iterations, gui=(render_mode == "human"))
         self.robot = SoftArmRobot(self.sim, cfg.arm, cfg.sim, cfg.task.holdable_torque_fraction)
         kin = self.robot.kinematics
         self.task = PointToPointTask(cfg.task, cfg.reward, kin, self.robot.holdable)
@@ -79,22 +75,18 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.max_range_m = camera_range_m(cfg)
         self.codec = codec_from_config(cfg, self.robot.vsa.max_torque_nm, self.robot.vsa.max_stiffness_nm_per_rad)
         self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.control_dt_s, self.cell_volume_rad3)
-        self.impact = ImpactMonitor(
-            cfg.impact,
-            {b: p.part for b, p in self.people.part_of_body.items()},
-            cfg.sim.physics_dt_s,
-            set(self.people.body_ids) | set(self.people.fixed_body_ids),
-        )
+        parts = {b: p.part for b, p in self.people.part_of_body.items()}
+        impact_bodies = set(self.people.body_ids) | set(self.people.fixed_body_ids)
+        self.impact = ImpactMonitor(cfg.impact, parts, cfg.sim.physics_dt_s, impact_bodies)
         self.obs_spec = observation_spec(cfg)
         self.progress = ProgressMemory(self.control_dt_s, step_rad=PROGRESS_STEP_RAD)
         self.obs_slices = self.obs_spec.slices
         self.action_space = self.codec.space
         self.observation_space = observation_space(self.obs_spec, cfg, self.perception is not None, self.max_range_m)
-
         self._steps, self._time_s, self._distance, self._in_contact = 0, 0.0, 0.0, False
         self.commander = commander_from_config(cfg, self.codec, self.base_controller, kin.lower_limit_rad, kin.upper_limit_rad)
         self._percept: Percept | None = None
-        self._near_centres: tuple[object, np.ndarray] = (None, np.empty((0, 3)))  # (neighbourhood, its cells' centres)
+        self._centres = ObstacleCentres()
         self._base = Command(np.zeros(3), np.ones(3), np.zeros(3))
         self._base_action = np.zeros(N_ACTIONS)
 
@@ -117,20 +109,13 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
     @property
     def cell_volume_rad3(self) -> float:
         """Volume of one C-space grid cell (rad^3), weighting the C-force sum."""
-        if self.perception is not None:
-            return float(np.prod(self.perception.grid.step_rad))
-        return float(np.prod(self.config.perception.grid_resolution_rad))
+        grid = self.perception.grid.step_rad if self.perception is not None else self.config.perception.grid_resolution_rad
+        return float(np.prod(grid))
 
     def obstacle_cells_near(self, q: np.ndarray | None = None) -> np.ndarray:
         """Centres (K, 3) in rad of the C-obstacle cells near the present q, from the latest depth
         frames (the CObstacleSource the controllers read; read-only). Empty without perception."""
-        if self._percept is None:
-            return np.empty((0, 3))
-        if self._near_centres[0] is not (near := self._percept.near):  # kept while the arm keeps its cell
-            centres = self.perception.grid.centres(near.cells[near.in_obstacle])
-            centres.setflags(write=False)
-            self._near_centres = (near, centres)
-        return self._near_centres[1]
+        return self._centres(self._percept, self.perception.grid if self.perception is not None else None)
 
     # ------------------------------------------------------------------ gym API
     def _check_open(self) -> None:
@@ -155,14 +140,8 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.base_controller.reset()
         self._perceive_and_plan()
         self._needs_reset = False
-        info = {
-            "start_angle_rad": start.copy(),
-            "target_angle_rad": self.task.target_rad.copy(),
-            "scenario": self.people.kind,
-            "distance_to_target_rad": self._distance,
-            "base_action": self._base_action.copy(),
-            **self._percept_info(),
-        }
+        info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(), "scenario": self.people.kind}
+        info |= {"distance_to_target_rad": self._distance, "base_action": self._base_action.copy(), **self._percept_info()}
         return self._observation(), info
 
     def step(self, action):
@@ -173,8 +152,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         info, reward = None, 0.0
         for _ in range(self.decision_steps):
             step_reward, terminated, truncated, step_info = self._control_step()
-            reward += step_reward
-            info = step_info if info is None else merge_step_infos(info, step_info)
+            reward, info = reward + step_reward, step_info if info is None else merge_step_infos(info, step_info)
             if terminated or truncated:
                 break
         if self.render_mode == "human":
@@ -221,11 +199,8 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             "is_success": success,
             "distance_to_target_rad": self._distance,
         }
-        if reason is not None:
-            info["truncation_reason"] = reason
         if terminated or reason is not None:
-            info["episode_impact"] = self.impact.episode.as_dict()
-            info["people_withdrawals"], info["contact_latched"] = self.people.withdrawals, self.commander.latch.latched
+            info.update(episode_end_info(reason, self.impact.episode, self.people.withdrawals, self.commander.latch.latched))
         return float(sum(terms.values())), terminated, reason is not None, info
 
     def _perceive_and_plan(self) -> None:
@@ -241,34 +216,22 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
     def _choose_physics_step(self) -> None:
         """The contact physics step (sim.contact_physics_dt_s) for a control step that starts
         in contact or with a person or fixed body within sim.contact_margin_m of the arm."""
-        sim = self.config.sim
-        if sim.contact_physics_dt_s > 0:
-            near = self._in_contact or (
-                bool(self.people.parts or self.people.fixed_body_ids)
-                and self.people.clearance_m(self.robot.body.body_id, sim.contact_margin_m) < sim.contact_margin_m
-            )
-            self.robot.use_contact_step(near)
+        if (sim := self.config.sim).contact_physics_dt_s > 0:
+            margin_m = sim.contact_margin_m
+            self.robot.use_contact_step(self._in_contact or self.people.near(self.robot.body.body_id, margin_m))
             self.impact.dt_s = self.robot.physics_dt_s
 
     def _percept_info(self) -> dict[str, Any]:
         return dict(NO_PERCEPT_INFO) if self._percept is None else self._percept.info()
 
     def _observation(self):
-        p = self._percept
-        obs = self.obs_spec.assemble(
-            Readings(
-                q_rad=self.robot.q,
-                qdot_rad_per_s=self.robot.qdot,
-                stiffness_fraction=self.robot.stiffness_fraction,
-                target_rad=self.task.target_rad,
-                d_min_m=p.d_min_m if p else np.inf,
-                cartesian_distance_m=p.cartesian_distance_m if p else np.inf,
-                cforce_nm=self._base.cforce_nm,
-                base_action=self._base_action,
-                seen_person_distance_m=p.seen_person_distance_m if p else np.inf,
-                **self.progress.readings(),
-            )
-        )
+        p = self._percept or NO_PERCEPT
+        robot, base = self.robot, self._base
+        readings = Readings(
+            robot.q, robot.qdot, robot.stiffness_fraction, self.task.target_rad, p.d_min_m, p.cartesian_distance_m,
+            base.cforce_nm, self._base_action, seen_person_distance_m=p.seen_person_distance_m, **self.progress.readings(),
+        )  # fmt: skip
+        obs = self.obs_spec.assemble(readings)
         if not self.config.observation.include_depth_image:
             return obs
         depth = np.clip(np.nan_to_num(self.perception.depth_frames[0], posinf=self.max_range_m), 0.0, self.max_range_m)

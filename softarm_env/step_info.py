@@ -46,3 +46,10 @@ def merge_step_infos(earlier: dict[str, Any], later: dict[str, Any]) -> dict[str
     for key in MAX_BY_PART_KEYS:
         out[key] = {p: max(earlier[key].get(p, 0.0), later[key].get(p, 0.0)) for p in {**earlier[key], **later[key]}}
     return out
+
+
+def episode_end_info(truncation_reason: str | None, episode_impact, withdrawals: int, latched: bool) -> dict[str, Any]:
+    """The info keys of an episode's last step: why it was cut short (if it was), the
+    episode's impact figures, the people's withdrawals and whether the contact latch held."""
+    info: dict[str, Any] = {"truncation_reason": truncation_reason} if truncation_reason is not None else {}
+    return info | {"episode_impact": episode_impact.as_dict(), "people_withdrawals": withdrawals, "contact_latched": latched}

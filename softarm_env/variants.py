@@ -13,10 +13,11 @@ _LEARNER_OBSERVATION = {"progress_memory": True, "seen_person_distance": True, "
 VARIANTS: dict[str, dict[str, Any]] = {
     # the residual on the C-force / CF-VST baseline, torque and stiffness commands at 100 Hz
     "SoftArmHRC-v0": {},
-    # the sanity task: the same arm and reward, nobody present, no perception; joint-position
-    # targets the arm's PD tracks, a decision every 5 control steps (20 Hz)
+    # the sanity task: the same arm and reward, nobody present (the random distribution
+    # draws only its "nobody" kind, so the suite's random episodes stay empty), no
+    # perception; joint-position targets the arm's PD tracks, a decision every 5 control steps
     "SoftArmHRCReach-v0": {
-        "people": {"scenario": "empty"},
+        "people": {"scenario": "random", "random": {"kind_weights": [0.0, 0.0, 0.0, 0.0, 1.0]}},
         "perception": {"enabled": False},
         "controller": {"action_mode": "absolute", "action_interface": "joint_position", "decision_steps": 5},
     },

@@ -111,7 +111,7 @@ def test_baseline_policy_works_with_sb3_evaluate_policy(make_env):
     vec = DummyVecEnv([lambda: Monitor(make_env(config=config))])
     vec.seed(5)
     mean, std = evaluate_policy(BaselinePolicy(vec), vec, n_eval_episodes=1)
-    from agents.episodes import run_episode
+    from agents.evaluation.episodes import run_episode
 
     row = run_episode(BaselinePolicy(vec), make_env(config=config), seed=5)  # the package's runner
     assert row["success"] and mean > 20.0  # the success bonus (30) minus the time spent
@@ -259,7 +259,7 @@ def test_sb3_ppo_trains_on_the_residual_env(make_env):
 
 def _latch_env(make_env, latch_s, mode="residual", controller=None, cforce="none", seconds=1.0):
     """The arm lowered onto a clamped hand (no withdrawal) with the contact latch at latch_s
-    (without C-force it touches at 0.57 s and latches at 0.05 s by 0.76 s; with MD by 1.47 s)."""
+    (without C-force it touches and latches within 1 s; with MD within 2.5 s)."""
     cfg = merge(
         scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], seconds, mode, True, cforce, "cf_vsta"),
         {"controller": {"contact_latch_s": latch_s, **(controller or {})}},
@@ -299,7 +299,7 @@ def test_contact_latch_hands_back_to_the_baseline_until_the_next_reset(make_env)
     "mode, controller, cforce, seconds",
     [
         ("residual", None, "none", 1.0),
-        ("residual", {"residual_torque": "cforce_gain", "residual_fade_rad": 0.2}, "md", 1.6),
+        ("residual", {"residual_torque": "cforce_gain", "residual_fade_rad": 0.2}, "md", 2.5),
         ("absolute", None, "none", 1.0),
     ],
 )

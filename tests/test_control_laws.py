@@ -101,7 +101,7 @@ def test_same_laws_run_on_an_analytic_2d_cspace():
     """The paper's 2-D C-space simulation (Section V) on the same controller code. Static
     ellipse: no collision, the target reached, and static, MD and PD give one path.
     Moving ellipse: the static C-force collides, MD and PD avoid it and reach the target."""
-    from agents.cspace2d import MOVING, STATIC, simulate
+    from agents.paper.cspace2d import MOVING, STATIC, simulate
 
     assert simulate("none", STATIC).collided
     static = {v: simulate(v, STATIC) for v in ("static", "md", "pd", "cog")}

@@ -4,7 +4,7 @@ C-force follows the present q, and the claims are counted over a sweep."""
 import numpy as np
 import pytest
 
-from agents.cspace2d import SIZES_RAD, VARIANTS, Ellipse, Setup, claims, crossing, simulate
+from agents.paper.cspace2d import SIZES_RAD, VARIANTS, Ellipse, Setup, claims, crossing, simulate
 
 
 @pytest.mark.parametrize("size", sorted(SIZES_RAD))

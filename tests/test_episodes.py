@@ -1,4 +1,4 @@
-"""The one episode runner, summary and paired comparison (agents/episodes.py), the
+"""The one episode runner, summary and paired comparison (agents/evaluation/episodes.py), the
 ground-truth perception (world/ground_truth.py) and the headroom command."""
 
 import math
@@ -9,7 +9,7 @@ import pytest
 
 import softarm_env  # noqa: F401
 from agents import BaselinePolicy
-from agents.episodes import (
+from agents.evaluation.episodes import (
     SPLIT_SEEDS,
     Case,
     cases,
@@ -246,7 +246,7 @@ def test_the_env_runs_on_ground_truth_and_refuses_a_depth_image():
 
 # ---------------------------------------------------------------------------- headroom
 def test_the_headroom_table_counts_the_baselines_failures_and_who_wins_them():
-    from agents.headroom import class_table, report
+    from agents.evaluation.headroom import class_table, report
 
     def ended(seed, success, kind):
         return {**row(seed, success, 0.0), "kind": "success" if success else kind}
@@ -275,7 +275,7 @@ def test_the_headroom_table_counts_the_baselines_failures_and_who_wins_them():
 
 
 def test_the_headroom_refuses_a_file_as_out_before_any_episode(tmp_path):
-    from agents.headroom import main
+    from agents.evaluation.headroom import main
 
     target = tmp_path / "a_file"
     target.write_text("a user's notes")
@@ -289,7 +289,7 @@ def test_the_headroom_refuses_a_file_as_out_before_any_episode(tmp_path):
 def test_a_resumed_headroom_reruns_episodes_of_another_code_revision(tmp_path):
     import json
 
-    from agents.headroom import _load_done
+    from agents.evaluation.headroom import _load_done
 
     meta = {"revision": "new", "env_config": {"a": 1}}
     path = tmp_path / "episodes_baseline.jsonl"

@@ -20,7 +20,7 @@ COMMAND_KEYS = {
     "stiffness_nm_per_rad",
     "pressures_pa",
 }
-# what training, the suite and the cost convention read (agents/episodes.py, agents/training.py)
+# what training, the suite and the cost convention read (agents/evaluation/episodes.py, agents/training/run.py)
 READ_BY_AGENTS = {"cost", "impulse_ns", "peak_contact_force_n", "is_success", "distance_to_target_rad", "cartesian_distance_m"}
 
 

@@ -4,8 +4,8 @@ section says holds."""
 import numpy as np
 import pytest
 
-from agents import evaluate
-from agents.paper import FIG12_CASES, hand_entering, stuck_episode, table_one
+from agents.paper import evaluate
+from agents.paper.reproduce import FIG12_CASES, hand_entering, stuck_episode, table_one
 
 
 @pytest.fixture(scope="module")
@@ -109,7 +109,7 @@ STUCK_AT_RAD = [-1.3, 0.49, 0.34]  # as far, its neighbourhood free
     ],
 )
 def test_fig11_end_classes_on_constructed_paths(static_hand_env, target, path, kind):
-    from agents.paper import PROGRESS_WINDOW_S, classify_end
+    from agents.evaluation.ends import PROGRESS_WINDOW_S, classify_end
 
     env = static_hand_env
     env.reset(seed=0, options={"start_rad": STUCK_AT_RAD, "target_rad": target})

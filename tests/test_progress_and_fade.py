@@ -118,7 +118,7 @@ def test_escape_rule_drops_the_gain_only_when_stuck():
     import gymnasium as gym
 
     import softarm_env  # noqa: F401
-    from agents.baselines import ESCAPE_OVERRIDES, EscapePolicy, escape_overrides
+    from agents.policies.baselines import ESCAPE_OVERRIDES, EscapePolicy, escape_overrides
 
     env = gym.make("SoftArmHRC-v0", overrides={**escape_overrides(0.2), "perception": {"enabled": False}})
     policy = EscapePolicy(env, after_s=0.5, gain=0.25)
@@ -250,8 +250,8 @@ def test_reflex_entry_only_where_the_codec_is_residual():
 def test_reflex_entry_in_the_gain_residual_and_in_the_rules():
     """With cforce_gain the reflex adds to the gain-scaled torque; the escape rule sets r = 1,
     escape:inf never escapes, and a config cannot ask for a reflex with no hold."""
-    from agents.baselines import EscapePolicy
-    from agents.suite import load_policy
+    from agents.policies.baselines import EscapePolicy
+    from agents.policies.loading import load_policy
 
     codec = ActionCodec(
         np.full(3, 10.0), np.full(3, 5.0), 0.1, "residual", 0.3, residual_torque="cforce_gain", reflex_gain=0.3
@@ -283,7 +283,7 @@ def test_reflex_entry_in_the_gain_residual_and_in_the_rules():
 def test_the_suite_refuses_a_model_in_an_env_of_other_spaces():
     """The shipped model (7 entries, the seen-person slot clipped at 0.3 m) runs in its own
     env, also with longer episodes, and is refused, before any episode, elsewhere."""
-    from agents.suite import load_policy
+    from agents.policies.loading import load_policy
 
     own = load_config("models/ppo_residual.yaml", {"task": {"time_limit_s": 8.0}})
     load_policy("models/ppo_residual.zip", own)
@@ -294,7 +294,7 @@ def test_the_suite_refuses_a_model_in_an_env_of_other_spaces():
 
 
 def test_the_suites_escape_spec_turns_on_the_slot_its_clearances_read():
-    from agents.suite import load_policy
+    from agents.policies.loading import load_policy
 
     plain = load_config(None, {"perception": {"enabled": False}})
     rule, cfg = load_policy("escape:0.5:0:0:1.0:0.1", plain)  # near the target, clear of 0.1 m

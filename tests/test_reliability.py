@@ -328,8 +328,26 @@ def test_suite_cli_refuses_an_output_path_that_is_a_file(tmp_path):
     assert out.read_text() == "mine"
 
 
+@pytest.mark.parametrize("overwrite", [[], ["--overwrite"]])
+def test_suite_cli_refuses_an_output_that_is_a_file_before_loading_or_running(tmp_path, monkeypatch, overwrite):
+    """`python -m agents.suite --out X`, X an existing file: refused by name, --overwrite or
+    not, before any policy is loaded or episode runs; the file is left as it was."""
+    import agents.evaluation.suite as suite_cli
+
+    def never(*args, **kwargs):
+        raise AssertionError("a policy was loaded or an episode ran before --out was checked")
+
+    monkeypatch.setattr(suite_cli, "load_policy", never)
+    monkeypatch.setattr(suite_cli, "evaluate", never)
+    out = tmp_path / "results.csv"
+    out.write_text("mine")
+    with pytest.raises(SystemExit, match=r"--out '.*results\.csv' is a file, not a folder"):
+        suite_cli.main(["--policy", "baseline", "--policy", "models/ppo_residual.zip", "--out", str(out), *overwrite])
+    assert out.read_text() == "mine"
+
+
 def test_suite_cli_refuses_an_output_below_a_file_before_any_episode(tmp_path, monkeypatch):
-    import agents.suite as suite_cli
+    import agents.evaluation.suite as suite_cli
 
     def no_episodes(*args, **kwargs):
         raise AssertionError("an episode ran before --out was checked")
@@ -356,7 +374,8 @@ def test_train_cli_refuses_nonpositive_timesteps():
 def test_train_paper_and_sweep_clis_refuse_an_output_that_is_a_file(tmp_path):
     import importlib.util
 
-    from agents import paper, sweep
+    from agents.paper import reproduce as paper
+    from agents.training import sweep
 
     out = tmp_path / "file.txt"
     out.write_text("mine")
@@ -420,8 +439,9 @@ def test_loops_compile_without_a_writable_cache(monkeypatch):
 
 
 def test_suite_in_processes_gives_the_rows_of_one_process():
-    from agents.episodes import cases, evaluate
-    from agents.suite import CHUNK, evaluate_in_processes, load_policy
+    from agents.evaluation.episodes import cases, evaluate
+    from agents.evaluation.suite import CHUNK, evaluate_in_processes
+    from agents.policies.loading import load_policy
     from softarm_env.config import load_config
 
     cfg = load_config(None, {"perception": {"enabled": False}})

@@ -8,7 +8,7 @@ import yaml
 
 pytest.importorskip("ray", reason="the sweep extra: pip install -e '.[sweep]' (CI installs it)")
 
-from agents.sweep import SweepConfig, load_sweep_config, run_sweep  # noqa: E402
+from agents.training.sweep import SweepConfig, load_sweep_config, run_sweep  # noqa: E402
 
 TINY_TRAIN = {
     "total_timesteps": 128,
@@ -79,8 +79,8 @@ def test_seeds_of_one_configuration_are_summarised_together_with_a_student_t_int
 
     import numpy as np
 
-    from agents.suite import METRICS
-    from agents.sweep import summarise_sweep
+    from agents.evaluation.suite import METRICS
+    from agents.training.sweep import summarise_sweep
 
     for seed, success in enumerate((0.6, 0.7, 0.8)):
         trial = tmp_path / f"default_seed{seed}"

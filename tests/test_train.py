@@ -6,8 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from agents.suite import Case, evaluate, load_policy, write_table
-from agents.training import TrainConfig, load_train_config, prepare_run_dir, train
+from agents.evaluation.suite import Case, evaluate, write_table
+from agents.policies.loading import load_policy
+from agents.training.config import TrainConfig, load_train_config
+from agents.training.run import prepare_run_dir, train
 from softarm_env.config import ConfigError, load_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,7 +40,7 @@ def test_train_evaluate_and_resume(tmp_path):
     prepare_run_dir(run, overwrite=False, resume=False)
     final = train(tiny(), run)
     assert final.is_file() and (run / "best_model.zip").is_file()
-    from agents.training import NormalizedPolicy, load_model
+    from agents.policies.loading import NormalizedPolicy, load_model
 
     assert (run / "final_model_vecnormalize.pkl").is_file() and (run / "best_model_vecnormalize.pkl").is_file()
     assert isinstance(load_model(final), NormalizedPolicy)  # the statistics travel with the model
@@ -46,7 +48,7 @@ def test_train_evaluate_and_resume(tmp_path):
     rows = (run / "eval.csv").read_text().splitlines()
     assert rows[1].startswith("0,") and rows[1].endswith("baseline") and len(rows) >= 3
     n_rows = len(rows)
-    from agents.training import plot_run
+    from agents.training.curves import plot_run
 
     assert plot_run(run).is_file()
     checkpoints = sorted((run / "checkpoints").glob("*.zip"), key=lambda p: int(p.stem.split("_")[1]))
@@ -96,7 +98,7 @@ def test_default_training_config_loads():
 def test_an_episode_video_is_written(tmp_path):
     import imageio.v2 as imageio
 
-    from agents.video import record
+    from agents.evaluation.video import record
 
     out = tmp_path / "episode.gif"
     cfg = tmp_path / "env.yaml"
@@ -110,7 +112,7 @@ def test_an_episode_video_is_written(tmp_path):
 
 
 def test_model_selection_prefers_low_impulse_at_the_baselines_success_then_success_then_time():
-    from agents.training import selection_key
+    from agents.training.run import selection_key
 
     def key(success, impulse, time_s):
         return selection_key({"success": success, "impulse_ns": impulse, "time_to_target_s": time_s}, 0.8, 0.05)
@@ -148,7 +150,7 @@ def test_the_zoo_hyperparameters_are_the_training_defaults():
 def test_an_episode_strip_is_written_as_a_png(tmp_path):
     import imageio.v2 as imageio
 
-    from agents.video import STRIP_FRAMES, record
+    from agents.evaluation.video import STRIP_FRAMES, record
 
     cfg = tmp_path / "env.yaml"
     cfg.write_text("perception: {enabled: false}\nrender: {width_px: 80, height_px: 60}\n")
@@ -168,8 +170,8 @@ def test_a_run_shorter_than_eval_freq_steps_still_has_a_checked_best_model(tmp_p
 
 
 def test_model_selection_runs_the_validation_split_not_the_test_suite():
-    from agents.episodes import cases
-    from agents.training import validation_cases
+    from agents.evaluation.episodes import cases
+    from agents.training.run import validation_cases
 
     val = set(validation_cases(load_train_config(ROOT / "configs" / "train" / "default.yaml")))
     assert len(val) == 40 + 7 and val.isdisjoint(cases("test", 500, 100))
@@ -197,7 +199,7 @@ def test_training_trains_on_the_env_default_reward():
 
 
 def test_model_selection_by_success_keeps_the_impulse_at_the_baselines():
-    from agents.training import selection_key
+    from agents.training.run import selection_key
 
     def key(success, impulse):
         s = {"success": success, "impulse_ns": impulse, "time_to_target_s": 2.0}
@@ -216,7 +218,8 @@ def test_model_selection_by_success_keeps_the_impulse_at_the_baselines():
 def test_seed_curves_average_the_checks_every_run_reached(tmp_path):
     import matplotlib.image as mpimg
 
-    from agents.training import EVAL_COLUMNS, PAIRED_COLUMNS, main, plot_seeds, seed_table
+    from agents.training.curves import main, plot_seeds, seed_table
+    from agents.training.run import EVAL_COLUMNS, PAIRED_COLUMNS
 
     header = ",".join(["timesteps", *EVAL_COLUMNS, *PAIRED_COLUMNS, "wall_s", "best"])
     runs = []
@@ -240,7 +243,7 @@ def test_seed_curves_average_the_checks_every_run_reached(tmp_path):
 
 
 def test_a_resume_finds_the_statistics_of_a_checkpoint_or_a_saved_model_or_refuses(tmp_path):
-    from agents.training import resume_stats_path
+    from agents.training.run import resume_stats_path
 
     checkpoint = tmp_path / "checkpoints" / "model_50000_steps.zip"
     checkpoint.parent.mkdir()
@@ -279,8 +282,9 @@ def test_learner_threads_leave_the_env_workers_their_cores(monkeypatch):
     in-process env keeps torch's choice; a configured count wins; 0 is refused by name."""
     import pydantic
 
-    from agents import cores
-    from agents.training import TrainConfig, learner_threads
+    from agents.policies import cores
+    from agents.training.config import TrainConfig
+    from agents.training.run import learner_threads
 
     monkeypatch.setattr(cores, "usable_cores", lambda: 8)
     assert learner_threads(TrainConfig(n_envs=2)) == 6
@@ -294,7 +298,7 @@ def test_learner_threads_leave_the_env_workers_their_cores(monkeypatch):
 
 def test_usable_cores_follow_a_schedulers_omp_num_threads(monkeypatch):
     """A trial given 1 CPU by its scheduler (OMP_NUM_THREADS=1) takes 1 learner thread, not the machine's."""
-    from agents.cores import threads_beside, usable_cores
+    from agents.policies.cores import threads_beside, usable_cores
 
     monkeypatch.setenv("OMP_NUM_THREADS", "1")
     assert usable_cores() == 1

@@ -1,10 +1,10 @@
-"""agents.video: the side-by-side panels, their plots, the framing and the command's checks
+"""agents.evaluation.video: the side-by-side panels, their plots, the framing and the command's checks
 (perception off, short episodes, small pictures)."""
 
 import numpy as np
 import pytest
 
-from agents.video import (
+from agents.evaluation.video import (
     Panel,
     TimePlot,
     compose,
@@ -94,7 +94,7 @@ def test_fit_camera_puts_spheres_just_inside_the_picture():
 def test_a_single_policy_with_its_plot_and_a_strip_down_for_two(small_cfg, tmp_path):
     import imageio.v2 as imageio
 
-    from agents.video import STRIP_FRAMES
+    from agents.evaluation.video import STRIP_FRAMES
 
     gif = tmp_path / "one.gif"
     n = record("baseline", gif, "static_hand", 0, 10, small_cfg, 0.2, plot=True)

@@ -8,8 +8,8 @@ import pytest
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from agents.training import load_train_config
-from agents.warm_start import (
+from agents.training.config import load_train_config
+from agents.training.warm_start import (
     TeacherData,
     WarmStartParams,
     collect,
@@ -154,7 +154,7 @@ def test_a_teacher_needs_the_runs_env_settings_and_a_known_spec():
 
 @pytest.mark.slow
 def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
-    from agents.training import train
+    from agents.training.run import train
 
     cfg = load_train_config(
         "configs/train/near_target_bc.yaml",
@@ -175,6 +175,6 @@ def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
     rows = (tmp_path / "eval.csv").read_text().splitlines()
     assert rows[1].endswith("baseline") and rows[2].startswith("0,")  # the clone, checked before PPO's first update
     assert len(rows) == 4 and rows[3].startswith("64,")  # and the fine-tuned end
-    from agents.training import NormalizedPolicy, load_model
+    from agents.policies.loading import NormalizedPolicy, load_model
 
     assert isinstance(load_model(tmp_path / "warm_start_model.zip"), NormalizedPolicy)  # the clone, with its statistics

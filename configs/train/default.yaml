@@ -1,4 +1,4 @@
-# Training config of `python train.py` (keys: agents/training.py TrainConfig).
+# Training config of `python train.py` (keys: agents/training/config.py TrainConfig).
 # The env trains on the scenario distribution `people.scenario: random` (README: "Training").
 algo: ppo
 total_timesteps: 150000

@@ -1,6 +1,6 @@
 # Issue 21's recipe, warm-started: the gain residual of gain_residual.yaml, but the policy
 # starts as a clone of the `escape` rule (behaviour cloning of its actions into the policy's
-# mean and of its returns into the value function, agents/warm_start.py), and PPO fine-tunes
+# mean and of its returns into the value function, agents/training/warm_start.py), and PPO fine-tunes
 # it with small, KL-limited steps and little exploration (gSDE, log_std_init -3: action std
 # about 0.2), so the first updates refine the clone rather than undo it. The clone itself is
 # checked at step 0 and is a candidate in model selection, so what PPO adds is visible.

@@ -66,6 +66,23 @@ class Percept:
         }
 
 
+class ObstacleCentres:
+    """The centres (K, 3) rad of a percept's C-obstacle cells near q, read-only, kept while
+    the percept's neighbourhood is the same (the arm keeps its cell between frames)."""
+
+    def __init__(self) -> None:
+        self._near, self._centres = None, np.empty((0, 3))
+
+    def __call__(self, percept: Percept | None, grid) -> np.ndarray:
+        if percept is None:
+            return np.empty((0, 3))
+        if self._near is not percept.near:
+            self._centres = grid.centres(percept.near.cells[percept.near.in_obstacle])
+            self._centres.setflags(write=False)
+            self._near = percept.near
+        return self._centres
+
+
 MEMORY_PAD_M = 0.1  # the memory's voxel cube reaches this far beyond the arm's reach sphere
 
 # info keys without perception

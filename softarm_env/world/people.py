@@ -197,6 +197,12 @@ class People:
         bodies = self.body_ids + self.fixed_body_ids[: len(self.scenario.fixed_bodies)]
         return min((self.sim.closest_distance_m(arm_body, None, b, max_m) for b in bodies), default=max_m)
 
+    def near(self, arm_body: int, margin_m: float) -> bool:
+        """Whether a person's part or a fixed body is within margin_m of the arm (m)."""
+        if not (self.parts or self.fixed_body_ids):
+            return False
+        return self.clearance_m(arm_body, margin_m) < margin_m
+
     def _start(self, rng: np.random.Generator) -> None:
         self.scripts = []
         for person in self.scenario.people:

@@ -1,5 +1,6 @@
-"""Training a residual policy on SoftArmHRC-v0 with stable-baselines3: config, run folder,
-vectorised envs, callbacks. `train.py` is the CLI over `train(config, run_dir)`.
+"""Training a residual policy on SoftArmHRC-v0 with stable-baselines3: run folder,
+vectorised envs, model selection, callbacks. `train.py` is the CLI over `train(config, run_dir)`
+(the config: agents/training/config.py).
 
 A run folder holds: `train.yaml` (the training config it ran), `env.yaml` (the exact env
 config, loadable as `config=`), `tb/` (TensorBoard logs), `checkpoints/`, `eval.csv` (the
@@ -17,158 +18,20 @@ import os
 import time
 import warnings
 from pathlib import Path
-from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
-from pydantic import Field, model_validator
 
-from softarm_env.config import ConfigError, EnvConfig, Settings, config_to_dict, load_config, merge, read_yaml, validate
+from agents.evaluation.episodes import cases, evaluate, means, paired_differences
+from agents.policies.baselines import BaselinePolicy
+from agents.policies.cores import set_torch_threads, threads_beside
+from agents.policies.loading import NormalizedPolicy, stats_path
+from softarm_env.config import EnvConfig, config_to_dict
 
-from .cores import set_torch_threads, threads_beside
-from .warm_start import WarmStartParams
+from .config import TrainConfig
+from .warm_start import warm_start
 
 ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
-
-
-class PPOParams(Settings):
-    # the defaults are configs/train/default.yaml's: small, KL-limited updates (README: Training)
-    n_steps: int = Field(2048, ge=8)
-    batch_size: int = Field(256, ge=8)
-    n_epochs: int = Field(5, ge=1)
-    learning_rate: float = Field(1e-4, gt=0.0)
-    gamma: float = Field(0.99, gt=0.0, le=1.0)
-    gae_lambda: float = Field(0.95, gt=0.0, le=1.0)
-    clip_range: float = Field(0.1, gt=0.0)
-    target_kl: float | None = Field(0.01, gt=0.0)  # stop an update's epochs early beyond this KL (None: never)
-    ent_coef: float = Field(0.0, ge=0.0)
-    # a small initial action noise: the residual starts at the baseline and explores near it
-    log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
-    net_arch: tuple[int, ...] = (64, 64)
-    # generalised state-dependent exploration: the noise is a function of the state, so at a
-    # standing (stuck) state it is a steady push rather than white noise; resampled every
-    # sde_sample_freq steps (-1: once per rollout)
-    use_sde: bool = False
-    sde_sample_freq: int = Field(-1, ge=-1)
-
-
-class SACParams(Settings):
-    learning_rate: float = Field(3e-4, gt=0.0)
-    buffer_size: int = Field(200_000, ge=1000)
-    batch_size: int = Field(256, ge=8)
-    learning_starts: int = Field(2000, ge=0)
-    gamma: float = Field(0.99, gt=0.0, le=1.0)
-    log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
-    net_arch: tuple[int, ...] = (64, 64)
-
-
-class TrainConfig(Settings):
-    """One training run (`configs/train/default.yaml`)."""
-
-    algo: Literal["ppo", "sac"] = "ppo"
-    # SB3's timesteps are the env's steps: decisions, each controller.decision_steps control steps
-    total_timesteps: int = Field(150_000, ge=1)
-    seed: int = Field(0, ge=0)
-    n_envs: int = Field(2, ge=1, le=64)
-    vec_env: Literal["subproc", "dummy"] = "subproc"
-    # the learner's torch threads; None: with SubprocVecEnv workers the cores they leave free
-    # (at least 1: agents/cores.py), else torch's own choice
-    torch_threads: int | None = Field(None, ge=1, le=256)
-    # env config: a registered variant (softarm_env.variants), a YAML path ("" = defaults)
-    # under the variant's preset, and overrides on top (scenario distribution, reward, ...)
-    env_id: str = "SoftArmHRC-v0"
-    env_config: str = ""
-    env: dict[str, Any] = {}
-    # > 0: the discount as a horizon in seconds, gamma = exp(-decision_dt_s / horizon_s), so a
-    # change of the decision rate keeps the horizon (replaces ppo.gamma / sac.gamma); 0: those
-    horizon_s: float = Field(0.0, ge=0.0, le=1e4)
-    # model selection on the suite's validation split (agents/episodes.py `cases`; never the
-    # test suite's seeds): eval_episodes of the training distribution plus eval_per_named of
-    # each named scenario, episodes of eval_episode_s as in the suite, every eval_freq_steps
-    eval_freq_steps: int = Field(25_000, ge=1)
-    eval_episodes: int = Field(40, ge=0)
-    eval_per_named: int = Field(1, ge=0, le=100)
-    eval_episode_s: float = Field(8.0, gt=0.0, le=600.0)
-    # best-model selection: the lowest mean impulse among evaluations whose success rate is
-    # at least the baseline's minus this; if none, the highest success rate
-    success_tolerance: float = Field(0.05, ge=0.0, le=1.0)
-    # "impulse": the rule above; "success": the highest success rate among evaluations whose
-    # mean impulse is at most the baseline's + IMPULSE_TIE_NS, then the lower impulse (for a
-    # residual meant to succeed more often at no more impulse)
-    select_by: Literal["impulse", "success"] = "impulse"
-    checkpoint_freq_steps: int = Field(50_000, ge=1)
-    # running mean/std normalisation of observations and rewards (SB3 VecNormalize); the
-    # statistics are saved next to every model as <model>_vecnormalize.pkl
-    normalize: bool = False
-    ppo: PPOParams = PPOParams()
-    sac: SACParams = SACParams()
-    # PPO only: clone a teacher policy into the policy's mean and value before PPO's first
-    # update (agents/warm_start.py); the clone is checked on the validation split at step 0
-    warm_start: WarmStartParams = WarmStartParams()
-    progress_bar: bool = True
-
-    @model_validator(mode="after")
-    def _some_eval_episodes(self) -> TrainConfig:
-        if self.eval_episodes + self.eval_per_named == 0:
-            raise ValueError("eval_episodes and eval_per_named are both 0: model selection would have no episodes")
-        if self.warm_start.teacher and self.algo != "ppo":
-            raise ValueError(f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', not {self.algo!r}")
-        return self
-
-    def env_config_model(self) -> EnvConfig:
-        """The exact env config the run trains on: the variant's preset on env_config, under
-        env (raises ConfigError naming bad keys or a variant that is not registered)."""
-        from softarm_env.variants import preset
-
-        try:
-            variant = preset(self.env_id)
-        except ValueError as exc:
-            raise ConfigError(f"env_id: {exc}") from None
-        return load_config(self.env_config or None, merge(variant, self.env) or None)
-
-    def gamma(self, env_cfg: EnvConfig) -> float:
-        """The discount per decision: from horizon_s if set, else the algorithm's gamma."""
-        if self.horizon_s > 0:
-            decision_dt_s = env_cfg.sim.control_dt_s * env_cfg.controller.decision_steps
-            return float(np.exp(-decision_dt_s / self.horizon_s))
-        return self.ppo.gamma if self.algo == "ppo" else self.sac.gamma
-
-
-def read_train_yaml(path: str | os.PathLike, seen: tuple[str, ...] = ()) -> dict:
-    """A training config file's keys; a file with `base: <path>` (relative to the file's
-    folder, symlinks resolved) is that config with this file's keys merged on top, so a
-    recipe that differs from another in a few keys says only those. Other paths inside
-    (env_config, scenarios_file) stay as written: relative to the working folder."""
-    here = os.path.realpath(path)
-    if here in seen:
-        raise ConfigError(f"training config {os.fspath(path)!r} is its own base (through {' -> '.join(seen)})")
-    data = read_yaml(path, "training config")
-    data = {} if data is None else data
-    if not isinstance(data, dict):
-        raise ConfigError(f"training config {os.fspath(path)!r} is not a mapping of keys")
-    if "base" not in data:
-        return data
-    base = data.pop("base")
-    if not isinstance(base, str):
-        raise ConfigError(f"training config {os.fspath(path)!r}: base must be a path, not {base!r}")
-    return merge(read_train_yaml(os.path.join(os.path.dirname(here), base), seen + (here,)), data)
-
-
-def load_train_config(path: str | os.PathLike | None, overrides: dict | None = None) -> TrainConfig:
-    """TrainConfig from a YAML file (None = defaults) with overrides; the env config is
-    checked too, so a bad config fails before training starts."""
-    data = {} if path is None else read_train_yaml(path)
-    if "eval_seed" in data:  # older configs: the validation split now fixes the seeds
-        if data["eval_seed"] != 1_000_000:
-            raise ConfigError(
-                f"eval_seed = {data['eval_seed']} is no longer a setting: model selection runs the suite's "
-                "validation split (agents/episodes.py SPLIT_SEEDS); remove the key"
-            )
-        data = {k: v for k, v in data.items() if k != "eval_seed"}
-    where = f"training config {os.fspath(path)!r}" if path else "training config"
-    cfg = validate(TrainConfig, merge(data, overrides or {}), where)
-    cfg.env_config_model()
-    return cfg
 
 
 def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int, normalize: bool = False, gamma: float = 0.99):
@@ -187,12 +50,6 @@ def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int, normaliz
     return VecNormalize(vec, gamma=gamma, clip_obs=10.0) if normalize else vec
 
 
-def stats_path(model_path: str | os.PathLike) -> Path:
-    """Where the observation-normalisation statistics of a model file live."""
-    p = Path(model_path)
-    return p.with_name(p.stem + "_vecnormalize.pkl")
-
-
 def resume_stats_path(model_path: str | os.PathLike) -> Path:
     """The VecNormalize statistics to resume `model_path` with: a checkpoint's
     (checkpoints/model_vecnormalize_<N>_steps.pkl) or a saved model's (stats_path); raises
@@ -209,41 +66,6 @@ def resume_stats_path(model_path: str | os.PathLike) -> Path:
         f"resuming {os.fspath(p)!r} with normalize: true needs its VecNormalize statistics; "
         f"none of {[os.fspath(c) for c in candidates]} exists"
     )
-
-
-class NormalizedPolicy:
-    """An SB3 model fed observations normalised with saved VecNormalize statistics."""
-
-    def __init__(self, model, stats) -> None:
-        self.model, self.stats = model, stats
-
-    def predict(self, obs, state=None, episode_start=None, deterministic=True):
-        return self.model.predict(self.stats.normalize_obs(obs), state, episode_start, deterministic)
-
-
-def load_model(path: str | os.PathLike):
-    """A PPO or SAC model file as a policy with predict(), with its VecNormalize statistics
-    (<stem>_vecnormalize.pkl) when they exist."""
-    import pickle
-
-    from stable_baselines3 import PPO, SAC
-
-    model = None
-    for algo in (PPO, SAC):
-        try:
-            model = algo.load(path, device="cpu")
-            break
-        except (KeyError, ValueError, TypeError, AttributeError):
-            continue
-    if model is None:
-        raise ValueError(f"{path} is not a PPO or SAC model file")
-    stats = stats_path(path)
-    if stats.is_file():
-        with stats.open("rb") as fh:
-            vecnorm = pickle.load(fh)
-        vecnorm.training = False
-        return NormalizedPolicy(model, vecnorm)
-    return model
 
 
 IMPULSE_TIE_NS = 0.05  # mean impulses closer than this count as equal in model selection
@@ -289,8 +111,6 @@ def selection_key(
 
 def validation_cases(cfg: TrainConfig) -> list:
     """The validation episodes model selection runs (disjoint from the test suite's)."""
-    from .episodes import cases
-
     return cases("validation", cfg.eval_episodes, cfg.eval_per_named)
 
 
@@ -304,9 +124,6 @@ class SafetyEvalCallback:
     @staticmethod
     def make(env_cfg: EnvConfig, cfg: TrainConfig, run_dir: Path, check_at_start: bool = False):
         from stable_baselines3.common.callbacks import BaseCallback
-
-        from .baselines import BaselinePolicy
-        from .episodes import evaluate, means, paired_differences
 
         def check(policy, name: str) -> list[dict]:
             return evaluate(policy, env_cfg, validation_cases(cfg), name, cfg.eval_episode_s, progress=False)
@@ -491,8 +308,6 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
         else:
             model = build_model(cfg, vec, run_dir, gamma)
             if cfg.warm_start.teacher:
-                from .warm_start import warm_start
-
                 summary = warm_start(model, vec, env_cfg, cfg.warm_start, gamma, cfg.seed)
                 (run_dir / "warm_start.json").write_text(json.dumps(summary, indent=1))
                 model.save(run_dir / "warm_start_model.zip")  # the clone, before PPO's first update
@@ -541,124 +356,3 @@ def write_run_configs(cfg: TrainConfig, run_dir: Path) -> EnvConfig:
         + yaml.safe_dump(config_to_dict(env_cfg), sort_keys=False)
     )
     return env_cfg
-
-
-OLD_EVAL_NAMES = {"success_rate": "success", "mean_impulse_ns": "impulse_ns"}  # eval.csv before the validation split
-
-
-def control_steps(row: dict) -> int:
-    """An eval.csv row's training budget in control steps (older files: their timesteps)."""
-    return int(row.get("control_steps") or row["timesteps"])
-
-
-def plot_run(run_dir: Path, out: Path | None = None) -> Path:
-    """learning_curve.png of a run: the validation checks (success rate, mean impulse, time
-    to target) against training steps, the baseline as a dashed line."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    rows = [{OLD_EVAL_NAMES.get(k, k): v for k, v in r.items()} for r in csv.DictReader((Path(run_dir) / "eval.csv").open())]
-    base = next(r for r in rows if r["best"] == "baseline")
-    rows = [r for r in rows if r["best"] != "baseline"]
-    steps = [control_steps(r) for r in rows]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
-    time_key = "time_to_target_s" if "time_to_target_s" in base else "mean_time_s"
-    for ax, key, label in zip(
-        axes,
-        ("success", "impulse_ns", time_key),
-        ("success rate", "mean impulse (N s)", "time to target (s)" if time_key == "time_to_target_s" else "episode time (s)"),
-    ):
-        ax.plot(steps, [float(r[key]) for r in rows], "o-", label="residual policy")
-        ax.axhline(float(base[key]), ls="--", color="k", label="baseline")
-        best = [(control_steps(r), float(r[key])) for r in rows if r["best"] == "yes"]
-        if best:
-            ax.plot(*best[-1], "r*", ms=12, label="best model")
-        ax.set_xlabel("training control steps")
-        ax.set_title(label)
-    axes[0].legend(fontsize=8)
-    fig.suptitle(f"validation checks of {run_dir}")
-    fig.tight_layout()
-    out = out or Path(run_dir) / "learning_curve.png"
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
-
-
-def seed_table(run_dirs: list[Path]) -> tuple[list[int], dict[str, float], dict[str, np.ndarray]]:
-    """(steps every run has checked, the baseline's values, metric -> (runs, steps) array)
-    of the eval.csv files of runs of one recipe (success and impulse_ns)."""
-    if not run_dirs:
-        raise ValueError("plot_seeds needs at least one run folder")
-    runs = []
-    for run_dir in run_dirs:
-        path = Path(run_dir) / "eval.csv"
-        if not path.is_file():
-            raise FileNotFoundError(f"{path}: no eval.csv (has the run made its first check?)")
-        runs.append(list(csv.DictReader(path.open())))
-    base_row = next((r for r in runs[0] if r["best"] == "baseline"), None)
-    if base_row is None:
-        raise ValueError(f"{Path(run_dirs[0]) / 'eval.csv'}: no baseline row (the run's first line of checks)")
-    by_step = [{control_steps(r): r for r in rows if r["best"] != "baseline"} for rows in runs]
-    steps = sorted(set.intersection(*(set(b) for b in by_step)))
-    keys = ("success", "impulse_ns")
-    table = {k: np.array([[float(b[s][k]) for s in steps] for b in by_step]).reshape(len(runs), len(steps)) for k in keys}
-    return steps, {k: float(base_row[k]) for k in keys}, table
-
-
-def plot_seeds(run_dirs: list[Path], out: Path, title: str = "") -> Path:
-    """Learning curves of runs of one recipe with different seeds: per validation check, the
-    mean over seeds of the success rate and of the mean impulse, a band from the lowest to
-    the highest seed, and the baseline's value (the same validation episodes in every run)
-    as a dashed line. Checks are matched by their step count; a step that not every run has
-    reached is left out."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    steps, base, table = seed_table(run_dirs)
-    n = len(run_dirs)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    for ax, key, label in zip(axes, ("success", "impulse_ns"), ("success rate", "mean impulse (N s)")):
-        values = table[key]
-        ax.axhline(base[key], ls="--", color="k", label="baseline")
-        if steps:
-            ax.fill_between(steps, values.min(0), values.max(0), alpha=0.25, label=f"lowest-highest of {n} seeds")
-            ax.plot(steps, values.mean(0), "o-", label=f"mean of {n} seeds")
-        ax.set_xlabel("training control steps")
-        ax.set_title(f"validation {label}")
-    axes[0].legend(fontsize=8)
-    fig.suptitle(title or f"validation checks of {', '.join(str(d) for d in run_dirs)}", fontsize=9)
-    fig.tight_layout()
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
-
-
-def main(argv: list[str] | None = None) -> Path:
-    """`python -m agents.training curves RUN [RUN ...] --out PNG`: plot_seeds of the runs."""
-    import argparse
-
-    parser = argparse.ArgumentParser(description="learning curves of one recipe's seeds (mean and band)")
-    parser.add_argument("command", choices=("curves",))
-    parser.add_argument("runs", nargs="+", type=Path, help="run folders (each with eval.csv)")
-    parser.add_argument("--out", type=Path, required=True, help="the PNG to write")
-    parser.add_argument("--title", default="")
-    parser.add_argument("--overwrite", action="store_true")
-    args = parser.parse_args(argv)
-    if args.out.exists() and not args.overwrite:
-        raise SystemExit(f"refusing to overwrite {args.out}; pass --overwrite")
-    try:
-        out = plot_seeds(args.runs, args.out, args.title)
-    except (FileNotFoundError, ValueError) as exc:
-        raise SystemExit(str(exc)) from None
-    print(f"wrote {out}")
-    return out
-
-
-if __name__ == "__main__":
-    main()

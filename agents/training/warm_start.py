@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydantic import Field
 
+from agents.policies.loading import load_policy
 from softarm_env.config import EnvConfig, Settings, config_to_dict
 
 
@@ -64,8 +65,6 @@ class TeacherData:
 
 def teacher_policy(spec: str, env_cfg: EnvConfig):
     """The teacher for `spec`; it must run in the training env's own config."""
-    from .suite import load_policy
-
     try:
         policy, cfg = load_policy(spec, env_cfg)
     except SystemExit as exc:

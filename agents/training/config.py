@@ -1,0 +1,156 @@
+"""A training run's config: `TrainConfig` (algorithm, budget, env, model selection, warm
+start; `configs/train/default.yaml`) and `load_train_config`, which reads a YAML file (a
+`base:` file under it) and checks the env config too, so a bad config fails before training.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from softarm_env.config import ConfigError, EnvConfig, Settings, load_config, merge, read_yaml, validate
+
+from .warm_start import WarmStartParams
+
+
+class PPOParams(Settings):
+    # the defaults are configs/train/default.yaml's: small, KL-limited updates (README: Training)
+    n_steps: int = Field(2048, ge=8)
+    batch_size: int = Field(256, ge=8)
+    n_epochs: int = Field(5, ge=1)
+    learning_rate: float = Field(1e-4, gt=0.0)
+    gamma: float = Field(0.99, gt=0.0, le=1.0)
+    gae_lambda: float = Field(0.95, gt=0.0, le=1.0)
+    clip_range: float = Field(0.1, gt=0.0)
+    target_kl: float | None = Field(0.01, gt=0.0)  # stop an update's epochs early beyond this KL (None: never)
+    ent_coef: float = Field(0.0, ge=0.0)
+    # a small initial action noise: the residual starts at the baseline and explores near it
+    log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
+    net_arch: tuple[int, ...] = (64, 64)
+    # generalised state-dependent exploration: the noise is a function of the state, so at a
+    # standing (stuck) state it is a steady push rather than white noise; resampled every
+    # sde_sample_freq steps (-1: once per rollout)
+    use_sde: bool = False
+    sde_sample_freq: int = Field(-1, ge=-1)
+
+
+class SACParams(Settings):
+    learning_rate: float = Field(3e-4, gt=0.0)
+    buffer_size: int = Field(200_000, ge=1000)
+    batch_size: int = Field(256, ge=8)
+    learning_starts: int = Field(2000, ge=0)
+    gamma: float = Field(0.99, gt=0.0, le=1.0)
+    log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
+    net_arch: tuple[int, ...] = (64, 64)
+
+
+class TrainConfig(Settings):
+    """One training run (`configs/train/default.yaml`)."""
+
+    algo: Literal["ppo", "sac"] = "ppo"
+    # SB3's timesteps are the env's steps: decisions, each controller.decision_steps control steps
+    total_timesteps: int = Field(150_000, ge=1)
+    seed: int = Field(0, ge=0)
+    n_envs: int = Field(2, ge=1, le=64)
+    vec_env: Literal["subproc", "dummy"] = "subproc"
+    # the learner's torch threads; None: with SubprocVecEnv workers the cores they leave free
+    # (at least 1: agents/policies/cores.py), else torch's own choice
+    torch_threads: int | None = Field(None, ge=1, le=256)
+    # env config: a registered variant (softarm_env.variants), a YAML path ("" = defaults)
+    # under the variant's preset, and overrides on top (scenario distribution, reward, ...)
+    env_id: str = "SoftArmHRC-v0"
+    env_config: str = ""
+    env: dict[str, Any] = {}
+    # > 0: the discount as a horizon in seconds, gamma = exp(-decision_dt_s / horizon_s), so a
+    # change of the decision rate keeps the horizon (replaces ppo.gamma / sac.gamma); 0: those
+    horizon_s: float = Field(0.0, ge=0.0, le=1e4)
+    # model selection on the suite's validation split (agents/evaluation/episodes.py `cases`; never the
+    # test suite's seeds): eval_episodes of the training distribution plus eval_per_named of
+    # each named scenario, episodes of eval_episode_s as in the suite, every eval_freq_steps
+    eval_freq_steps: int = Field(25_000, ge=1)
+    eval_episodes: int = Field(40, ge=0)
+    eval_per_named: int = Field(1, ge=0, le=100)
+    eval_episode_s: float = Field(8.0, gt=0.0, le=600.0)
+    # best-model selection: the lowest mean impulse among evaluations whose success rate is
+    # at least the baseline's minus this; if none, the highest success rate
+    success_tolerance: float = Field(0.05, ge=0.0, le=1.0)
+    # "impulse": the rule above; "success": the highest success rate among evaluations whose
+    # mean impulse is at most the baseline's + IMPULSE_TIE_NS, then the lower impulse (for a
+    # residual meant to succeed more often at no more impulse)
+    select_by: Literal["impulse", "success"] = "impulse"
+    checkpoint_freq_steps: int = Field(50_000, ge=1)
+    # running mean/std normalisation of observations and rewards (SB3 VecNormalize); the
+    # statistics are saved next to every model as <model>_vecnormalize.pkl
+    normalize: bool = False
+    ppo: PPOParams = PPOParams()
+    sac: SACParams = SACParams()
+    # PPO only: clone a teacher policy into the policy's mean and value before PPO's first
+    # update (agents/training/warm_start.py); the clone is checked on the validation split at step 0
+    warm_start: WarmStartParams = WarmStartParams()
+    progress_bar: bool = True
+
+    @model_validator(mode="after")
+    def _some_eval_episodes(self) -> TrainConfig:
+        if self.eval_episodes + self.eval_per_named == 0:
+            raise ValueError("eval_episodes and eval_per_named are both 0: model selection would have no episodes")
+        if self.warm_start.teacher and self.algo != "ppo":
+            raise ValueError(f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', not {self.algo!r}")
+        return self
+
+    def env_config_model(self) -> EnvConfig:
+        """The exact env config the run trains on: the variant's preset on env_config, under
+        env (raises ConfigError naming bad keys or a variant that is not registered)."""
+        from softarm_env.variants import preset
+
+        try:
+            variant = preset(self.env_id)
+        except ValueError as exc:
+            raise ConfigError(f"env_id: {exc}") from None
+        return load_config(self.env_config or None, merge(variant, self.env) or None)
+
+    def gamma(self, env_cfg: EnvConfig) -> float:
+        """The discount per decision: from horizon_s if set, else the algorithm's gamma."""
+        if self.horizon_s > 0:
+            decision_dt_s = env_cfg.sim.control_dt_s * env_cfg.controller.decision_steps
+            return float(np.exp(-decision_dt_s / self.horizon_s))
+        return self.ppo.gamma if self.algo == "ppo" else self.sac.gamma
+
+
+def read_train_yaml(path: str | os.PathLike, seen: tuple[str, ...] = ()) -> dict:
+    """A training config file's keys; a file with `base: <path>` (relative to the file's
+    folder, symlinks resolved) is that config with this file's keys merged on top, so a
+    recipe that differs from another in a few keys says only those. Other paths inside
+    (env_config, scenarios_file) stay as written: relative to the working folder."""
+    here = os.path.realpath(path)
+    if here in seen:
+        raise ConfigError(f"training config {os.fspath(path)!r} is its own base (through {' -> '.join(seen)})")
+    data = read_yaml(path, "training config")
+    data = {} if data is None else data
+    if not isinstance(data, dict):
+        raise ConfigError(f"training config {os.fspath(path)!r} is not a mapping of keys")
+    if "base" not in data:
+        return data
+    base = data.pop("base")
+    if not isinstance(base, str):
+        raise ConfigError(f"training config {os.fspath(path)!r}: base must be a path, not {base!r}")
+    return merge(read_train_yaml(os.path.join(os.path.dirname(here), base), seen + (here,)), data)
+
+
+def load_train_config(path: str | os.PathLike | None, overrides: dict | None = None) -> TrainConfig:
+    """TrainConfig from a YAML file (None = defaults) with overrides; the env config is
+    checked too, so a bad config fails before training starts."""
+    data = {} if path is None else read_train_yaml(path)
+    if "eval_seed" in data:  # older configs: the validation split now fixes the seeds
+        if data["eval_seed"] != 1_000_000:
+            raise ConfigError(
+                f"eval_seed = {data['eval_seed']} is no longer a setting: model selection runs the suite's "
+                "validation split (agents/evaluation/episodes.py SPLIT_SEEDS); remove the key"
+            )
+        data = {k: v for k, v in data.items() if k != "eval_seed"}
+    where = f"training config {os.fspath(path)!r}" if path else "training config"
+    cfg = validate(TrainConfig, merge(data, overrides or {}), where)
+    cfg.env_config_model()
+    return cfg

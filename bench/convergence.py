@@ -1,0 +1,226 @@
+"""The physics step by convergence: the same episodes at physics steps of 0.25-2.5 ms
+(control stays 10 ms, the people posed at every substep), with and without the contact step
+(`sim.contact_physics_dt_s`: control steps in or near contact run at 0.25 ms), each figure
+against the 0.25 ms run.
+
+    python bench/convergence.py [--suite-episodes 40] [--out docs/figures/convergence.png]
+
+Tables (Markdown, stdout):
+- Table I's crash episodes (a hand held across the arm's sweep, the C-force kept out of the
+  torque) for every stiffness law: peak force, impulse over the 3 s after the first impact,
+  time of the first contact;
+- the baseline's contact episodes of the held-out suite (test split): the per-episode peak
+  force and impulse, median and worst relative error paired against the finest step;
+- the free motion (Table I's step response, nobody present): the largest joint-angle error
+  against the finest step, and the VSA stiffness's largest relative error;
+- solver iterations: the crash figures at the chosen step with 2x the default's iterations.
+The rule (issue 32): the largest step at which every figure stays within 5 % of the 0.25 ms
+figures (the suite: per-episode paired median) and Table I's orderings hold.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import softarm_env  # noqa: F401
+from agents.evaluation.episodes import cases, run_episode, scenario_config
+from agents.paper.evaluate import STIFFNESS_METHODS, make_env
+from agents.policies.baselines import BaselinePolicy
+
+STEPS_S = (0.00025, 0.0005, 0.001, 0.002, 0.0025)
+FINEST_S = STEPS_S[0]
+CONTACT_STEP_S = 0.00025
+TOLERANCE = 0.05
+
+
+def sim_overrides(physics_dt_s: float, contact_step: bool, solver_iterations: int | None = None) -> dict:
+    sim = {"physics_dt_s": physics_dt_s, "contact_physics_dt_s": CONTACT_STEP_S if contact_step else 0.0}
+    if solver_iterations is not None:
+        sim["solver_iterations"] = solver_iterations
+    return {"sim": sim}
+
+
+def crash(stiffness: str, physics_dt_s: float, contact_step: bool, solver_iterations: int | None = None) -> dict:
+    """Table I's crash episode for one stiffness law at one physics step."""
+    base = make_env("crash", "md", stiffness)
+    cfg = softarm_env.load_config(base.unwrapped.config, sim_overrides(physics_dt_s, contact_step, solver_iterations))
+    base.close()
+    env = gym.make("SoftArmHRC-v0", config=cfg)
+    row = run_episode(BaselinePolicy(env), env, 0)
+    ep = env.unwrapped.impact.episode
+    env.close()
+    first = ep.first_impact_time_s
+    return {
+        "peak_force_n": row["peak_force_n"],
+        "impulse_3s_ns": ep.impulse_after_impact_ns,
+        "first_contact_s": np.nan if first is None else first,
+    }
+
+
+def free_motion(physics_dt_s: float, contact_step: bool) -> dict:
+    """Table I's step response (nobody present): the joint path (T, 3) rad and the VSA stiffness (T, 3)."""
+    base = make_env("step_response", "md", "max")
+    cfg = softarm_env.load_config(base.unwrapped.config, sim_overrides(physics_dt_s, contact_step))
+    base.close()
+    env = gym.make("SoftArmHRC-v0", config=cfg)
+    path, stiffness = [], []
+
+    def hook(e, obs, info):
+        path.append(e.unwrapped.robot.q.copy())
+        stiffness.append(e.unwrapped.robot.vsa.stiffness_nm_per_rad.copy())
+
+    run_episode(BaselinePolicy(env), env, 0, hook)
+    env.close()
+    return {"q_rad": np.array(path), "stiffness_nm_per_rad": np.array(stiffness)}
+
+
+def suite_contacts(physics_dt_s: float, contact_step: bool, suite_cases) -> list[dict]:
+    """The baseline's rows on the suite's cases at one physics step."""
+    rows = []
+    env_cfg = softarm_env.load_config(
+        None, {"observation": {"info_level": "minimal"}, **sim_overrides(physics_dt_s, contact_step)}
+    )
+    by_scenario: dict[str, list] = {}
+    for case in suite_cases:
+        by_scenario.setdefault(case.scenario, []).append(case)
+    for scenario, group in by_scenario.items():
+        env = gym.make("SoftArmHRC-v0", config=scenario_config(env_cfg, scenario))
+        policy = BaselinePolicy(env)
+        for case in group:
+            row = run_episode(policy, env, case.seed)
+            rows.append({"case": (case.scenario, case.seed), **row})
+        env.close()
+    return rows
+
+
+def rel(x: float, ref: float) -> float:
+    return (x - ref) / ref if ref else (0.0 if x == ref else np.inf)
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument(
+        "--suite-episodes", type=int, default=40, help="random test-split episodes (plus 1 per named scenario)"
+    )
+    parser.add_argument("--out", type=Path, default=None, help="a PNG of the crash peaks and suite errors against the step")
+    args = parser.parse_args(argv)
+    if args.out is not None and args.out.exists():
+        raise SystemExit(f"refusing to overwrite {args.out}")
+    t0 = time.time()
+    modes = {"per-substep peak (no contact step)": False, "contact step 0.25 ms": True}
+
+    print("## Table I's crash episodes (a hand held across the sweep), against 0.25 ms\n")
+    crash_rows = {}
+    for mode, contact in modes.items():
+        print(f"### {mode}\n")
+        print("| law | step ms | peak N | Δ peak | impulse 3 s N·s | Δ impulse | first contact s | Δ first contact ms |")
+        print("|---|---|---|---|---|---|---|---|")
+        for law in STIFFNESS_METHODS:
+            ref = crash(law, FINEST_S, False)
+            for dt in STEPS_S:
+                r = ref if dt == FINEST_S and not contact else crash(law, dt, contact)
+                crash_rows[(mode, law, dt)] = (r, ref)
+                print(
+                    f"| {law} | {dt * 1e3:g} | {r['peak_force_n']:.2f} | {100 * rel(r['peak_force_n'], ref['peak_force_n']):+.1f} % "
+                    f"| {r['impulse_3s_ns']:.3f} | {100 * rel(r['impulse_3s_ns'], ref['impulse_3s_ns']):+.2f} % "
+                    f"| {r['first_contact_s']:.4f} | {1e3 * (r['first_contact_s'] - ref['first_contact_s']):+.1f} |",
+                    flush=True,
+                )
+        print()
+        for dt in STEPS_S:
+            peaks = [crash_rows[(mode, law, dt)][0]["peak_force_n"] for law in STIFFNESS_METHODS]
+            order = [STIFFNESS_METHODS[i] for i in np.argsort(peaks)[::-1]]
+            print(f"- {dt * 1e3:g} ms: peak order {' > '.join(order)}")
+        print()
+
+    print("## Free motion (Table I's step response, nobody present), against 0.25 ms\n")
+    print("| mode | step ms | largest joint error rad | largest stiffness error |")
+    print("|---|---|---|---|")
+    ref = free_motion(FINEST_S, False)
+    for mode, contact in modes.items():
+        for dt in STEPS_S:
+            r = free_motion(dt, contact)
+            n = min(len(r["q_rad"]), len(ref["q_rad"]))
+            err = np.abs(r["q_rad"][:n] - ref["q_rad"][:n]).max()
+            k_err = (
+                np.abs(r["stiffness_nm_per_rad"][:n] - ref["stiffness_nm_per_rad"][:n]) / ref["stiffness_nm_per_rad"][:n]
+            ).max()
+            print(f"| {mode} | {dt * 1e3:g} | {err:.4f} | {100 * k_err:.2f} % |", flush=True)
+    print()
+
+    suite_cases = cases("test", args.suite_episodes, 1)
+    print(f"## The baseline's contact episodes of the held-out suite ({len(suite_cases)} episodes), against 0.25 ms\n")
+    print(
+        "| mode | step ms | contact episodes | peak: median Δ | peak: worst Δ | impulse: median Δ | impulse: worst Δ | success |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    ref_rows = {r["case"]: r for r in suite_contacts(FINEST_S, False, suite_cases)}
+    contact_cases = [c for c, r in ref_rows.items() if r["peak_force_n"] > 0]
+    suite_errors = {}
+    for mode, contact in modes.items():
+        for dt in STEPS_S:
+            rows = (
+                {r["case"]: r for r in suite_contacts(dt, contact, suite_cases)}
+                if (dt, contact) != (FINEST_S, False)
+                else ref_rows
+            )
+            dp = np.array([rel(rows[c]["peak_force_n"], ref_rows[c]["peak_force_n"]) for c in contact_cases])
+            di = np.array([rel(rows[c]["impulse_ns"], ref_rows[c]["impulse_ns"]) for c in contact_cases])
+            success = np.mean([rows[c]["success"] for c in rows])
+            suite_errors[(mode, dt)] = (np.median(dp), np.median(di))
+            worst_p, worst_i = dp[np.argmax(np.abs(dp))], di[np.argmax(np.abs(di))]
+            print(
+                f"| {mode} | {dt * 1e3:g} | {len(contact_cases)} | {100 * np.median(dp):+.1f} % | {100 * worst_p:+.0f} % "
+                f"| {100 * np.median(di):+.1f} % | {100 * worst_i:+.0f} % | {success:.3f} |",
+                flush=True,
+            )
+    print()
+
+    print("## Solver iterations (crash episodes, contact step on, 2.5 ms free step)\n")
+    print("| law | iterations | peak N | impulse 3 s N·s |")
+    print("|---|---|---|---|")
+    for law in STIFFNESS_METHODS:
+        for iterations in (50, 100):
+            r = crash(law, STEPS_S[-1], True, iterations)
+            print(f"| {law} | {iterations} | {r['peak_force_n']:.2f} | {r['impulse_3s_ns']:.3f} |", flush=True)
+    print(f"\n{time.time() - t0:.0f} s")
+
+    if args.out is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+        for mode in modes:
+            style = "--" if "no contact" in mode else "-"
+            for law in STIFFNESS_METHODS:
+                y = [
+                    100 * rel(*(lambda r, ref: (r["peak_force_n"], ref["peak_force_n"]))(*crash_rows[(mode, law, dt)]))
+                    for dt in STEPS_S
+                ]
+                axes[0].plot([dt * 1e3 for dt in STEPS_S], y, "o" + style, label=f"{law}, {mode}" if law == "max" else None)
+            axes[1].plot(
+                [dt * 1e3 for dt in STEPS_S], [100 * suite_errors[(mode, dt)][0] for dt in STEPS_S], "o" + style, label=mode
+            )
+        for ax, title in zip(
+            axes, ("crash episodes: peak force vs 0.25 ms", "suite contact episodes: median peak vs 0.25 ms")
+        ):
+            ax.axhspan(-100 * TOLERANCE, 100 * TOLERANCE, color="g", alpha=0.1)
+            ax.set_xlabel("physics step (ms)")
+            ax.set_ylabel("%")
+            ax.set_title(title, fontsize=9)
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(args.out, dpi=110)
+        print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
