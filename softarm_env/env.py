@@ -29,7 +29,7 @@ from .names import N_ACTIONS
 from .observation import PROGRESS_STEP_RAD, Readings, camera_range_m, observation_space, observation_spec
 from .progress import ProgressMemory
 from .robot import SoftArmRobot
-from .sensors import NO_PERCEPT_INFO, ObstacleCentres, Percept
+from .sensors import ObstacleCentres, Percept
 from .sim import PhysicsClient
 from .step_info import command_info, episode_end_info, merge_step_infos
 from .task import PointToPointTask
@@ -37,7 +37,7 @@ from .variants import preset
 from .world import People
 from .world.ground_truth import make_perception
 
-NO_PERCEPT = Percept(None, np.inf, np.inf, np.nan)  # what the observation reads without perception
+NO_PERCEPT = Percept(None, np.inf, np.inf, np.nan)  # what the observation and info read without perception
 
 
 class SoftArmHRCEnv(gym.Env, EzPickle):
@@ -141,7 +141,8 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self._perceive_and_plan()
         self._needs_reset = False
         info = {"start_angle_rad": start.copy(), "target_angle_rad": self.task.target_rad.copy(), "scenario": self.people.kind}
-        info |= {"distance_to_target_rad": self._distance, "base_action": self._base_action.copy(), **self._percept_info()}
+        info |= {"distance_to_target_rad": self._distance, "base_action": self._base_action.copy()}
+        info |= (self._percept or NO_PERCEPT).info()
         return self._observation(), info
 
     def step(self, action):
@@ -194,7 +195,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         info: dict[str, Any] = {
             **impact,
             **(command_info(base_action, command, base, alloc, self.robot.vsa) if self._full_info else {}),
-            **self._percept_info(),
+            **(self._percept or NO_PERCEPT).info(),
             **terms,
             "is_success": success,
             "distance_to_target_rad": self._distance,
@@ -221,15 +222,13 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             self.robot.use_contact_step(self._in_contact or self.people.near(self.robot.body.body_id, margin_m))
             self.impact.dt_s = self.robot.physics_dt_s
 
-    def _percept_info(self) -> dict[str, Any]:
-        return dict(NO_PERCEPT_INFO) if self._percept is None else self._percept.info()
-
     def _observation(self):
         p = self._percept or NO_PERCEPT
         robot, base = self.robot, self._base
         readings = Readings(
             robot.q, robot.qdot, robot.stiffness_fraction, self.task.target_rad, p.d_min_m, p.cartesian_distance_m,
             base.cforce_nm, self._base_action, seen_person_distance_m=p.seen_person_distance_m, **self.progress.readings(),
+            joint_target_rad=self.commander.joint_target_rad(self.task.target_rad) if self.commander.joint else None,
         )  # fmt: skip
         obs = self.obs_spec.assemble(readings)
         if not self.config.observation.include_depth_image:

@@ -37,6 +37,8 @@ class Readings:
     time_since_progress_s: float = 0.0
     # observation.seen_person_distance: distance (m) from the arm to the seen people's surfaces
     seen_person_distance_m: float = np.inf
+    # action_interface "joint_delta": the target (3,) rad the arm's PD tracks
+    joint_target_rad: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -169,10 +171,21 @@ SEEN_PERSON_SLOT = Slot(
 )
 
 
+# appended last with action_interface "joint_delta": the increments' sum is state the policy must see
+JOINT_TARGET_SLOT = Slot(
+    "joint_target_rad",
+    N_JOINTS,
+    "the joint-position target the arm's PD tracks (the increments' sum), rad",
+    lambda c: (c.lower_limit_rad, c.upper_limit_rad),
+    lambda r: r.joint_target_rad,
+)
+
+
 def slots_for(cfg: EnvConfig) -> tuple[Slot, ...]:
     """The observation's slots under this config."""
     slots = SLOTS + PROGRESS_SLOTS if cfg.observation.progress_memory else SLOTS
-    return slots + (SEEN_PERSON_SLOT,) if cfg.observation.seen_person_distance else slots
+    slots = slots + (SEEN_PERSON_SLOT,) if cfg.observation.seen_person_distance else slots
+    return slots + (JOINT_TARGET_SLOT,) if cfg.controller.action_interface == "joint_delta" else slots
 
 
 def obs_slices(slots: tuple[Slot, ...] = SLOTS) -> dict[str, slice]:

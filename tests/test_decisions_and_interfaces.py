@@ -138,13 +138,15 @@ def test_a_joint_interface_at_zero_residual_is_the_baseline(interface):
     for _ in range(80):
         o1, r1, t1, *_ = joint.step(np.zeros(3, np.float32))
         o2, r2, t2, *_ = base.step(np.zeros(6, np.float32))
-        np.testing.assert_array_equal(o1, o2)
+        np.testing.assert_array_equal(o1[: len(o2)], o2)
+        if interface == "joint_delta":  # and its tracked target, last, is the task's target
+            np.testing.assert_allclose(o1[len(o2) :], joint.unwrapped.task.target_rad, rtol=1e-6)
         if t1 or t2:
             break
 
 
 def test_absolute_joint_positions_span_the_joint_range_and_the_pd_tracks_them():
-    env = gym.make("SoftArmHRCReach-v0")
+    env = gym.make("SoftArmHRCReach-v0", overrides={"controller": {"action_interface": "joint_position"}})
     env.reset(seed=0)
     u = env.unwrapped
     lower, upper = u.robot.kinematics.lower_limit_rad, u.robot.kinematics.upper_limit_rad
@@ -160,7 +162,7 @@ def test_absolute_joint_positions_span_the_joint_range_and_the_pd_tracks_them():
 
 
 def test_joint_increments_move_the_tracked_target_once_per_decision_within_the_limits():
-    env = gym.make("SoftArmHRCReach-v0", overrides={"controller": {"action_interface": "joint_delta"}})
+    env = gym.make("SoftArmHRCReach-v0")  # joint_delta
     env.reset(seed=0)
     u = env.unwrapped
     start = u.robot.q.copy()

@@ -6,7 +6,8 @@ replays it: the zero action in "residual" mode (exactly the baseline, whatever t
 interface), the observed command in "absolute" mode (rounded to float32 by the observation).
 With an absolute joint interface there is no baseline under the action; the policy is then
 the PD toward the task's target at the stiffness law's stiffness, without the C-force
-("joint_position": the target itself; "joint_delta": the largest increment toward it). It reads only the
+("joint_position": the target itself; "joint_delta": the increment that takes the tracked
+target toward it, at most joint_delta_max_rad per decision). It reads only the
 observation, so it drives any VecEnv (Dummy or Subproc, any number of envs) through
 `stable_baselines3.common.evaluation.evaluate_policy`.
 
@@ -91,8 +92,8 @@ class BaselinePolicy:
         if self.interface == "joint_position":
             target = state[..., self.target_slice]
             return (2.0 * (target - self.lower_rad) / (self.upper_rad - self.lower_rad) - 1.0).astype(np.float32)
-        if self.interface == "joint_delta":
-            error = state[..., self.target_slice] - state[..., self.q_slice]
+        if self.interface == "joint_delta":  # the tracked target's slot is last
+            error = state[..., self.target_slice] - state[..., -len(self.lower_rad) :]
             return np.clip(error / self.delta_max_rad, -1.0, 1.0).astype(np.float32)
         return state[..., self.base_slice].astype(np.float32)
 

@@ -1,5 +1,5 @@
 # The sanity task SoftArmHRCReach-v0 from the reward alone (nobody present, no perception,
-# absolute joint-position targets at 20 Hz): the recipe of the benchmark's PPO and SAC rows
+# increments of the joint-position target at 20 Hz): the recipe of the benchmark's PPO and SAC rows
 # (docs/benchmarks.md; `algo` picks the section). 60k decisions = 300k control steps.
 algo: ppo
 env_id: SoftArmHRCReach-v0

@@ -61,7 +61,7 @@ class Percept:
             "d_min_m": self.d_min_m,
             "cartesian_distance_m": self.cartesian_distance_m,
             "seen_person_distance_m": self.seen_person_distance_m,
-            "c_obstacle_cells_near": int(self.near.in_obstacle.sum()),
+            "c_obstacle_cells_near": 0 if self.near is None else int(self.near.in_obstacle.sum()),
             "frame_time_s": self.frame_time_s,
         }
 
