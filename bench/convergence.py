@@ -1,9 +1,10 @@
 """The physics step by convergence: the same episodes at physics steps of 0.25-2.5 ms
-(control stays 10 ms, the people posed at every substep), with and without the contact step
-(`sim.contact_physics_dt_s`: control steps in or near contact run at 0.25 ms), each figure
-against the 0.25 ms run.
+(control stays 10 ms, the people posed at every substep), without and with a contact step
+(`sim.contact_physics_dt_s`: control steps in or within 3 cm of contact run at that step),
+each figure against the run at 0.25 ms everywhere.
 
-    python bench/convergence.py [--suite-episodes 40] [--out docs/figures/convergence.png]
+    python bench/convergence.py [--suite-episodes 20 --suite-per-named 4] [--contact-steps 0 0.0005 0.00025]
+                                [--out docs/figures/convergence.png]
 
 Tables (Markdown, stdout):
 - Table I's crash episodes (a hand held across the arm's sweep, the C-force kept out of the
@@ -34,21 +35,20 @@ from agents.policies.baselines import BaselinePolicy
 
 STEPS_S = (0.00025, 0.0005, 0.001, 0.002, 0.0025)
 FINEST_S = STEPS_S[0]
-CONTACT_STEP_S = 0.00025
 TOLERANCE = 0.05
 
 
-def sim_overrides(physics_dt_s: float, contact_step: bool, solver_iterations: int | None = None) -> dict:
-    sim = {"physics_dt_s": physics_dt_s, "contact_physics_dt_s": CONTACT_STEP_S if contact_step else 0.0}
+def sim_overrides(physics_dt_s: float, contact_step_s: float, solver_iterations: int | None = None) -> dict:
+    sim = {"physics_dt_s": physics_dt_s, "contact_physics_dt_s": contact_step_s}
     if solver_iterations is not None:
         sim["solver_iterations"] = solver_iterations
     return {"sim": sim}
 
 
-def crash(stiffness: str, physics_dt_s: float, contact_step: bool, solver_iterations: int | None = None) -> dict:
+def crash(stiffness: str, physics_dt_s: float, contact_step_s: float, solver_iterations: int | None = None) -> dict:
     """Table I's crash episode for one stiffness law at one physics step."""
     base = make_env("crash", "md", stiffness)
-    cfg = softarm_env.load_config(base.unwrapped.config, sim_overrides(physics_dt_s, contact_step, solver_iterations))
+    cfg = softarm_env.load_config(base.unwrapped.config, sim_overrides(physics_dt_s, contact_step_s, solver_iterations))
     base.close()
     env = gym.make("SoftArmHRC-v0", config=cfg)
     row = run_episode(BaselinePolicy(env), env, 0)
@@ -62,10 +62,10 @@ def crash(stiffness: str, physics_dt_s: float, contact_step: bool, solver_iterat
     }
 
 
-def free_motion(physics_dt_s: float, contact_step: bool) -> dict:
+def free_motion(physics_dt_s: float, contact_step_s: float) -> dict:
     """Table I's step response (nobody present): the joint path (T, 3) rad and the VSA stiffness (T, 3)."""
     base = make_env("step_response", "md", "max")
-    cfg = softarm_env.load_config(base.unwrapped.config, sim_overrides(physics_dt_s, contact_step))
+    cfg = softarm_env.load_config(base.unwrapped.config, sim_overrides(physics_dt_s, contact_step_s))
     base.close()
     env = gym.make("SoftArmHRC-v0", config=cfg)
     path, stiffness = [], []
@@ -79,11 +79,11 @@ def free_motion(physics_dt_s: float, contact_step: bool) -> dict:
     return {"q_rad": np.array(path), "stiffness_nm_per_rad": np.array(stiffness)}
 
 
-def suite_contacts(physics_dt_s: float, contact_step: bool, suite_cases) -> list[dict]:
+def suite_contacts(physics_dt_s: float, contact_step_s: float, suite_cases) -> list[dict]:
     """The baseline's rows on the suite's cases at one physics step."""
     rows = []
     env_cfg = softarm_env.load_config(
-        None, {"observation": {"info_level": "minimal"}, **sim_overrides(physics_dt_s, contact_step)}
+        None, {"observation": {"info_level": "minimal"}, **sim_overrides(physics_dt_s, contact_step_s)}
     )
     by_scenario: dict[str, list] = {}
     for case in suite_cases:
@@ -112,7 +112,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.out is not None and args.out.exists():
         raise SystemExit(f"refusing to overwrite {args.out}")
     t0 = time.time()
-    modes = {"per-substep peak (no contact step)": False, "contact step 0.25 ms": True}
+    modes = {("no contact step" if c == 0 else f"contact step {c * 1e3:g} ms"): c for c in args.contact_steps}
 
     print("## Table I's crash episodes (a hand held across the sweep), against 0.25 ms\n")
     crash_rows = {}
@@ -121,7 +121,7 @@ def main(argv: list[str] | None = None) -> None:
         print("| law | step ms | peak N | Δ peak | impulse 3 s N·s | Δ impulse | first contact s | Δ first contact ms |")
         print("|---|---|---|---|---|---|---|---|")
         for law in STIFFNESS_METHODS:
-            ref = crash(law, FINEST_S, False)
+            ref = crash(law, FINEST_S, 0.0)
             for dt in STEPS_S:
                 r = ref if dt == FINEST_S and not contact else crash(law, dt, contact)
                 crash_rows[(mode, law, dt)] = (r, ref)
@@ -141,7 +141,7 @@ def main(argv: list[str] | None = None) -> None:
     print("## Free motion (Table I's step response, nobody present), against 0.25 ms\n")
     print("| mode | step ms | largest joint error rad | largest stiffness error |")
     print("|---|---|---|---|")
-    ref = free_motion(FINEST_S, False)
+    ref = free_motion(FINEST_S, 0.0)
     for mode, contact in modes.items():
         for dt in STEPS_S:
             r = free_motion(dt, contact)
@@ -153,20 +153,20 @@ def main(argv: list[str] | None = None) -> None:
             print(f"| {mode} | {dt * 1e3:g} | {err:.4f} | {100 * k_err:.2f} % |", flush=True)
     print()
 
-    suite_cases = cases("test", args.suite_episodes, 1)
+    suite_cases = cases("test", args.suite_episodes, args.suite_per_named)
     print(f"## The baseline's contact episodes of the held-out suite ({len(suite_cases)} episodes), against 0.25 ms\n")
     print(
         "| mode | step ms | contact episodes | peak: median Δ | peak: worst Δ | impulse: median Δ | impulse: worst Δ | success |"
     )
     print("|---|---|---|---|---|---|---|---|")
-    ref_rows = {r["case"]: r for r in suite_contacts(FINEST_S, False, suite_cases)}
+    ref_rows = {r["case"]: r for r in suite_contacts(FINEST_S, 0.0, suite_cases)}
     contact_cases = [c for c, r in ref_rows.items() if r["peak_force_n"] > 0]
     suite_errors = {}
     for mode, contact in modes.items():
         for dt in STEPS_S:
             rows = (
                 {r["case"]: r for r in suite_contacts(dt, contact, suite_cases)}
-                if (dt, contact) != (FINEST_S, False)
+                if (dt, contact) != (FINEST_S, 0.0)
                 else ref_rows
             )
             dp = np.array([rel(rows[c]["peak_force_n"], ref_rows[c]["peak_force_n"]) for c in contact_cases])
@@ -181,12 +181,15 @@ def main(argv: list[str] | None = None) -> None:
             )
     print()
 
-    print("## Solver iterations (crash episodes, contact step on, 2.5 ms free step)\n")
+    default = softarm_env.load_config(None).sim
+    print(
+        f"## Solver iterations (crash episodes, the default steps: {default.physics_dt_s * 1e3:g} ms, contact {default.contact_physics_dt_s * 1e3:g} ms)\n"
+    )
     print("| law | iterations | peak N | impulse 3 s N·s |")
     print("|---|---|---|---|")
     for law in STIFFNESS_METHODS:
         for iterations in (50, 100):
-            r = crash(law, STEPS_S[-1], True, iterations)
+            r = crash(law, default.physics_dt_s, default.contact_physics_dt_s, iterations)
             print(f"| {law} | {iterations} | {r['peak_force_n']:.2f} | {r['impulse_3s_ns']:.3f} |", flush=True)
     print(f"\n{time.time() - t0:.0f} s")
 
@@ -198,7 +201,7 @@ def main(argv: list[str] | None = None) -> None:
 
         fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
         for mode in modes:
-            style = "--" if "no contact" in mode else "-"
+            style = "--" if modes[mode] == 0 else "-"
             for law in STIFFNESS_METHODS:
                 y = [
                     100 * rel(*(lambda r, ref: (r["peak_force_n"], ref["peak_force_n"]))(*crash_rows[(mode, law, dt)]))
