@@ -18,6 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from agents.policies.loading import check_model_file
 from agents.training.config import load_train_config
 from agents.training.curves import plot_run
 from agents.training.run import prepare_run_dir, resume_stats_path, train
@@ -46,8 +47,11 @@ def main(argv: list[str] | None = None) -> Path:
     except ConfigError as exc:
         raise SystemExit(str(exc)) from None
     run_dir = Path(args.out or f"runs/{cfg.algo}_seed{cfg.seed}")
-    if args.resume is not None and not Path(args.resume).is_file():
-        raise SystemExit(f"--resume {args.resume!r}: no such checkpoint")
+    if args.resume is not None:  # a cut-off checkpoint is refused by name before any folder is made
+        try:
+            check_model_file(args.resume)
+        except ValueError as exc:
+            raise SystemExit(f"--resume {args.resume!r}: {exc}") from None
     if args.resume is not None and cfg.normalize:
         try:
             resume_stats_path(args.resume)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -118,22 +119,66 @@ class NormalizedPolicy:
         return self.model.predict(self.stats.normalize_obs(obs), state, episode_start, deterministic)
 
 
+Algo = Literal["ppo", "sac", "tqc", "recurrent_ppo"]  # the algorithms a model file may be of
+ALGORITHM_NAMES: tuple[str, ...] = get_args(Algo)
+
+
+def algorithm_class(name: str):
+    """The SB3 (or sb3-contrib) class of an algorithm name."""
+    if name not in ALGORITHM_NAMES:
+        raise ValueError(f"algorithm {name!r} is not one of {list(ALGORITHM_NAMES)}")
+    if name in ("ppo", "sac"):
+        import stable_baselines3
+
+        return getattr(stable_baselines3, name.upper())
+    import sb3_contrib
+
+    return sb3_contrib.TQC if name == "tqc" else sb3_contrib.RecurrentPPO
+
+
+def check_model_file(path: str | os.PathLike) -> None:
+    """ValueError naming `path` unless it is a whole SB3 model file (a zip with its data and
+    policy parameters whose entries read back): a run killed while writing leaves a cut one."""
+    import zipfile
+
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"{p}: no such model file")
+    try:
+        with zipfile.ZipFile(p) as z:
+            names = set(z.namelist())
+            bad = z.testzip()
+    except (zipfile.BadZipFile, OSError, EOFError) as exc:
+        raise ValueError(f"{p} is damaged, not a whole model file ({exc}); use an earlier checkpoint") from None
+    if bad is not None or not {"data", "policy.pth"} <= names:
+        what = f"entry {bad!r} does not read back" if bad is not None else f"entries {sorted(names)} lack data/policy.pth"
+        raise ValueError(f"{p} is damaged, not a whole model file ({what}); use an earlier checkpoint")
+
+
+def saved_algorithm(path: str | os.PathLike) -> str:
+    """The algorithm name of a model file, from the module of its saved policy class."""
+    import json
+    import zipfile
+
+    with zipfile.ZipFile(path) as z:
+        module = json.loads(z.read("data")).get("policy_class", {}).get("__module__", "")
+    for key, name in (("recurrent", "recurrent_ppo"), ("tqc", "tqc"), ("sac", "sac")):
+        if key in module:
+            return name
+    return "ppo"
+
+
 def load_model(path: str | os.PathLike):
-    """A PPO or SAC model file as a policy with predict(), with its VecNormalize statistics
-    (<stem>_vecnormalize.pkl) when they exist."""
+    """A PPO, SAC, TQC or RecurrentPPO model file as a policy with predict(), with its
+    VecNormalize statistics (<stem>_vecnormalize.pkl) when they exist; ValueError naming a
+    damaged file."""
     import pickle
 
-    from stable_baselines3 import PPO, SAC
-
-    model = None
-    for algo in (PPO, SAC):
-        try:
-            model = algo.load(path, device="cpu")
-            break
-        except (KeyError, ValueError, TypeError, AttributeError):
-            continue
-    if model is None:
-        raise ValueError(f"{path} is not a PPO or SAC model file")
+    check_model_file(path)
+    try:
+        model = algorithm_class(saved_algorithm(path)).load(path, device="cpu")
+    except (KeyError, ValueError, TypeError, AttributeError) as exc:
+        raise ValueError(f"{path} is not a PPO, SAC, TQC or RecurrentPPO model file ({exc})") from None
     stats = stats_path(path)
     if stats.is_file():
         with stats.open("rb") as fh:

@@ -11,9 +11,12 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from agents.policies.loading import Algo
 from softarm_env.config import ConfigError, EnvConfig, Settings, load_config, merge, read_yaml, validate
 
 from .warm_start import WarmStartParams
+
+OFF_POLICY = ("sac", "tqc")  # with a replay buffer (checkpointed beside the model)
 
 
 class PPOParams(Settings):
@@ -47,10 +50,18 @@ class SACParams(Settings):
     net_arch: tuple[int, ...] = (64, 64)
 
 
-class TrainConfig(Settings):
-    """One training run (`configs/train/default.yaml`)."""
+class TQCParams(SACParams):
+    # TQC (sb3-contrib): SAC with distributional critics, the top quantiles of each dropped
+    n_quantiles: int = Field(25, ge=1, le=1000)
+    top_quantiles_to_drop_per_net: int = Field(2, ge=0, le=1000)
+    n_critics: int = Field(2, ge=1, le=10)
 
-    algo: Literal["ppo", "sac"] = "ppo"
+
+class TrainConfig(Settings):
+    """One training run (`configs/train/default.yaml`). "recurrent_ppo" (sb3-contrib's
+    RecurrentPPO, an LSTM policy) takes the `ppo` section, "tqc" the `tqc` section."""
+
+    algo: Algo = "ppo"
     # SB3's timesteps are the env's steps: decisions, each controller.decision_steps control steps
     total_timesteps: int = Field(150_000, ge=1)
     seed: int = Field(0, ge=0)
@@ -87,6 +98,7 @@ class TrainConfig(Settings):
     normalize: bool = False
     ppo: PPOParams = PPOParams()
     sac: SACParams = SACParams()
+    tqc: TQCParams = TQCParams()
     # PPO only: clone a teacher policy into the policy's mean and value before PPO's first
     # update (agents/training/warm_start.py); the clone is checked on the validation split at step 0
     warm_start: WarmStartParams = WarmStartParams()
@@ -116,7 +128,11 @@ class TrainConfig(Settings):
         if self.horizon_s > 0:
             decision_dt_s = env_cfg.sim.control_dt_s * env_cfg.controller.decision_steps
             return float(np.exp(-decision_dt_s / self.horizon_s))
-        return self.ppo.gamma if self.algo == "ppo" else self.sac.gamma
+        return self.algo_params().gamma
+
+    def algo_params(self) -> PPOParams | SACParams:
+        """The section of the chosen algorithm (recurrent_ppo reads ppo's)."""
+        return {"ppo": self.ppo, "recurrent_ppo": self.ppo, "sac": self.sac, "tqc": self.tqc}[self.algo]
 
 
 def read_train_yaml(path: str | os.PathLike, seen: tuple[str, ...] = ()) -> dict:

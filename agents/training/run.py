@@ -25,10 +25,10 @@ import numpy as np
 from agents.evaluation.episodes import cases, evaluate, means, paired_differences
 from agents.policies.baselines import BaselinePolicy
 from agents.policies.cores import set_torch_threads, threads_beside
-from agents.policies.loading import NormalizedPolicy, stats_path
+from agents.policies.loading import NormalizedPolicy, algorithm_class, stats_path
 from softarm_env.config import EnvConfig, config_to_dict
 
-from .config import TrainConfig
+from .config import OFF_POLICY, TrainConfig
 from .warm_start import warm_start
 
 ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
@@ -158,7 +158,7 @@ class SafetyEvalCallback:
 
             def _save_selection(self) -> None:
                 data = {"baseline": self.baseline, "best_summary": self.best, "baseline_episodes": self.baseline_rows}
-                self.selection.write_text(json.dumps(data, default=float))
+                save_atomically(lambda tmp: Path(tmp).write_text(json.dumps(data, default=float)), self.selection)
 
             def _row(self, rows: list[dict]) -> list:
                 s = means(rows)
@@ -187,9 +187,7 @@ class SafetyEvalCallback:
                 better = self.best is None or key(s) > key(self.best)
                 if better:
                     self.best = {**s, "timesteps": self.num_timesteps}
-                    self.model.save(run_dir / "best_model.zip")
-                    if vecnorm is not None:
-                        vecnorm.save(stats_path(run_dir / "best_model.zip"))
+                    save_model(self.model, run_dir / "best_model.zip", vecnorm)
                     self._save_selection()
                 for name, value in s.items():
                     self.logger.record(f"validation/{name}", value)
@@ -225,46 +223,84 @@ def learner_threads(cfg: TrainConfig) -> int | None:
 
 
 def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
-    """A new PPO or SAC model on `vec` logging to run_dir/tb, discounting by gamma per decision."""
-    from stable_baselines3 import PPO, SAC
-
-    tb = str(run_dir / "tb")
-    if cfg.algo == "ppo":
-        p = cfg.ppo
-        return PPO(
-            "MlpPolicy",
+    """A new model of cfg.algo on `vec` logging to run_dir/tb, discounting by gamma per decision."""
+    cls = algorithm_class(cfg.algo)
+    common = {"seed": cfg.seed, "device": "cpu", "tensorboard_log": str(run_dir / "tb"), "verbose": 0, "gamma": gamma}
+    p = cfg.algo_params()
+    if cfg.algo in ("ppo", "recurrent_ppo"):
+        return cls(
+            "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy",
             vec,
             n_steps=p.n_steps,
             batch_size=p.batch_size,
             n_epochs=p.n_epochs,
             learning_rate=p.learning_rate,
-            gamma=gamma,
             gae_lambda=p.gae_lambda,
             clip_range=p.clip_range,
             target_kl=p.target_kl,
             ent_coef=p.ent_coef,
             use_sde=p.use_sde,
             sde_sample_freq=p.sde_sample_freq,
-            seed=cfg.seed,
-            device="cpu",
-            tensorboard_log=tb,
-            verbose=0,
             policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
+            **common,
         )
-    p = cfg.sac
-    return SAC(
+    policy_kwargs = {"net_arch": list(p.net_arch), "log_std_init": p.log_std_init}
+    extra = {}
+    if cfg.algo == "tqc":
+        policy_kwargs |= {"n_quantiles": p.n_quantiles, "n_critics": p.n_critics}
+        extra = {"top_quantiles_to_drop_per_net": p.top_quantiles_to_drop_per_net}
+    return cls(
         "MlpPolicy",
         vec,
         learning_rate=p.learning_rate,
         buffer_size=p.buffer_size,
         batch_size=p.batch_size,
         learning_starts=p.learning_starts,
-        gamma=gamma,
-        seed=cfg.seed,
-        device="cpu",
-        tensorboard_log=tb,
-        verbose=0,
-        policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
+        policy_kwargs=policy_kwargs,
+        **extra,
+        **common,
+    )
+
+
+def save_atomically(write, path: Path) -> Path:
+    """write(temporary path) in path's folder, then a rename onto path: a process killed while
+    it writes leaves the previous file (or none), never a cut one. Returns path."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")  # SB3 appends .zip to a name without it
+    try:
+        write(str(tmp))
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def save_model(model, path: Path, vecnorm=None) -> Path:
+    """The model (and its VecNormalize statistics beside it, written first), each atomically."""
+    if vecnorm is not None:
+        save_atomically(vecnorm.save, stats_path(path))
+    return save_atomically(model.save, path)
+
+
+def checkpoint_callback(save_freq: int, folder: Path, replay_buffer: bool, vecnormalize: bool):
+    """SB3's CheckpointCallback, writing each file atomically and the model last, so that a
+    checkpoint's model file exists only once its statistics and replay buffer do."""
+    from stable_baselines3.common.callbacks import CheckpointCallback
+
+    class AtomicCheckpoint(CheckpointCallback):
+        def _on_step(self) -> bool:
+            if self.n_calls % self.save_freq == 0:
+                vec = self.model.get_vec_normalize_env()
+                if self.save_replay_buffer and getattr(self.model, "replay_buffer", None) is not None:
+                    path = Path(self._checkpoint_path("replay_buffer_", extension="pkl"))
+                    save_atomically(self.model.save_replay_buffer, path)
+                if self.save_vecnormalize and vec is not None:
+                    save_atomically(vec.save, Path(self._checkpoint_path("vecnormalize_", extension="pkl")))
+                save_atomically(self.model.save, Path(self._checkpoint_path(extension="zip")))
+            return True
+
+    return AtomicCheckpoint(
+        save_freq, str(folder), name_prefix="model", save_replay_buffer=replay_buffer, save_vecnormalize=vecnormalize
     )
 
 
@@ -286,8 +322,7 @@ def prepare_run_dir(run_dir: Path, overwrite: bool, resume: bool) -> None:
 def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = None) -> Path:
     """Train; returns the path of the final model. Saves the configs first, so a run that
     is stopped can be resumed from its latest checkpoint."""
-    from stable_baselines3 import PPO, SAC
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+    from stable_baselines3.common.callbacks import CallbackList
 
     env_cfg = write_run_configs(cfg, run_dir)
     gamma = cfg.gamma(env_cfg)
@@ -299,31 +334,22 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
                 from stable_baselines3.common.vec_env import VecNormalize
 
                 vec = VecNormalize.load(str(resume_stats_path(resume)), vec.venv)
-            model = (PPO if cfg.algo == "ppo" else SAC).load(
-                resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb")
-            )
+            model = algorithm_class(cfg.algo).load(resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb"))
             buffer = Path(str(resume).replace("model_", "model_replay_buffer_").replace(".zip", ".pkl"))
-            if cfg.algo == "sac" and buffer.is_file():
+            if cfg.algo in OFF_POLICY and buffer.is_file():
                 model.load_replay_buffer(buffer)
         else:
             model = build_model(cfg, vec, run_dir, gamma)
             if cfg.warm_start.teacher:
                 summary = warm_start(model, vec, env_cfg, cfg.warm_start, gamma, cfg.seed)
                 (run_dir / "warm_start.json").write_text(json.dumps(summary, indent=1))
-                model.save(run_dir / "warm_start_model.zip")  # the clone, before PPO's first update
-                if cfg.normalize:
-                    vec.save(stats_path(run_dir / "warm_start_model.zip"))
+                # the clone, before PPO's first update
+                save_model(model, run_dir / "warm_start_model.zip", vec if cfg.normalize else None)
                 print(f"warm start from {cfg.warm_start.teacher!r}: {summary}")
         per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)
         callbacks = CallbackList(
             [
-                CheckpointCallback(
-                    per_env,
-                    str(run_dir / "checkpoints"),
-                    name_prefix="model",
-                    save_replay_buffer=cfg.algo == "sac",
-                    save_vecnormalize=cfg.normalize,
-                ),
+                checkpoint_callback(per_env, run_dir / "checkpoints", cfg.algo in OFF_POLICY, cfg.normalize),
                 SafetyEvalCallback.make(env_cfg, cfg, run_dir, check_at_start=resume is None and bool(cfg.warm_start.teacher)),
             ]
         )
@@ -335,10 +361,7 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
             reset_num_timesteps=resume is None,
             tb_log_name=cfg.algo,
         )
-        final = run_dir / "final_model.zip"
-        model.save(final)
-        if cfg.normalize:
-            vec.save(stats_path(final))
+        final = save_model(model, run_dir / "final_model.zip", vec if cfg.normalize else None)
     finally:
         vec.close()
         set_torch_threads(threads_before)
