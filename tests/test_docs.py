@@ -121,3 +121,19 @@ def test_the_readme_names_the_set_up_the_test_and_the_slow_test_commands():
     text = (ROOT / "README.md").read_text(encoding="utf-8")
     assert 'pip install torch==2.13.0 -e ".[dev,sweep]" && python -m agents.suite' in text
     assert "python -m pytest -q\n" in text and "python -m pytest -q -m slow" in text
+
+
+def test_no_file_names_a_session_of_the_project():
+    """A reader has no sessions: dates, commits and model versions say when."""
+    import subprocess
+
+    files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    pattern = re.compile(r"\bsessions? \d+|\bsession's\b|\bthis session\b", re.IGNORECASE)
+    hits = [
+        f"{name}:{i}"
+        for name in files
+        if name.endswith((".md", ".py", ".yaml", ".yml", ".toml")) and (ROOT / name).is_file()
+        for i, line in enumerate((ROOT / name).read_text(encoding="utf-8").splitlines(), 1)
+        if pattern.search(line) and name != "tests/test_docs.py"
+    ]
+    assert not hits, hits

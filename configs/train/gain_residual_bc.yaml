@@ -16,7 +16,7 @@
 # for 0.3 s after each contact; the teacher always sets it. The seen-person distance is
 # clipped to 0.3 m: normalised over the camera range, 0 and 5 cm lay 0.04 standard deviations
 # apart, and a clone escaped while touching a hand (docs/training.md, "The contact reflex").
-# reflex_clone_v7 (models/candidates/, shipped in sessions 10-11) was trained with this file
+# reflex_clone_v7 (models/candidates/, shipped in 2026-12-18) was trained with this file
 # as it is; its env (models/candidates/reflex_clone_v7.yaml) adds
 # controller.reflex_after_latch: true, chosen afterwards on the validation split (the latch
 # acts after the policy, so the network is the same). The shipped model's recipe,

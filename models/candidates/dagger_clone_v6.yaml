@@ -1,4 +1,4 @@
-# a candidate, shipped in sessions 8-9 (models/ppo_residual.md, "Earlier models"): the env of runs/dagger_s1 (configs/train/gain_residual_bc.yaml of session 8, seed 1) plus controller.contact_latch_s: 0.3; no reflex entry: gym.make("SoftArmHRC-v0", config="models/candidates/dagger_clone_v6.yaml")
+# a candidate, shipped in 2026-12-18 (models/ppo_residual.md, "Earlier models"): the env of runs/dagger_s1 (configs/train/gain_residual_bc.yaml of 2026-12-18, seed 1) plus controller.contact_latch_s: 0.3; no reflex entry: gym.make("SoftArmHRC-v0", config="models/candidates/dagger_clone_v6.yaml")
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01

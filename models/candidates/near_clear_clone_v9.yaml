@@ -1,4 +1,4 @@
-# the env config of near_clear_clone_v9, a candidate of session 13 (models/ppo_residual.md, "Other models"): its training run's (runs/nearclear10_s0/env.yaml: python train.py --config configs/train/near_clear_bc.yaml --seed 0 --total-timesteps 2048, the clone before PPO), the same env as the shipped model's: gym.make('SoftArmHRC-v0', config='models/candidates/near_clear_clone_v9.yaml')
+# the env config of near_clear_clone_v9, a candidate of 2026-12-23 (models/ppo_residual.md, "Other models"): its training run's (runs/nearclear10_s0/env.yaml: python train.py --config configs/train/near_clear_bc.yaml --seed 0 --total-timesteps 2048, the clone before PPO), the same env as the shipped model's: gym.make('SoftArmHRC-v0', config='models/candidates/near_clear_clone_v9.yaml')
 sim:
   physics_dt_s: 0.001
   control_dt_s: 0.01
