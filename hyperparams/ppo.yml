@@ -1,19 +1,53 @@
-# RL Baselines3 Zoo hyperparameters for SoftArmHRC-v0 (the same PPO settings as
-# configs/train/default.yaml; tests/test_train.py checks they agree):
+# RL Baselines3 Zoo hyperparameters (ppo) of the package's recipes, written by
+# `python -m agents.training.zoo --write` from the training configs (tests check they agree):
 #   pip install -e ".[zoo]"
-#   python -m rl_zoo3.train --algo ppo --env SoftArmHRC-v0 --gym-packages softarm_env \
-#       -conf hyperparams/ppo.yml --env-kwargs "config:{'people': {'scenario': 'random'}}"
+#   SoftArmHRC-v0 (configs/train/default.yaml):
+#     python -m rl_zoo3.train --algo ppo --env SoftArmHRC-v0 --gym-packages softarm_env -conf hyperparams/ppo.yml
+#         --env-kwargs "overrides:{'people': {'scenario': 'random'}}"
+#   SoftArmHRCGain-v0 (configs/train/from_reward.yaml):
+#     python -m rl_zoo3.train --algo ppo --env SoftArmHRCGain-v0 --gym-packages softarm_env -conf hyperparams/ppo.yml
+#         --env-kwargs "overrides:{'reward': {'impulse_weight_per_ns': 60.0}}"
+#   SoftArmHRCReach-v0 (configs/train/reach.yaml):
+#     python -m rl_zoo3.train --algo ppo --env SoftArmHRCReach-v0 --gym-packages softarm_env -conf hyperparams/ppo.yml
 SoftArmHRC-v0:
   n_envs: 2
-  n_timesteps: !!float 1.5e5
-  policy: 'MlpPolicy'
+  n_timesteps: 150000.0
+  policy: MlpPolicy
+  gamma: 0.99
   n_steps: 2048
   batch_size: 256
   n_epochs: 5
-  learning_rate: !!float 1e-4
-  gamma: 0.99
+  learning_rate: 0.0001
   gae_lambda: 0.95
   clip_range: 0.1
-  target_kl: 0.01
   ent_coef: 0.0
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.5)"
+  target_kl: 0.01
+  policy_kwargs: dict(net_arch=[64, 64], log_std_init=-1.5)
+SoftArmHRCGain-v0:
+  n_envs: 2
+  n_timesteps: 120000.0
+  policy: MlpPolicy
+  normalize: dict(norm_obs=True, norm_reward=True, gamma=0.9753099120283326, clip_obs=10.0)
+  gamma: 0.9753099120283326
+  n_steps: 512
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0003
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: dict(net_arch=[64, 64], log_std_init=0.0)
+SoftArmHRCReach-v0:
+  n_envs: 1
+  n_timesteps: 60000.0
+  policy: MlpPolicy
+  normalize: dict(norm_obs=True, norm_reward=True, gamma=0.9753099120283326, clip_obs=10.0)
+  gamma: 0.9753099120283326
+  n_steps: 1024
+  batch_size: 64
+  n_epochs: 10
+  learning_rate: 0.0003
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: dict(net_arch=[64, 64], log_std_init=-1.0)

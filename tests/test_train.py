@@ -125,26 +125,24 @@ def test_model_selection_prefers_low_impulse_at_the_baselines_success_then_succe
     assert key(0.8, 0.0, 9.0) > key(0.8, 0.0, float("nan"))  # no success at all: no time to target
 
 
-def test_the_zoo_hyperparameters_are_the_training_defaults():
+def test_the_zoo_hyperparameters_are_the_recipes():
+    """hyperparams/<algo>.yml is what agents.training.zoo makes of the training configs, and
+    an entry holds the recipe's numbers (a wrong field would show here)."""
     import yaml
 
+    from agents.training.zoo import expected_files
+
+    for path, text in expected_files().items():
+        assert path.read_text() == text, f"{path}: run python -m agents.training.zoo --write"
     zoo = yaml.safe_load((ROOT / "hyperparams" / "ppo.yml").read_text())["SoftArmHRC-v0"]
     cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
     p = cfg.ppo
     assert zoo["n_envs"] == cfg.n_envs and zoo["n_timesteps"] == cfg.total_timesteps
-    for key in (
-        "n_steps",
-        "batch_size",
-        "n_epochs",
-        "learning_rate",
-        "gamma",
-        "gae_lambda",
-        "clip_range",
-        "target_kl",
-        "ent_coef",
-    ):
+    for key in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gamma", "gae_lambda", "clip_range", "target_kl"):
         assert zoo[key] == getattr(p, key), key
     assert zoo["policy_kwargs"] == f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"
+    reach = yaml.safe_load((ROOT / "hyperparams" / "sac.yml").read_text())["SoftArmHRCReach-v0"]
+    assert reach["gamma"] == pytest.approx(np.exp(-0.05 / 2.0))  # 2 s horizon at 20 Hz decisions
 
 
 def test_an_episode_strip_is_written_as_a_png(tmp_path):
@@ -194,8 +192,9 @@ def test_training_trains_on_the_env_default_reward():
     cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
     assert "reward" not in cfg.env
     assert cfg.env_config_model().reward == RewardConfig()
-    header = (ROOT / "hyperparams" / "ppo.yml").read_text().split("SoftArmHRC-v0:")[0]
-    assert "reward" not in header
+    header = (ROOT / "hyperparams" / "ppo.yml").read_text().split("\nSoftArmHRC-v0:")[0]
+    command = header.split("SoftArmHRC-v0 (configs/train/default.yaml):")[1].split("#   SoftArmHRC")[0]
+    assert "reward" not in command
 
 
 def test_model_selection_by_success_keeps_the_impulse_at_the_baselines():

@@ -1,0 +1,99 @@
+"""RL Baselines3 Zoo hyperparameters of the package's recipes, one file per algorithm
+(hyperparams/<algo>.yml), made from the training configs so that the two never differ.
+
+    python -m agents.training.zoo            # check hyperparams/ against the recipes
+    python -m agents.training.zoo --write    # rewrite hyperparams/ from the recipes
+
+Each entry is keyed by the env id the recipe trains on (its variant); what a variant's
+preset does not hold (the people distribution, a reward weight) goes in `--env-kwargs`, as
+each file's header says.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import yaml
+
+from .config import TrainConfig, load_train_config
+
+ROOT = Path(__file__).resolve().parents[2]
+# (algorithm, env id) -> the training config of that benchmark row or recipe
+RECIPES: dict[tuple[str, str], str] = {
+    ("ppo", "SoftArmHRC-v0"): "configs/train/default.yaml",
+    ("ppo", "SoftArmHRCGain-v0"): "configs/train/from_reward.yaml",
+    ("ppo", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
+    ("sac", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
+}
+
+
+def zoo_entry(cfg: TrainConfig) -> dict:
+    """The Zoo hyperparameters of a training config (its algorithm's section)."""
+    env_cfg = cfg.env_config_model()
+    p = cfg.algo_params()
+    entry: dict = {"n_envs": cfg.n_envs, "n_timesteps": float(cfg.total_timesteps), "policy": "MlpPolicy"}
+    if cfg.normalize:
+        entry["normalize"] = f"dict(norm_obs=True, norm_reward=True, gamma={cfg.gamma(env_cfg)!r}, clip_obs=10.0)"
+    entry["gamma"] = cfg.gamma(env_cfg)
+    if cfg.algo in ("ppo", "recurrent_ppo"):
+        entry |= {k: getattr(p, k) for k in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gae_lambda", "clip_range")}
+        entry |= {"ent_coef": p.ent_coef} | ({"target_kl": p.target_kl} if p.target_kl is not None else {})
+        if p.use_sde:
+            entry |= {"use_sde": True, "sde_sample_freq": p.sde_sample_freq}
+    else:
+        entry |= {k: getattr(p, k) for k in ("learning_rate", "buffer_size", "batch_size", "learning_starts")}
+    entry["policy_kwargs"] = f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"
+    return entry
+
+
+def header(algo: str) -> str:
+    lines = [
+        f"# RL Baselines3 Zoo hyperparameters ({algo}) of the package's recipes, written by",
+        "# `python -m agents.training.zoo --write` from the training configs (tests check they agree):",
+        '#   pip install -e ".[zoo]"',
+    ]
+    for (a, env_id), path in RECIPES.items():
+        if a != algo:
+            continue
+        cfg = load_train_config(ROOT / path, {"algo": algo})
+        kwargs = {k: v for k, v in cfg.env.items() if k != "observation"}
+        lines.append(f"#   {env_id} ({path}):")
+        lines.append(
+            f"#     python -m rl_zoo3.train --algo {algo} --env {env_id} --gym-packages softarm_env -conf hyperparams/{algo}.yml"
+        )
+        if kwargs:
+            lines.append(f'#         --env-kwargs "overrides:{kwargs}"')
+    return "\n".join(lines) + "\n"
+
+
+def expected_files() -> dict[Path, str]:
+    """hyperparams/<algo>.yml -> its text."""
+    out: dict[Path, str] = {}
+    for algo in sorted({a for a, _ in RECIPES}):
+        entries = {
+            env_id: zoo_entry(load_train_config(ROOT / path, {"algo": algo}))
+            for (a, env_id), path in RECIPES.items()
+            if a == algo
+        }
+        out[ROOT / "hyperparams" / f"{algo}.yml"] = header(algo) + yaml.safe_dump(entries, sort_keys=False)
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--write", action="store_true", help="rewrite hyperparams/ from the recipes")
+    args = parser.parse_args(argv)
+    stale = [p for p, text in expected_files().items() if not p.is_file() or p.read_text() != text]
+    if args.write:
+        for path, text in expected_files().items():
+            path.write_text(text)
+            print(f"wrote {path.relative_to(ROOT)}")
+    elif stale:
+        raise SystemExit(f"stale: {[str(p.relative_to(ROOT)) for p in stale]}; run python -m agents.training.zoo --write")
+    else:
+        print("hyperparams/ agree with the recipes")
+
+
+if __name__ == "__main__":
+    main()
