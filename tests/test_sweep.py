@@ -128,3 +128,43 @@ def test_a_search_space_is_checked_before_any_trial(tmp_path, space, named):
     path.write_text(yaml.safe_dump({"name": "s", "search": {"space": space}}))
     with pytest.raises(ConfigError, match=named):
         load_sweep_config(path)
+
+
+@pytest.mark.slow
+def test_the_sweep_runs_unchanged_on_a_two_node_cluster(tmp_path):
+    """A simulated two-node Ray cluster (ray.cluster_utils.Cluster), one CPU per node, joined
+    by --address as a real cluster would be: two one-CPU trials run, one on each node."""
+    import json
+
+    import ray
+    from ray.cluster_utils import Cluster
+
+    from agents.training.sweep import main
+
+    train_path = tmp_path / "train.yaml"
+    train_path.write_text(yaml.safe_dump(TINY_TRAIN))
+    sweep_path = tmp_path / "sweep.yaml"
+    sweep_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "two_nodes",
+                "train_config": str(train_path),
+                "seeds": [0, 1],
+                "cpus_per_trial": 1,
+                "suite_episodes": 1,
+                "suite_per_named": 0,
+            }
+        )
+    )
+    cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
+    try:
+        cluster.add_node(num_cpus=1)
+        cluster.wait_for_nodes()
+        out = tmp_path / "sweep"
+        rows = main(["--config", str(sweep_path), "--out", str(out), "--address", cluster.address])
+        assert len(rows) == 1 and rows[0]["seeds"] == 2
+        nodes = {json.loads(p.read_text())["ray_node_id"] for p in (out / "trials").glob("*/result.json")}
+        assert len(nodes) == 2, nodes  # one trial per node
+    finally:
+        ray.shutdown()
+        cluster.shutdown()

@@ -236,9 +236,19 @@ def run_one(train_data: dict, run_dir: Path, suite_episodes: int, suite_per_name
         w.writeheader()
         w.writerows(rows)
     result = {m: mean for m, (mean, _) in summarise(rows).items()}
-    result.update(episodes=len(rows), train_seed=cfg.seed, wall_s=round(time.time() - t0, 1))
+    result.update(episodes=len(rows), train_seed=cfg.seed, wall_s=round(time.time() - t0, 1), ray_node_id=_ray_node())
     done.write_text(json.dumps(result, indent=1))
     return result
+
+
+def _ray_node() -> str | None:
+    """The Ray node this trial ran on (None outside Ray): where a cluster put it."""
+    try:
+        import ray
+
+        return ray.get_runtime_context().get_node_id() if ray.is_initialized() else None
+    except ImportError:
+        return None
 
 
 def _latest_checkpoint(run_dir: Path) -> str | None:
