@@ -104,9 +104,9 @@ def rel(x: float, ref: float) -> float:
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument(
-        "--suite-episodes", type=int, default=40, help="random test-split episodes (plus 1 per named scenario)"
-    )
+    parser.add_argument("--suite-episodes", type=int, default=20, help="random test-split episodes")
+    parser.add_argument("--suite-per-named", type=int, default=4, help="test-split episodes per named scenario")
+    parser.add_argument("--contact-steps", type=float, nargs="+", default=[0.0, 0.0005, 0.00025], help="s; 0: none")
     parser.add_argument("--out", type=Path, default=None, help="a PNG of the crash peaks and suite errors against the step")
     args = parser.parse_args(argv)
     if args.out is not None and args.out.exists():
