@@ -1,7 +1,7 @@
 # RL Baselines3 Zoo hyperparameters (ppo) of the package's recipes, written by
 # `python -m agents.training.zoo --write` from the training configs (tests check they agree):
 #   pip install -e ".[zoo]"
-#   SoftArmHRC-v0 (configs/train/default.yaml):
+#   SoftArmHRC-v0 (configs/train/additive_residual.yaml):
 #     python -m rl_zoo3.train --algo ppo --env SoftArmHRC-v0 --gym-packages softarm_env -conf hyperparams/ppo.yml
 #         --env-kwargs "overrides:{'people': {'scenario': 'random'}}"
 #   SoftArmHRCGain-v0 (configs/train/from_reward.yaml):

@@ -90,9 +90,10 @@ def test_bad_training_configs_fail_before_training_naming_the_key():
         load_train_config(None, {"algo": "dqn"})
 
 
-def test_default_training_config_loads():
+def test_default_training_config_is_the_from_reward_recipe():
     cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
-    assert cfg.env_config_model().people.scenario == "random"
+    assert cfg == load_train_config(ROOT / "configs" / "train" / "from_reward.yaml")
+    assert cfg.env_config_model().people.scenario == "random" and not cfg.warm_start.teacher  # no teacher
 
 
 def test_an_episode_video_is_written(tmp_path):
@@ -135,7 +136,7 @@ def test_the_zoo_hyperparameters_are_the_recipes():
     for path, text in expected_files().items():
         assert path.read_text() == text, f"{path}: run python -m agents.training.zoo --write"
     zoo = yaml.safe_load((ROOT / "hyperparams" / "ppo.yml").read_text())["SoftArmHRC-v0"]
-    cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
+    cfg = load_train_config(ROOT / "configs" / "train" / "additive_residual.yaml")
     p = cfg.ppo
     assert zoo["n_envs"] == cfg.n_envs and zoo["n_timesteps"] == cfg.total_timesteps
     for key in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gamma", "gae_lambda", "clip_range", "target_kl"):
@@ -184,17 +185,20 @@ def test_an_old_config_with_the_default_eval_seed_loads_and_another_is_refused(t
         load_train_config(old)
 
 
-def test_training_trains_on_the_env_default_reward():
-    """The recipe's reward lives in one place, the env's defaults: the training config and the
-    RL Zoo command (hyperparams/ppo.yml's header, env kwargs without a reward) add none."""
+def test_a_recipe_s_reward_is_the_one_its_zoo_command_passes():
+    """The additive recipe trains on the env's default reward and its RL Zoo command adds none;
+    the from-reward recipe prices contact at 60 per N s and its Zoo command passes that."""
     from softarm_env.config import RewardConfig
 
-    cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
-    assert "reward" not in cfg.env
-    assert cfg.env_config_model().reward == RewardConfig()
     header = (ROOT / "hyperparams" / "ppo.yml").read_text().split("\nSoftArmHRC-v0:")[0]
-    command = header.split("SoftArmHRC-v0 (configs/train/default.yaml):")[1].split("#   SoftArmHRC")[0]
+    additive = load_train_config(ROOT / "configs" / "train" / "additive_residual.yaml")
+    assert "reward" not in additive.env and additive.env_config_model().reward == RewardConfig()
+    command = header.split("SoftArmHRC-v0 (configs/train/additive_residual.yaml):")[1].split("#   SoftArmHRC")[0]
     assert "reward" not in command
+    recipe = load_train_config(ROOT / "configs" / "train" / "from_reward.yaml")
+    assert recipe.env_config_model().reward.impulse_weight_per_ns == 60.0
+    command = header.split("SoftArmHRCGain-v0 (configs/train/from_reward.yaml):")[1].split("#   SoftArmHRC")[0]
+    assert "'impulse_weight_per_ns': 60.0" in command
 
 
 def test_model_selection_by_success_keeps_the_impulse_at_the_baselines():

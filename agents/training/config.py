@@ -20,7 +20,7 @@ OFF_POLICY = ("sac", "tqc")  # with a replay buffer (checkpointed beside the mod
 
 
 class PPOParams(Settings):
-    # the defaults are configs/train/default.yaml's: small, KL-limited updates (README: Training)
+    # the defaults are configs/train/additive_residual.yaml's: small, KL-limited updates
     n_steps: int = Field(2048, ge=8)
     batch_size: int = Field(256, ge=8)
     n_epochs: int = Field(5, ge=1)

@@ -21,7 +21,7 @@ from .config import TrainConfig, load_train_config
 ROOT = Path(__file__).resolve().parents[2]
 # (algorithm, env id) -> the training config of that benchmark row or recipe
 RECIPES: dict[tuple[str, str], str] = {
-    ("ppo", "SoftArmHRC-v0"): "configs/train/default.yaml",
+    ("ppo", "SoftArmHRC-v0"): "configs/train/additive_residual.yaml",
     ("ppo", "SoftArmHRCGain-v0"): "configs/train/from_reward.yaml",
     ("ppo", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
     ("sac", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",

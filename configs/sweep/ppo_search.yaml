@@ -2,7 +2,7 @@
 # An Optuna search over PPO's learning rate and the residual scale: 8 samples, 2 seeds each,
 # minimising the held-out suite's mean impulse.
 name: ppo_search
-train_config: configs/train/default.yaml
+train_config: configs/train/additive_residual.yaml
 overrides: {n_envs: 1, vec_env: dummy, total_timesteps: 50000, eval_freq_steps: 25000, checkpoint_freq_steps: 25000}
 seeds: [0, 1]
 search:

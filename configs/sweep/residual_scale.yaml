@@ -1,8 +1,8 @@
 # python -m agents.sweep --config configs/sweep/residual_scale.yaml
-# The training default (configs/train/default.yaml) at two residual scales, three seeds each;
+# The training default (configs/train/additive_residual.yaml) at two residual scales, three seeds each;
 # each trial trains with one env (cpus_per_trial 1), so a 2-core machine runs two at once.
 name: residual_scale
-train_config: configs/train/default.yaml
+train_config: configs/train/additive_residual.yaml
 overrides:
   n_envs: 1
   vec_env: dummy
