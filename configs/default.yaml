@@ -307,6 +307,9 @@ controller:
   contact_latch_s: 0.0
   residual_reflex_gain: 0.0
   reflex_hold_s: 0.3
+  external_torque: contacts
+  observer_gain_per_s: 50.0
+  observer_threshold_nm: 0.3
   reflex_after_latch: false
   cforce:
     variant: md

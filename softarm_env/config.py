@@ -380,6 +380,13 @@ class ControllerConfig(Settings):
     # cancel the contact's resistance and go unstable (docs/training.md).
     residual_reflex_gain: float = Field(0.0, ge=0.0, le=1.0)
     reflex_hold_s: float = Field(0.3, ge=0.0, le=10.0)
+    # what the reflex and the contact latch feel: "contacts", the simulator's contact forces
+    # (an ideal external-torque sensor); "observer", the momentum observer of the joint states
+    # and the VSA torques (softarm_env.robot.observer), in contact while some joint's estimate
+    # exceeds observer_threshold_nm
+    external_torque: Literal["contacts", "observer"] = "contacts"
+    observer_gain_per_s: float = Field(50.0, gt=0.0, le=1e4)
+    observer_threshold_nm: float = Field(0.3, gt=0.0, le=100.0)
     # True: the contact latch keeps the action's reflex entry, so that a policy resting
     # against someone still yields to the felt torque on top of the baseline's command
     # (False: once latched, the baseline's command alone).

@@ -5,7 +5,8 @@ held (StepCommander.decide) for controller.decision_steps control steps, each of
     the step's command (StepCommander: the action with the baseline's command, the latch,
     the reflex) -> decode -> allocate pressures -> the physics step (sim.contact_physics_dt_s
     in or near contact, else sim.physics_dt_s) -> robot substeps (people posed, VSA torque re-applied, contacts to the impact monitor)
-    -> the commander and the people feel the step's contacts (latch, reflex, withdrawal)
+    -> the commander feels the step (latch, reflex: the simulator's contact forces or the
+    momentum observer, controller.external_torque) and the people its contacts (withdrawal)
     -> perceive (cameras due, C-obstacle near q) -> baseline's next command -> reward terms;
 then observe. The decision's reward is the sum over its control steps, its info merged
 (`step_info.merge_step_infos`). The env owns its time limit (task.time_limit_s); the
@@ -29,6 +30,7 @@ from .names import N_ACTIONS
 from .observation import PROGRESS_STEP_RAD, Readings, camera_range_m, observation_space, observation_spec
 from .progress import ProgressMemory
 from .robot import SoftArmRobot
+from .robot.observer import ContactSensing
 from .sensors import ObstacleCentres, Percept
 from .sim import PhysicsClient
 from .step_info import command_info, episode_end_info, merge_step_infos
@@ -63,8 +65,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.metadata = {**type(self).metadata, "render_fps": round(1.0 / cfg.sim.control_dt_s)}
         self.control_dt_s, self.decision_steps = cfg.sim.control_dt_s, cfg.controller.decision_steps
         self.dt = self.control_dt_s * self.decision_steps  # s per env.step (one decision)
-        self.max_episode_steps = cfg.max_episode_steps
-        self._full_info = cfg.observation.info_level == "full"
+        self.max_episode_steps, self._full_info = cfg.max_episode_steps, cfg.observation.info_level == "full"
         s = cfg.sim
         self.sim = PhysicsClient(s.physics_dt_s, s.gravity_m_per_s2, s.solver_iterations, gui=(render_mode == "human"))
         self.robot = SoftArmRobot(self.sim, cfg.arm, cfg.sim, cfg.task.holdable_torque_fraction)
@@ -80,13 +81,12 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.impact = ImpactMonitor(cfg.impact, parts, cfg.sim.physics_dt_s, impact_bodies)
         self.obs_spec = observation_spec(cfg)
         self.progress = ProgressMemory(self.control_dt_s, step_rad=PROGRESS_STEP_RAD)
-        self.obs_slices = self.obs_spec.slices
-        self.action_space = self.codec.space
+        self.obs_slices, self.action_space = self.obs_spec.slices, self.codec.space
         self.observation_space = observation_space(self.obs_spec, cfg, self.perception is not None, self.max_range_m)
         self._steps, self._time_s, self._distance, self._in_contact = 0, 0.0, 0.0, False
         self.commander = commander_from_config(cfg, self.codec, self.base_controller, kin.lower_limit_rad, kin.upper_limit_rad)
-        self._percept: Percept | None = None
-        self._centres = ObstacleCentres()
+        self.contact_sensing = ContactSensing.from_config(self.robot, cfg.controller)
+        self._percept, self._centres = None, ObstacleCentres()  # the latest Percept, its C-obstacle cells
         self._base = Command(np.zeros(3), np.ones(3), np.zeros(3))
         self._base_action = np.zeros(N_ACTIONS)
 
@@ -137,6 +137,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             self.perception.reset(self.np_random)
         self.impact.reset()
         self.commander.reset(self.robot.q)
+        self.contact_sensing.reset()
         self.base_controller.reset()
         self._perceive_and_plan()
         self._needs_reset = False
@@ -176,7 +177,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         touched = self.impact.step_peak_by_body_n
         impact = self.impact.end_step()
         in_contact = self._in_contact = impact["peak_contact_force_n"] > 0.0
-        self.commander.feel(in_contact, self.robot.body.external_torque_nm() if in_contact else None)
+        self.commander.feel(*self.contact_sensing.feel(in_contact))
         if self.people.moving:
             self.people.feel(self._time_s, touched)
         self._steps += 1

@@ -218,6 +218,15 @@ class PhysicsClient:
         states = self._get_joint_states(body, joints)
         return [s[0] for s in states], [s[1] for s in states]
 
+    def mass_matrix(self, body: int, q_rad: Sequence[float]) -> np.ndarray:
+        """The joint-space inertia matrix M(q) (n, n) in kg*m^2 of a body's joints at q."""
+        return np.array(self.client.calculateMassMatrix(body, list(q_rad)))
+
+    def bias_torque_nm(self, body: int, q_rad: Sequence[float], qdot_rad_per_s: Sequence[float]) -> np.ndarray:
+        """C(q, qdot) qdot + g(q) (n,) in N*m: the joint torque that holds zero acceleration."""
+        zeros = [0.0] * len(q_rad)
+        return np.array(self.client.calculateInverseDynamics(body, list(q_rad), list(qdot_rad_per_s), zeros))
+
     def reset_joint_states(
         self, body: int, joints: Sequence[int], q_rad: Sequence[float], qdot_rad_per_s: Sequence[float]
     ) -> None:

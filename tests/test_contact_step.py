@@ -48,10 +48,13 @@ def test_the_peak_force_converges_with_the_contact_step_and_not_without_it():
 
 
 def test_free_motion_never_takes_the_contact_step():
+    from agents.policies.baselines import BaselinePolicy
+
     env = gym.make("SoftArmHRCReach-v0")
-    env.reset(seed=0)
+    policy = BaselinePolicy(env)  # the arm moves to its target, clear of the floor
+    obs, _ = env.reset(seed=0)
     for _ in range(40):
-        env.step(env.action_space.sample())
+        obs, *_ = env.step(policy.predict(obs)[0])
         assert not env.unwrapped.robot.fine
         assert env.unwrapped.robot.substeps == env.unwrapped.config.sim.substeps
 

@@ -101,6 +101,8 @@ class SoftArmRobot:
             True: (contact_dt, sim_cfg.contact_substeps, self.vsa.lag_factor(contact_dt)),
         }
         self.fine = False  # whether the next control step runs at the contact step
+        self.control_dt_s = sim_cfg.control_dt_s
+        self.torque_impulse_nms = np.zeros(N_JOINTS)  # the applied joint torque integrated over the last control step
         self.physics_dt_s, self.substeps, self._lag = self._timing[False]
         self.q = np.zeros(N_JOINTS)
         self.qdot = np.zeros(N_JOINTS)
@@ -141,12 +143,14 @@ class SoftArmRobot:
         q, qdot = self.q.tolist(), self.qdot.tolist()
         body, vsa, sim = self.body, self.vsa, self.sim
         vsa.plan_substeps(self.substeps, self._lag)
-        t_s, blowup = t0_s, False
+        t_s, blowup, i0, i1, i2 = t0_s, False, 0.0, 0.0, 0.0
         for k in range(self.substeps):
             t_s += dt
             if before_substep is not None:
                 before_substep(k)
-            body.apply_torques(vsa.substep_torque(k, q, qdot))
+            tau = vsa.substep_torque(k, q, qdot)
+            i0, i1, i2 = i0 + tau[0] * dt, i1 + tau[1] * dt, i2 + tau[2] * dt
+            body.apply_torques(tau)
             sim.step()
             q, qdot = body.joint_state_lists()
             contacts = body.contacts()
@@ -156,7 +160,16 @@ class SoftArmRobot:
                 blowup = True
                 break
         self.q, self.qdot = _finite_array(q), _finite_array(qdot)
+        self.torque_impulse_nms = np.array([i0, i1, i2])
         return t_s, blowup
+
+    def mass_matrix(self) -> np.ndarray:
+        """M(q) (3, 3) in kg*m^2 at the present q (the arm's model, as the observer reads it)."""
+        return self.sim.mass_matrix(self.body.body_id, self.q.tolist())
+
+    def bias_torque_nm(self) -> np.ndarray:
+        """C(q, qdot) qdot + g(q) (3,) N*m at the present state."""
+        return self.sim.bias_torque_nm(self.body.body_id, self.q.tolist(), self.qdot.tolist())
 
     @property
     def stiffness_fraction(self) -> np.ndarray:
