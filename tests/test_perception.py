@@ -424,3 +424,15 @@ def test_seen_person_distance_tracks_the_hand_and_ignores_unseen_space(make_env)
             seen.append(info["seen_person_distance_m"])
     assert seen[-1] < seen[0]  # the hand came closer
     assert obs[sl["seen_person_distance_m"]][0] == pytest.approx(info["seen_person_distance_m"], abs=1e-4)
+
+
+def test_the_cell_neighbourhood_memo_is_bounded_and_answers_as_before():
+    from softarm_env.perception.grid import NEIGHBOURHOOD_MEMO_CELLS, CSpaceGrid
+
+    grid = CSpaceGrid(np.array([-1.3, -0.35, -1.57]), np.array([1.3, 1.4, 1.57]), np.full(3, 0.0873))
+    first = grid.cell_neighbourhood(0, 0.4).copy()
+    for cell in range(NEIGHBOURHOOD_MEMO_CELLS + 50):
+        grid.cell_neighbourhood(cell, 0.4)
+    assert len(grid._cell_neighbourhoods) == NEIGHBOURHOOD_MEMO_CELLS  # a long run's memo stays this size
+    np.testing.assert_array_equal(grid.cell_neighbourhood(0, 0.4), first)  # recomputed after eviction, the same
+    np.testing.assert_array_equal(first, grid.neighbourhood(grid.centres(np.array([0]))[0], 0.4))

@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
 
 from .kernels import grid_cells_within
+
+# memoised cell neighbourhoods: about 5 MB at the default grid and radius (667 cells each); an
+# unbounded memo grew with every cell a long run visited, to 24,087 cells x 5 kB per env process
+NEIGHBOURHOOD_MEMO_CELLS = 1024
 
 
 class CSpaceGrid:
@@ -25,7 +31,7 @@ class CSpaceGrid:
         self._lower, self._step = self.lower_rad.tolist(), self.step_rad.tolist()
         self._shape_array = np.array(self.shape, dtype=np.int64)
         self._stencils: dict[float, np.ndarray] = {}  # radius -> index offsets
-        self._cell_neighbourhoods: dict[tuple[int, float], np.ndarray] = {}  # (cell, radius) -> cells
+        self._cell_neighbourhoods: OrderedDict[tuple[int, float], np.ndarray] = OrderedDict()  # (cell, radius) -> cells
 
     def cells(self) -> np.ndarray:
         """All cell centres (n_cells, 3), rad."""
@@ -75,15 +81,19 @@ class CSpaceGrid:
         )
 
     def cell_neighbourhood(self, cell: int, radius_rad: float) -> np.ndarray:
-        """Flat indices of the cells within radius_rad of the centre of `cell` (memoised:
-        the online C-obstacle query snaps q to its cell)."""
+        """Flat indices of the cells within radius_rad of the centre of `cell` (memoised for
+        the NEIGHBOURHOOD_MEMO_CELLS most recently used cells: the online C-obstacle query
+        snaps q to its cell, and an episode's arm revisits few)."""
         memo = self._cell_neighbourhoods
         key = (int(cell), float(radius_rad))
-        if key not in memo:
-            if len(memo) > 200_000:
-                memo.clear()
-            memo[key] = self.neighbourhood(self.centres(np.array([cell]))[0], radius_rad)
-        return memo[key]
+        found = memo.get(key)
+        if found is not None:
+            memo.move_to_end(key)
+            return found
+        found = memo[key] = self.neighbourhood(self.centres(np.array([cell]))[0], radius_rad)
+        if len(memo) > NEIGHBOURHOOD_MEMO_CELLS:  # the least recently used goes
+            memo.popitem(last=False)
+        return found
 
     def centres(self, flat_index: np.ndarray) -> np.ndarray:
         """Cell centres (K, 3) of flat indices (K,)."""
