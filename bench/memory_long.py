@@ -17,16 +17,9 @@ import tracemalloc
 
 import gymnasium as gym
 import numpy as np
+from memory import rss_mb  # bench/, beside this script
 
 import softarm_env  # noqa: F401
-
-
-def rss_mb() -> float:
-    with open("/proc/self/status", encoding="ascii") as fh:
-        for line in fh:
-            if line.startswith("VmRSS"):
-                return int(line.split()[1]) / 1024.0
-    raise RuntimeError("no VmRSS in /proc/self/status")
 
 
 def main(argv: list[str] | None = None) -> None:
