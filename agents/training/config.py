@@ -14,6 +14,7 @@ from pydantic import Field, model_validator
 from agents.policies.loading import Algo
 from softarm_env.config import ConfigError, EnvConfig, Settings, load_config, merge, read_yaml, validate
 
+from .lagrangian import LagrangianParams
 from .warm_start import WarmStartParams
 
 OFF_POLICY = ("sac", "tqc")  # with a replay buffer (checkpointed beside the model)
@@ -102,6 +103,8 @@ class TrainConfig(Settings):
     # PPO only: clone a teacher policy into the policy's mean and value before PPO's first
     # update (agents/training/warm_start.py); the clone is checked on the validation split at step 0
     warm_start: WarmStartParams = WarmStartParams()
+    # the impulse as a constraint (dual ascent on a multiplier; agents/training/lagrangian.py)
+    lagrangian: LagrangianParams = LagrangianParams()
     progress_bar: bool = True
 
     @model_validator(mode="after")

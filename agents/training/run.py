@@ -29,14 +29,24 @@ from agents.policies.loading import NormalizedPolicy, algorithm_class, stats_pat
 from softarm_env.config import EnvConfig, config_to_dict
 
 from .config import OFF_POLICY, TrainConfig
+from .lagrangian import DualAscent, ImpulsePrice, starting_multiplier
 from .warm_start import warm_start
 
 ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
 
 
-def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int, normalize: bool = False, gamma: float = 0.99):
+def make_vec_env(
+    env_cfg: EnvConfig,
+    n_envs: int,
+    kind: str,
+    seed: int,
+    normalize: bool = False,
+    gamma: float = 0.99,
+    impulse_price: float | None = None,
+):
     """n_envs monitored copies of the env in a Subproc- or DummyVecEnv, seeded seed, seed+1,
-    ..., optionally in a VecNormalize."""
+    ..., with the impulse priced at impulse_price (a Lagrange multiplier; None: no price),
+    optionally in a VecNormalize."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
@@ -47,6 +57,8 @@ def make_vec_env(env_cfg: EnvConfig, n_envs: int, kind: str, seed: int, normaliz
 
     vec = (SubprocVecEnv if kind == "subproc" and n_envs > 1 else DummyVecEnv)([factory] * n_envs)
     vec.seed(seed)
+    if impulse_price is not None:
+        vec = ImpulsePrice(vec, impulse_price)
     return VecNormalize(vec, gamma=gamma, clip_obs=10.0) if normalize else vec
 
 
@@ -327,7 +339,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     env_cfg = write_run_configs(cfg, run_dir)
     gamma = cfg.gamma(env_cfg)
     threads_before = set_torch_threads(learner_threads(cfg))  # restored at the end
-    vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed, cfg.normalize, gamma)
+    lagrangian, state = cfg.lagrangian, run_dir / "lagrangian.json"
+    price = starting_multiplier(lagrangian, state) if lagrangian.impulse_limit_ns > 0 else None
+    vec = make_vec_env(env_cfg, cfg.n_envs, cfg.vec_env, cfg.seed, cfg.normalize, gamma, price)
     try:
         if resume is not None:
             if cfg.normalize:
@@ -351,6 +365,7 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
             [
                 checkpoint_callback(per_env, run_dir / "checkpoints", cfg.algo in OFF_POLICY, cfg.normalize),
                 SafetyEvalCallback.make(env_cfg, cfg, run_dir, check_at_start=resume is None and bool(cfg.warm_start.teacher)),
+                *([DualAscent(lagrangian, state)] if price is not None else []),
             ]
         )
         remaining = cfg.total_timesteps - (model.num_timesteps if resume is not None else 0)
