@@ -119,7 +119,7 @@ def test_the_readme_is_a_manual_of_at_most_400_lines():
 
 def test_the_readme_names_the_set_up_the_test_and_the_slow_test_commands():
     text = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert 'pip install torch==2.13.0 -e ".[dev,sweep]" && python -m agents.suite' in text
+    assert 'pip install torch==2.13.0 -e ".[dev,sweep,datasets]" && python -m agents.suite' in text
     assert "python -m pytest -q\n" in text and "python -m pytest -q -m slow" in text
 
 

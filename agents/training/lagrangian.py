@@ -22,6 +22,8 @@ from stable_baselines3.common.vec_env import VecEnvWrapper
 
 from softarm_env.config import Settings
 
+from .atomic import save_atomically
+
 
 class LagrangianParams(Settings):
     # > 0: the limit (N s) on the training episodes' mean impulse; 0: no constraint
@@ -74,8 +76,6 @@ class DualAscent(BaseCallback):
         return True
 
     def _on_rollout_end(self) -> None:
-        from .run import save_atomically
-
         price = find_price(self.model.get_env())
         if price.finished:
             excess = float(np.mean(price.finished)) - self.params.impulse_limit_ns

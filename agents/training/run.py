@@ -28,6 +28,7 @@ from agents.policies.cores import set_torch_threads, threads_beside
 from agents.policies.loading import NormalizedPolicy, algorithm_class, stats_path
 from softarm_env.config import EnvConfig, config_to_dict
 
+from .atomic import save_atomically
 from .config import OFF_POLICY, TrainConfig
 from .lagrangian import DualAscent, ImpulsePrice, starting_multiplier
 from .warm_start import warm_start
@@ -272,19 +273,6 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
         **extra,
         **common,
     )
-
-
-def save_atomically(write, path: Path) -> Path:
-    """write(temporary path) in path's folder, then a rename onto path: a process killed while
-    it writes leaves the previous file (or none), never a cut one. Returns path."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")  # SB3 appends .zip to a name without it
-    try:
-        write(str(tmp))
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
 
 
 def save_model(model, path: Path, vecnorm=None) -> Path:
