@@ -94,6 +94,11 @@ class SimConfig(Settings):
 
     @model_validator(mode="after")
     def _whole_substeps(self) -> SimConfig:
+        if self.contact_physics_dt_s > self.physics_dt_s:
+            raise ValueError(
+                f"contact_physics_dt_s = {self.contact_physics_dt_s} is coarser than physics_dt_s = {self.physics_dt_s}; "
+                "the contact step is the finer one (or 0: none)"
+            )
         for name in ("physics_dt_s", "contact_physics_dt_s"):
             dt = getattr(self, name)
             if name == "contact_physics_dt_s" and dt == 0:
@@ -793,6 +798,12 @@ class EnvConfig(Settings):
                         f"task.{name}[{i}] = {value} is beyond joint {i}'s limits "
                         f"[{lower[i]}, {upper[i]}] rad (arm.joints[{i}])"
                     )
+        gain_step = self.controller.observer_gain_per_s * self.sim.control_dt_s
+        if self.controller.external_torque == "observer" and gain_step >= 1.0:
+            raise ValueError(
+                f"controller.observer_gain_per_s = {self.controller.observer_gain_per_s} times sim.control_dt_s = "
+                f"{self.sim.control_dt_s} is {gain_step:g}; the observer, updated once per control step, needs it below 1"
+            )
         p = self.perception
         if p.enabled:
             gb = estimated_table_gb(lower, upper, p.grid_resolution_rad, [c.width_px * c.height_px for c in p.cameras])

@@ -62,9 +62,9 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         # a pickle or copy rebuilds from the resolved config (no file paths to go stale)
         EzPickle.__init__(self, config=config_to_dict(cfg), render_mode=render_mode)
         self.render_mode = render_mode
-        self.metadata = {**type(self).metadata, "render_fps": round(1.0 / cfg.sim.control_dt_s)}
         self.control_dt_s, self.decision_steps = cfg.sim.control_dt_s, cfg.controller.decision_steps
         self.dt = self.control_dt_s * self.decision_steps  # s per env.step (one decision)
+        self.metadata = {**type(self).metadata, "render_fps": max(1, round(1.0 / self.dt))}
         self.max_episode_steps, self._full_info = cfg.max_episode_steps, cfg.observation.info_level == "full"
         s = cfg.sim
         self.sim = PhysicsClient(s.physics_dt_s, s.gravity_m_per_s2, s.solver_iterations, gui=(render_mode == "human"))

@@ -64,3 +64,8 @@ def test_a_contact_step_that_does_not_divide_the_control_step_is_refused_by_name
         load_config(None, {"sim": {"contact_physics_dt_s": 0.0003}})
     cfg = load_config(None, {"sim": {"contact_physics_dt_s": 0.0}})
     assert cfg.sim.contact_substeps == cfg.sim.substeps
+
+
+def test_a_contact_step_coarser_than_the_free_step_is_refused():
+    with pytest.raises(ConfigError, match="coarser than physics_dt_s"):
+        load_config(None, {"sim": {"physics_dt_s": 0.0005, "contact_physics_dt_s": 0.001}})

@@ -57,3 +57,11 @@ def test_the_price_takes_multiplier_times_impulse_and_the_dual_step_follows_the_
     dual.on_rollout_end()
     assert priced.multiplier == 0.0  # below the limit: lowered, never below 0
     assert json.loads((tmp_path / "lagrangian.json").read_text())["multiplier"] == 0.0
+
+
+def test_the_constraint_needs_an_on_policy_learner():
+    from agents.training.config import load_train_config
+    from softarm_env.config import ConfigError
+
+    with pytest.raises(ConfigError, match="on-policy"):
+        load_train_config(None, {"algo": "sac", "lagrangian": {"impulse_limit_ns": 0.3}})

@@ -65,3 +65,8 @@ def test_the_reflex_reads_the_observer():
 def test_an_unknown_source_is_refused_by_name():
     with pytest.raises(ConfigError, match="external_torque"):
         load_config(None, {"controller": {"external_torque": "psychic"}})
+
+
+def test_a_gain_too_high_for_the_control_step_is_refused():
+    with pytest.raises(ConfigError, match="observer_gain_per_s = 150.0 times sim.control_dt_s"):
+        load_config(None, {"controller": {"external_torque": "observer", "observer_gain_per_s": 150.0}})

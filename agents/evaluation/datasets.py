@@ -65,7 +65,7 @@ def record(policy, env_cfg: EnvConfig, suite_cases: list[Case], episode_s: float
         env = Recorder(gym.make("SoftArmHRC-v0", config=scenario_config(env_cfg, case.scenario, episode_s)))
         run_episode(policy, env, case.seed)
         env.close()
-        buffers.append(EpisodeBuffer(id=i, seed=case.seed, options={"scenario": case.scenario}, **env.steps))
+        buffers.append(EpisodeBuffer(id=i, seed=case.seed, **env.steps))  # the scenarios: the description
     return buffers
 
 
@@ -88,7 +88,10 @@ def write_dataset(spec: str, env_cfg: EnvConfig, suite_cases: list[Case], split:
         author="softarm-hrc",
         author_email="softarm-hrc@users.noreply.invalid",
         code_permalink="agents/evaluation/datasets.py",
-        description=f"{len(suite_cases)} deterministic episodes of {spec!r} on the {split} split of the suite (8 s each)",
+        description=(
+            f"{len(suite_cases)} deterministic episodes of {spec!r} on the {split} split of the suite (8 s each); "
+            f"episode i is the case (scenario, seed) i of: {[(c.scenario, c.seed) for c in suite_cases]}"
+        ),
     )
     env.close()
     return dataset

@@ -209,10 +209,10 @@ def run_panel(name: str, policy, env: gym.Env, seed: int, every: int) -> Panel:
             fixed = u.people.scenario.fixed_bodies
             panel.fixed_centres = np.array([f.position_m for f in fixed], dtype=float).reshape(-1, 3)
             panel.fixed_radii = np.array([float(np.linalg.norm(f.half_extents_m)) for f in fixed])
-        panel.time_s.append(step * u.dt)
+        panel.time_s.append(step * u.control_dt_s)  # control steps; a decision may hold several
         panel.force_n.append(float(info.get("peak_contact_force_n", 0.0)))
         panel.stiffness.append(np.array(u.robot.stiffness_fraction, dtype=float))
-        if step % every == 0 or "episode_impact" in info:  # the reset's frame, every n-th step, the end
+        if (len(panel.time_s) - 1) % every == 0 or "episode_impact" in info:  # the reset's, every n-th decision's, the end
             poses = [client.getBasePositionAndOrientation(p.body_id) for p in u.people.parts]
             pos = np.array([p for p, _ in poses], dtype=float).reshape(-1, 3)
             panel.frame_steps.append(step)

@@ -68,7 +68,7 @@ def run(experiment: str, cforce: str, stiffness: str, seed: int = 0) -> dict:
         base = env_.unwrapped
         if base.elapsed_steps == 0:
             return
-        t.append(base.elapsed_steps * base.dt)
+        t.append(base.elapsed_steps * base.control_dt_s)
         force.append(info["peak_contact_force_n"])
         error.append(info["distance_to_target_rad"])
         stiff.append(obs[base.obs_slices["stiffness_fraction"]].astype(float))

@@ -215,7 +215,7 @@ def hand_entering(case: tuple[float, float, float, str], scenarios_file: Path) -
     def record(env_: gym.Env, obs, info: dict) -> None:
         if base.elapsed_steps == 0:
             return
-        t.append(base.elapsed_steps * base.dt)
+        t.append(base.elapsed_steps * base.control_dt_s)
         if not reached and info["is_success"]:
             reached.append(t[-1])
         tip.append(base.robot.kinematics.points(base.robot.q)["tip"])

@@ -162,10 +162,10 @@ def saved_algorithm(path: str | os.PathLike) -> str:
 
     with zipfile.ZipFile(path) as z:
         module = json.loads(z.read("data")).get("policy_class", {}).get("__module__", "")
-    for key, name in (("recurrent", "recurrent_ppo"), ("tqc", "tqc"), ("sac", "sac")):
+    for key, name in (("recurrent", "recurrent_ppo"), ("tqc", "tqc"), ("sac", "sac"), ("stable_baselines3.common", "ppo")):
         if key in module:
             return name
-    return "ppo"
+    raise ValueError(f"{path}: its policy class comes from {module!r}, not PPO, SAC, TQC or RecurrentPPO")
 
 
 def load_model(path: str | os.PathLike):

@@ -111,6 +111,11 @@ class TrainConfig(Settings):
     def _some_eval_episodes(self) -> TrainConfig:
         if self.eval_episodes + self.eval_per_named == 0:
             raise ValueError("eval_episodes and eval_per_named are both 0: model selection would have no episodes")
+        if self.lagrangian.impulse_limit_ns > 0 and self.algo not in ("ppo", "recurrent_ppo"):
+            raise ValueError(
+                f"lagrangian.impulse_limit_ns {self.lagrangian.impulse_limit_ns} takes a dual step per rollout and needs "
+                f"an on-policy algo ('ppo', 'recurrent_ppo'), not {self.algo!r}"
+            )
         if self.warm_start.teacher and self.algo != "ppo":
             raise ValueError(f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', not {self.algo!r}")
         return self

@@ -337,9 +337,12 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
 
                 vec = VecNormalize.load(str(resume_stats_path(resume)), vec.venv)
             model = algorithm_class(cfg.algo).load(resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb"))
-            buffer = Path(str(resume).replace("model_", "model_replay_buffer_").replace(".zip", ".pkl"))
+            name = Path(resume).name  # a checkpoint's replay buffer: model_replay_buffer_<N>_steps.pkl beside it
+            buffer = Path(resume).with_name(name.replace("model_", "model_replay_buffer_", 1)).with_suffix(".pkl")
             if cfg.algo in OFF_POLICY and buffer.is_file():
                 model.load_replay_buffer(buffer)
+            elif cfg.algo in OFF_POLICY:
+                warnings.warn(f"resuming {resume} without a replay buffer: {buffer} does not exist", UserWarning)
         else:
             model = build_model(cfg, vec, run_dir, gamma)
             if cfg.warm_start.teacher:
