@@ -1,4 +1,5 @@
-"""Train a residual policy on SoftArmHRC-v0 with stable-baselines3 (PPO by default, SAC).
+"""Train a policy on a SoftArmHRC variant with stable-baselines3 (PPO, SAC, TQC, RecurrentPPO);
+by default the from-reward recipe (configs/train/from_reward.yaml: PPO on SoftArmHRCGain-v0).
 
     python train.py                                    # configs/train/default.yaml -> runs/<name>
     python train.py --config configs/train/default.yaml --out runs/my_run --total-timesteps 100000
@@ -6,8 +7,8 @@
     tensorboard --logdir runs/my_run/tb
 
 The run folder (see agents/training/run.py) gets the training and env configs first, then
-TensorBoard logs, checkpoints, held-out evaluations (eval.csv), best_model.zip (lowest
-impulse at the baseline's success rate minus 0.05) and final_model.zip. An existing run folder is
+TensorBoard logs, checkpoints (written atomically), validation checks (eval.csv), best_model.zip
+(by the config's select_by) and final_model.zip. An existing run folder is
 never overwritten unless --overwrite is given. Evaluate a model on the held-out suite with
 `python -m agents.suite --policy runs/my_run/best_model.zip --env-config runs/my_run/env.yaml`.
 """

@@ -1,4 +1,4 @@
-"""Training a residual policy on SoftArmHRC-v0 with stable-baselines3: run folder,
+"""Training a policy on a SoftArmHRC variant with stable-baselines3 (or sb3-contrib): run folder,
 vectorised envs, model selection, callbacks. `train.py` is the CLI over `train(config, run_dir)`
 (the config: agents/training/config.py).
 
