@@ -1,6 +1,6 @@
 # models/ppo_residual.yaml with the momentum observer in place of the contact forces
 sim:
-  physics_dt_s: 0.001
+  physics_dt_s: 0.0025
   control_dt_s: 0.01
   contact_physics_dt_s: 0.0005
   contact_margin_m: 0.03
