@@ -300,6 +300,7 @@ controller:
   contact_latch_s: 0.3
   residual_reflex_gain: 0.3
   reflex_hold_s: 0.3
+  external_torque: observer   # the momentum observer (2026-12-24): no simulator contact forces in the inputs
   reflex_after_latch: true
   cforce:
     variant: md
