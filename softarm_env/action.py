@@ -184,6 +184,16 @@ class ActionCodec:
         return np.append(action, 0.0) if self.reflex else action
 
 
+def joint_position_target(action: np.ndarray, lower_rad: np.ndarray, upper_rad: np.ndarray) -> np.ndarray:
+    """The joint target (rad) of an absolute joint_position action in [-1, 1]: the joint range."""
+    return lower_rad + 0.5 * (action + 1.0) * (upper_rad - lower_rad)
+
+
+def joint_position_action(target_rad: np.ndarray, lower_rad: np.ndarray, upper_rad: np.ndarray) -> np.ndarray:
+    """The absolute joint_position action that targets target_rad (the inverse of joint_position_target)."""
+    return 2.0 * (target_rad - lower_rad) / (upper_rad - lower_rad) - 1.0
+
+
 def _clip_unit(x: np.ndarray) -> np.ndarray:
     """np.clip(x, -1, 1) for a finite float array, without np.clip's dispatch overhead."""
     return np.minimum(np.maximum(x, -1.0), 1.0)

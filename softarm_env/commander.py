@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .action import ActionCodec
+from .action import ActionCodec, joint_position_target
 from .control import BaselineController, Command
 from .control.reflex import ContactReflex
 from .progress import ContactLatch
@@ -72,7 +72,7 @@ class StepCommander:
             if self.codec.residual:
                 q_d = task_target_rad + self.offset_max_rad * a
             else:
-                q_d = self.lower_rad + 0.5 * (a + 1.0) * (self.upper_rad - self.lower_rad)
+                q_d = joint_position_target(a, self.lower_rad, self.upper_rad)
         else:
             q_d = task_target_rad + self._tracked if self.codec.residual else self._tracked
         return np.clip(q_d, self.lower_rad, self.upper_rad)

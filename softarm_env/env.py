@@ -31,15 +31,13 @@ from .observation import PROGRESS_STEP_RAD, Readings, camera_range_m, observatio
 from .progress import ProgressMemory
 from .robot import SoftArmRobot
 from .robot.observer import ContactSensing
-from .sensors import ObstacleCentres, Percept
+from .sensors import NO_PERCEPT, ObstacleCentres
 from .sim import PhysicsClient
 from .step_info import command_info, episode_end_info, merge_step_infos
 from .task import PointToPointTask
 from .variants import preset
 from .world import People
 from .world.ground_truth import make_perception
-
-NO_PERCEPT = Percept(None, np.inf, np.inf, np.nan)  # what the observation and info read without perception
 
 
 class SoftArmHRCEnv(gym.Env, EzPickle):
@@ -78,7 +76,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         self.base_controller = baseline_from_config(cfg, kin.gravity_torque, self.control_dt_s, self.cell_volume_rad3)
         parts = {b: p.part for b, p in self.people.part_of_body.items()}
         impact_bodies = set(self.people.body_ids) | set(self.people.fixed_body_ids)
-        self.impact = ImpactMonitor(cfg.impact, parts, cfg.sim.physics_dt_s, impact_bodies)
+        self.impact = ImpactMonitor(cfg.impact, parts, impact_bodies)
         self.obs_spec = observation_spec(cfg)
         self.progress = ProgressMemory(self.control_dt_s, step_rad=PROGRESS_STEP_RAD)
         self.obs_slices, self.action_space = self.obs_spec.slices, self.codec.space
@@ -221,7 +219,6 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
         if (sim := self.config.sim).contact_physics_dt_s > 0:
             margin_m = sim.contact_margin_m
             self.robot.use_contact_step(self._in_contact or self.people.near(self.robot.body.body_id, margin_m))
-            self.impact.dt_s = self.robot.physics_dt_s
 
     def _observation(self):
         p = self._percept or NO_PERCEPT

@@ -36,10 +36,9 @@ class ImpactMonitor:
     """Accumulates contacts; `body_part` maps a pybullet body id to its BodyPartConfig
     (people); other bodies (floor, fixed bodies) count in the totals only."""
 
-    def __init__(self, cfg: ImpactConfig, body_part: dict[int, BodyPartConfig], dt_s: float, impact_bodies: set[int]) -> None:
+    def __init__(self, cfg: ImpactConfig, body_part: dict[int, BodyPartConfig], impact_bodies: set[int]) -> None:
         self.cfg = cfg
         self.body_part = body_part
-        self.dt_s = dt_s
         self.impact_bodies = impact_bodies  # bodies whose first contact starts the window t*
         self.reset()
 
@@ -58,7 +57,7 @@ class ImpactMonitor:
     def limit_n(self, part: BodyPartConfig) -> float:
         return part.transient_force_limit_n if self.cfg.force_limit == "transient" else part.quasi_static_force_limit_n
 
-    def add_substep(self, t_s: float, contacts: list[Contact]) -> None:
+    def add_substep(self, t_s: float, dt: float, contacts: list[Contact]) -> None:
         """Contacts of one physics substep ending at t_s."""
         total = 0.0
         by_part: dict[str, float] = {}
@@ -75,7 +74,6 @@ class ImpactMonitor:
         self.step_force_n = total
         if total <= 0.0:
             return
-        dt = self.dt_s
         ep = self.episode
         self.step_impulse_ns += total * dt
         self.step_peak_n = max(self.step_peak_n, total)

@@ -23,7 +23,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from softarm_env.action import action_size
+from softarm_env.action import action_size, joint_position_action
 from softarm_env.config import EnvConfig, load_config
 from softarm_env.control.stiffness import preset_fields
 from softarm_env.names import CFORCE_VARIANTS, N_ACTIONS, STIFFNESS_PRESETS
@@ -91,7 +91,7 @@ class BaselinePolicy:
             return np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)
         if self.interface == "joint_position":
             target = state[..., self.target_slice]
-            return (2.0 * (target - self.lower_rad) / (self.upper_rad - self.lower_rad) - 1.0).astype(np.float32)
+            return joint_position_action(target, self.lower_rad, self.upper_rad).astype(np.float32)
         if self.interface == "joint_delta":  # the tracked target's slot is last
             error = state[..., self.target_slice] - state[..., -len(self.lower_rad) :]
             return np.clip(error / self.delta_max_rad, -1.0, 1.0).astype(np.float32)

@@ -22,7 +22,7 @@ from .urdf import arm_urdf
 from .vsa import Allocation, VSABank
 
 BeforeSubstep = Callable[[int], None]  # k: pose the world for substep k
-ContactSink = Callable[[float, list[Contact]], None]  # (time s, contacts of that substep)
+ContactSink = Callable[[float, float, list[Contact]], None]  # (time s, its physics step s, contacts of that substep)
 
 
 class ArmBody:
@@ -155,7 +155,7 @@ class SoftArmRobot:
             q, qdot = body.joint_state_lists()
             contacts = body.contacts()
             if contacts:
-                on_contacts(t_s, contacts)
+                on_contacts(t_s, dt, contacts)
             if not all(math.isfinite(v) and abs(v) <= limit for v in qdot) or not all(map(math.isfinite, q)):
                 blowup = True
                 break

@@ -2,6 +2,6 @@
 that turns their frames into the C-obstacle and distance estimates the controllers read."""
 
 from .camera import DepthCamera
-from .pipeline import NO_PERCEPT_INFO, ObstacleCentres, Percept, SensingPipeline
+from .pipeline import NO_PERCEPT, ObstacleCentres, Percept, SensingPipeline
 
-__all__ = ["NO_PERCEPT_INFO", "DepthCamera", "ObstacleCentres", "Percept", "SensingPipeline"]
+__all__ = ["NO_PERCEPT", "DepthCamera", "ObstacleCentres", "Percept", "SensingPipeline"]

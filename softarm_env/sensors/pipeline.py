@@ -46,7 +46,7 @@ from .camera import DepthCamera, DepthFrame
 class Percept:
     """What perception says at the current configuration."""
 
-    near: NeighbourhoodResult  # cells within the neighbourhood radius of q (d_min not filled)
+    near: NeighbourhoodResult | None  # cells within the neighbourhood radius of q (d_min not filled); None: no perception
     d_min_m: float  # depth-space distance estimate at q's cell (m)
     cartesian_distance_m: float  # back-projected distance estimate (m)
     frame_time_s: float  # capture time of the frames in use (s; the oldest camera's), not their delivery
@@ -85,14 +85,8 @@ class ObstacleCentres:
 
 MEMORY_PAD_M = 0.1  # the memory's voxel cube reaches this far beyond the arm's reach sphere
 
-# info keys without perception
-NO_PERCEPT_INFO = {
-    "d_min_m": np.inf,
-    "cartesian_distance_m": np.inf,
-    "seen_person_distance_m": np.inf,
-    "c_obstacle_cells_near": 0,
-    "frame_time_s": np.nan,
-}
+# what the observation and the info read without perception
+NO_PERCEPT = Percept(None, np.inf, np.inf, np.nan)
 
 
 class SensingPipeline:
