@@ -181,11 +181,23 @@ JOINT_TARGET_SLOT = Slot(
 )
 
 
+# appended last with observation.target_error: the error a learner acts on, given directly, so
+# that a policy near the target need not cancel two large slots (q, target) to a centimetre
+TARGET_ERROR_SLOT = Slot(
+    "target_error_rad",
+    N_JOINTS,
+    "target minus joint angles, rad",
+    lambda c: (c.lower_limit_rad - c.upper_limit_rad, c.upper_limit_rad - c.lower_limit_rad),
+    lambda r: r.target_rad - r.q_rad,
+)
+
+
 def slots_for(cfg: EnvConfig) -> tuple[Slot, ...]:
     """The observation's slots under this config."""
     slots = SLOTS + PROGRESS_SLOTS if cfg.observation.progress_memory else SLOTS
     slots = slots + (SEEN_PERSON_SLOT,) if cfg.observation.seen_person_distance else slots
-    return slots + (JOINT_TARGET_SLOT,) if cfg.controller.action_interface == "joint_delta" else slots
+    slots = slots + (JOINT_TARGET_SLOT,) if cfg.controller.action_interface == "joint_delta" else slots
+    return slots + (TARGET_ERROR_SLOT,) if cfg.observation.target_error else slots
 
 
 def obs_slices(slots: tuple[Slot, ...] = SLOTS) -> dict[str, slice]:

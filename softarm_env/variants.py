@@ -15,17 +15,19 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "SoftArmHRC-v0": {},
     # the sanity task: the same arm and reward, nobody present (the random distribution
     # draws only its "nobody" kind, so the suite's random episodes stay empty), no
-    # perception; increments of the joint-position target the arm's PD tracks, a decision every 5 control steps
+    # perception; increments of the joint-position target the arm's PD tracks, a decision every
+    # 5 control steps, the target error as a slot
     "SoftArmHRCReach-v0": {
         "people": {"scenario": "random", "random": {"kind_weights": [0.0, 0.0, 0.0, 0.0, 1.0]}},
         "perception": {"enabled": False},
         "controller": {"action_mode": "absolute", "action_interface": "joint_delta", "decision_steps": 5},
+        "observation": {"target_error": True},
     },
     # people of the random distribution, absolute joint-position increments: no baseline under the action
     "SoftArmHRCAbsolute-v0": {
         "people": {"scenario": "random"},
         "controller": {"action_mode": "absolute", "action_interface": "joint_delta", "decision_steps": 5},
-        "observation": _LEARNER_OBSERVATION,
+        "observation": {**_LEARNER_OBSERVATION, "target_error": True},
     },
     # people of the random distribution, one C-force gain residual shared by the joints at 20 Hz
     "SoftArmHRCGain-v0": {

@@ -174,6 +174,18 @@ def test_joint_increments_move_the_tracked_target_once_per_decision_within_the_l
     assert u.commander.joint_target_rad(u.task.target_rad)[0] == pytest.approx(u.robot.kinematics.upper_limit_rad[0])
 
 
+def test_the_target_error_slot_is_target_minus_joint_angles_and_comes_last():
+    env = gym.make("SoftArmHRCReach-v0")
+    obs, _ = env.reset(seed=3)
+    u = env.unwrapped
+    for _ in range(3):
+        np.testing.assert_allclose(obs[-3:], u.task.target_rad - u.robot.q, atol=1e-6)
+        np.testing.assert_allclose(obs[:3], u.robot.q, atol=1e-6)
+        obs, *_ = env.step(np.array([0.5, -0.5, 1.0], np.float32))
+    without = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"target_error": False}})
+    assert without.observation_space.shape[0] == env.observation_space.shape[0] - 3
+
+
 def test_bad_interface_settings_and_actions_are_refused_by_name():
     with pytest.raises(ConfigError, match="shared_gain"):
         load_config(None, {"controller": {"action_interface": "shared_gain", "action_mode": "absolute"}})
