@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 
 import softarm_env  # noqa: F401
+from agents.evaluation.episodes import run_episode
+from agents.policies.baselines import BaselinePolicy
 from softarm_env.config import ConfigError, load_config
 from softarm_env.step_info import merge_step_infos
 from softarm_env.variants import VARIANTS, preset
@@ -184,6 +186,15 @@ def test_the_target_error_slot_is_target_minus_joint_angles_and_comes_last():
         obs, *_ = env.step(np.array([0.5, -0.5, 1.0], np.float32))
     without = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"target_error": False}})
     assert without.observation_space.shape[0] == env.observation_space.shape[0] - 3
+
+
+@pytest.mark.parametrize("target_error", [True, False])
+def test_the_baseline_policy_reaches_in_the_reach_task_whatever_slots_follow(target_error):
+    # it reads the tracked target by its slot's name, not by its place
+    env = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"target_error": target_error}})
+    policy = BaselinePolicy(env)
+    row = run_episode(policy, env, seed=2)
+    assert row["success"], row
 
 
 def test_bad_interface_settings_and_actions_are_refused_by_name():

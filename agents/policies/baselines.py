@@ -27,7 +27,7 @@ from softarm_env.action import action_size, joint_position_action
 from softarm_env.config import EnvConfig, load_config
 from softarm_env.control.stiffness import preset_fields
 from softarm_env.names import CFORCE_VARIANTS, N_ACTIONS, STIFFNESS_PRESETS
-from softarm_env.observation import obs_slices
+from softarm_env.observation import obs_slices, slots_for
 
 
 def baseline_overrides(cforce: str | None = None, stiffness: str | None = None) -> dict:
@@ -71,12 +71,13 @@ class BaselinePolicy:
         self.action_mode = cfg.controller.action_mode
         self.interface = cfg.controller.action_interface
         self.n_actions = action_size(cfg)  # the reflex entry, if any, the baseline leaves at 0
-        slots = obs_slices()
+        slots = obs_slices(slots_for(cfg))  # this config's layout: its optional slots included
         self.base_slice, self.q_slice, self.target_slice = (
             slots["base_action"],
             slots["joint_angle_rad"],
             slots["target_angle_rad"],
         )
+        self.joint_target_slice = slots.get("joint_target_rad")
         joints = cfg.arm.joints
         self.lower_rad = np.array([j.lower_limit_rad for j in joints])
         self.upper_rad = np.array([j.upper_limit_rad for j in joints])
@@ -92,8 +93,8 @@ class BaselinePolicy:
         if self.interface == "joint_position":
             target = state[..., self.target_slice]
             return joint_position_action(target, self.lower_rad, self.upper_rad).astype(np.float32)
-        if self.interface == "joint_delta":  # the tracked target's slot is last
-            error = state[..., self.target_slice] - state[..., -len(self.lower_rad) :]
+        if self.interface == "joint_delta":  # toward the task's target from the tracked one
+            error = state[..., self.target_slice] - state[..., self.joint_target_slice]
             return np.clip(error / self.delta_max_rad, -1.0, 1.0).astype(np.float32)
         return state[..., self.base_slice].astype(np.float32)
 
@@ -183,8 +184,6 @@ class EscapePolicy(BaselinePolicy):
                 f"EscapePolicy with {', '.join(f'{k} {v}' for k, v in used.items())} needs "
                 f"observation.seen_person_distance_max_m above it, not {clip_m}"
             )
-        from softarm_env.observation import slots_for
-
         slots = obs_slices(slots_for(cfg))
         self.since = slots["time_since_progress_s"]
         self.to_target = slots["distance_to_target_rad"]
