@@ -1,11 +1,10 @@
 # python -m agents.sweep --config configs/sweep/bench_reach.yaml
-# The benchmark's sanity rows: PPO and SAC from the reward alone on SoftArmHRCReach-v0
-# (configs/train/reach.yaml: 60k decisions = 300k control steps), 3 seeds each, each trial
-# one env on one core, then its selected model on 100 held-out episodes (nobody present).
+# The benchmark's PPO row on SoftArmHRCReach-v0 from the reward alone
+# (configs/train/reach.yaml: 60k decisions = 300k control steps), 3 seeds, each trial one env on
+# one core, then its selected model on 100 held-out episodes (nobody present). The SAC row:
+# bench_reach_sac.yaml, the same budget.
 name: bench_reach
 train_config: configs/train/reach.yaml
-grid:
-  algo: [ppo, sac]
 seeds: [0, 1, 2]
 cpus_per_trial: 1
 max_concurrent_trials: 1
