@@ -15,8 +15,9 @@ Tables (Markdown, stdout):
 - Table I's crash episodes (a hand held across the arm's sweep, the C-force kept out of the
   torque) for every stiffness law: peak force, impulse over the 3 s after the first impact,
   time of the first contact;
-- the baseline's contact episodes of the held-out suite (test split): the per-episode peak
-  force and impulse, median and worst relative error paired against the finest step;
+- a policy's (the baseline's by default) contact episodes of the held-out suite (test
+  split): the per-episode peak force and impulse, median and worst relative error paired
+  against the finest step, and pooled over every episode the mean peak and the total impulse;
 - the free motion (Table I's step response, nobody present): the largest joint-angle error
   against the finest step, and the VSA stiffness's largest relative error;
 - solver iterations: the crash figures at the chosen step with 2x the default's iterations.
@@ -88,11 +89,14 @@ def free_motion(physics_dt_s: float, contact_step_s: float) -> dict:
     return {"q_rad": np.array(path), "stiffness_nm_per_rad": np.array(stiffness)}
 
 
-def suite_contacts(physics_dt_s: float, contact_step_s: float, suite_cases, policy_spec: str = "baseline") -> list[dict]:
-    """A policy's rows (the baseline's by default) on the suite's cases at one physics step."""
+def suite_contacts(
+    physics_dt_s: float, contact_step_s: float, suite_cases, policy_spec: str = "baseline", env_config: str | None = None
+) -> list[dict]:
+    """A policy's rows (the baseline's by default) on the suite's cases at one physics step, in
+    env_config (a YAML path; None: the defaults) with the step under study on top."""
     rows = []
     env_cfg = softarm_env.load_config(
-        None, {"observation": {"info_level": "minimal"}, **sim_overrides(physics_dt_s, contact_step_s)}
+        env_config, {"observation": {"info_level": "minimal"}, **sim_overrides(physics_dt_s, contact_step_s)}
     )
     policy, env_cfg = load_policy(policy_spec, env_cfg)
     by_scenario: dict[str, list] = {}
@@ -120,13 +124,22 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--parts", nargs="+", choices=PARTS, default=list(PARTS), help="which studies to run")
     parser.add_argument("--steps", type=float, nargs="+", default=list(STEPS_S[1:]), help="s, compared with 0.25 ms")
     parser.add_argument("--suite-policy", default="baseline", help="policy spec run on the suite's episodes")
+    parser.add_argument("--env-config", default=None, help="the suite's env config (YAML; a model's own)")
     args = parser.parse_args(argv)
+    if args.suite_policy == "random":
+        raise SystemExit("--suite-policy random: its actions differ between steps, so no pairing; give a rule or a model")
     if args.out is not None and not {"crash", "suite"} <= set(args.parts):
         raise SystemExit("--out plots the crash and suite parts: give --parts with both")
     bad = [dt for dt in args.steps if not 0 < dt <= 0.01]
     if bad:
         raise SystemExit(f"--steps {bad}: physics steps are in s, in (0, 0.01]")
     steps = (FINEST_S, *sorted(set(args.steps) - {FINEST_S}))
+    for dt in steps:  # a step the control step does not divide is refused now, not after the reference runs
+        for contact in args.contact_steps:
+            try:
+                softarm_env.load_config(None, sim_overrides(dt, contact))
+            except softarm_env.ConfigError as exc:
+                raise SystemExit(f"--steps {dt:g} with --contact-steps {contact:g}: {exc}") from None
     if args.out is not None and args.out.exists():
         raise SystemExit(f"refusing to overwrite {args.out}")
     t0 = time.time()
@@ -183,7 +196,7 @@ def main(argv: list[str] | None = None) -> None:
             "| mean peak Δ | total impulse Δ | success |"
         )
         print("|---|---|---|---|---|---|---|---|---|---|")
-        ref_rows = {r["case"]: r for r in suite_contacts(FINEST_S, 0.0, suite_cases, args.suite_policy)}
+        ref_rows = {r["case"]: r for r in suite_contacts(FINEST_S, 0.0, suite_cases, args.suite_policy, args.env_config)}
         contact_cases = [c for c, r in ref_rows.items() if r["peak_force_n"] > 0]
         if not contact_cases:
             raise SystemExit(f"{args.suite_policy} touched nobody in {len(suite_cases)} episodes: give more episodes")
@@ -191,7 +204,7 @@ def main(argv: list[str] | None = None) -> None:
         for mode, contact in modes.items():
             for dt in steps:
                 rows = (
-                    {r["case"]: r for r in suite_contacts(dt, contact, suite_cases, args.suite_policy)}
+                    {r["case"]: r for r in suite_contacts(dt, contact, suite_cases, args.suite_policy, args.env_config)}
                     if sim_overrides(dt, contact) != sim_overrides(FINEST_S, 0.0)
                     else ref_rows
                 )

@@ -461,7 +461,7 @@ class ObservationConfig(Settings):
     # > 0: that slot is clipped to this (m), so that its scale after normalisation resolves
     # centimetres near people (a learned policy tells 0 from 5 cm); 0: the camera range
     seen_person_distance_max_m: float = Field(0.0, ge=0.0, le=100.0)
-    # True: one more slot, last: target minus joint angles (rad) per joint
+    # True: a slot of 3 more entries, last: target minus joint angles (rad) per joint
     target_error: bool = False
     # info of a step: "full" (every key) or "minimal" (what training, the suite and the cost
     # convention read: impact and cost, percept, reward terms, success, distance, episode

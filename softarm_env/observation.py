@@ -67,6 +67,10 @@ def _box(lo: float, hi: float, width: int) -> tuple[np.ndarray, np.ndarray]:
     return np.full(width, lo), np.full(width, hi)
 
 
+def _span_box(c: BoundsContext, span: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    return -span, span
+
+
 SLOTS: tuple[Slot, ...] = (
     Slot(
         "joint_angle_rad",
@@ -187,7 +191,7 @@ TARGET_ERROR_SLOT = Slot(
     "target_error_rad",
     N_JOINTS,
     "target minus joint angles, rad",
-    lambda c: (c.lower_limit_rad - c.upper_limit_rad, c.upper_limit_rad - c.lower_limit_rad),
+    lambda c: _span_box(c, c.upper_limit_rad - c.lower_limit_rad + c.cfg.observation.joint_angle_slack_rad),
     lambda r: r.target_rad - r.q_rad,
 )
 

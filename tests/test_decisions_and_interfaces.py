@@ -197,6 +197,20 @@ def test_the_baseline_policy_reaches_in_the_reach_task_whatever_slots_follow(tar
     assert row["success"], row
 
 
+def test_the_baseline_policy_reads_the_tracked_target_in_the_absolute_variant():
+    # there the progress and seen-person slots come before the joint target and the target error
+    env = gym.make("SoftArmHRCAbsolute-v0", overrides={"perception": {"enabled": False}})
+    policy = BaselinePolicy(env)
+    obs, _ = env.reset(seed=1)
+    u = env.unwrapped
+    for _ in range(3):
+        tracked = u.commander.joint_target_rad(u.task.target_rad)
+        expected = np.clip((u.task.target_rad - tracked) / u.config.controller.joint_delta_max_rad, -1, 1)
+        action = policy.action(obs)
+        np.testing.assert_allclose(action, expected, atol=1e-5)
+        obs, *_ = env.step(action)
+
+
 def test_bad_interface_settings_and_actions_are_refused_by_name():
     with pytest.raises(ConfigError, match="shared_gain"):
         load_config(None, {"controller": {"action_interface": "shared_gain", "action_mode": "absolute"}})

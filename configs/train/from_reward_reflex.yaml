@@ -3,7 +3,7 @@
 # torque gains 0.3 max(r, 0) times the felt external torque for 0.3 s after a contact, so
 # the arm yields), the contact latch (0.3 s in contact: the baseline's command, the reflex
 # kept), and contact felt by the momentum observer (no simulator contact forces in the
-# inputs). Pilot of 2026-12-24, pre-registered in docs/benchmarks.md.
+# inputs). Pilot of 2026-12-24, pre-registered in docs/training.md.
 base: from_reward.yaml
 env:
   controller:
