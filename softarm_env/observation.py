@@ -67,10 +67,6 @@ def _box(lo: float, hi: float, width: int) -> tuple[np.ndarray, np.ndarray]:
     return np.full(width, lo), np.full(width, hi)
 
 
-def _span_box(c: BoundsContext, span: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    return -span, span
-
-
 SLOTS: tuple[Slot, ...] = (
     Slot(
         "joint_angle_rad",
@@ -191,7 +187,9 @@ TARGET_ERROR_SLOT = Slot(
     "target_error_rad",
     N_JOINTS,
     "target minus joint angles, rad",
-    lambda c: _span_box(c, c.upper_limit_rad - c.lower_limit_rad + c.cfg.observation.joint_angle_slack_rad),
+    # the joint span (q may overshoot a limit a little: a clip there would need the target at
+    # the opposite limit; the bounds stay those the 2026-12-24 runs' models were trained with)
+    lambda c: (c.lower_limit_rad - c.upper_limit_rad, c.upper_limit_rad - c.lower_limit_rad),
     lambda r: r.target_rad - r.q_rad,
 )
 
