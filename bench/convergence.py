@@ -29,6 +29,8 @@ figures (the suite: per-episode paired median) and Table I's orderings hold.
 from __future__ import annotations
 
 import argparse
+import csv
+import os
 import time
 from pathlib import Path
 
@@ -111,6 +113,31 @@ def suite_contacts(
     return rows
 
 
+ROW_FIELDS = (
+    "mode",
+    "physics_dt_s",
+    "suite_scenario",
+    "scenario",
+    "seed",
+    "success",
+    "steps",
+    "peak_force_n",
+    "impulse_ns",
+    "end",
+)
+
+
+def write_rows(path: Path, rows: list[dict]) -> None:
+    """The suite's per-episode rows as CSV, written to a temporary file and moved into place."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, ROW_FIELDS, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(tmp, path)
+
+
 def rel(x: float, ref: float) -> float:
     return (x - ref) / ref if ref else (0.0 if x == ref else np.inf)
 
@@ -125,7 +152,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--steps", type=float, nargs="+", default=list(STEPS_S[1:]), help="s, compared with 0.25 ms")
     parser.add_argument("--suite-policy", default="baseline", help="policy spec run on the suite's episodes")
     parser.add_argument("--env-config", default=None, help="the suite's env config (YAML; a model's own)")
+    parser.add_argument("--rows-out", type=Path, default=None, help="a CSV of the suite's episodes at every step")
     args = parser.parse_args(argv)
+    for path in (args.out, args.rows_out):
+        if path is not None and path.exists():
+            raise SystemExit(f"refusing to overwrite {path}")
     if args.suite_policy == "random":
         raise SystemExit("--suite-policy random: its actions differ between steps, so no pairing; give a rule or a model")
     if args.out is not None and not {"crash", "suite"} <= set(args.parts):
@@ -140,8 +171,6 @@ def main(argv: list[str] | None = None) -> None:
                 softarm_env.load_config(None, sim_overrides(dt, contact))
             except softarm_env.ConfigError as exc:
                 raise SystemExit(f"--steps {dt:g} with --contact-steps {contact:g}: {exc}") from None
-    if args.out is not None and args.out.exists():
-        raise SystemExit(f"refusing to overwrite {args.out}")
     t0 = time.time()
     modes = {("no contact step" if c == 0 else f"contact step {c * 1e3:g} ms"): c for c in args.contact_steps}
 
@@ -196,17 +225,25 @@ def main(argv: list[str] | None = None) -> None:
             "| mean peak Δ | total impulse Δ | success |"
         )
         print("|---|---|---|---|---|---|---|---|---|---|")
-        ref_rows = {r["case"]: r for r in suite_contacts(FINEST_S, 0.0, suite_cases, args.suite_policy, args.env_config)}
+        runs: dict[str, dict] = {}  # per distinct sim config: a step pair that means the same runs once
+
+        def suite_rows(dt: float, contact: float) -> dict:
+            key = repr(sim_overrides(dt, contact))
+            if key not in runs:
+                rows = suite_contacts(dt, contact, suite_cases, args.suite_policy, args.env_config)
+                runs[key] = {r["case"]: r for r in rows}
+            return runs[key]
+
+        ref_rows = suite_rows(FINEST_S, 0.0)
         contact_cases = [c for c, r in ref_rows.items() if r["peak_force_n"] > 0]
         if not contact_cases:
             raise SystemExit(f"{args.suite_policy} touched nobody in {len(suite_cases)} episodes: give more episodes")
-        suite_errors = {}
+        suite_errors, table = {}, []
         for mode, contact in modes.items():
             for dt in steps:
-                rows = (
-                    {r["case"]: r for r in suite_contacts(dt, contact, suite_cases, args.suite_policy, args.env_config)}
-                    if sim_overrides(dt, contact) != sim_overrides(FINEST_S, 0.0)
-                    else ref_rows
+                rows = suite_rows(dt, contact)
+                table.extend(
+                    {"mode": mode, "physics_dt_s": dt, "suite_scenario": row["case"][0], **row} for row in rows.values()
                 )
                 dp = np.array([rel(rows[c]["peak_force_n"], ref_rows[c]["peak_force_n"]) for c in contact_cases])
                 di = np.array([rel(rows[c]["impulse_ns"], ref_rows[c]["impulse_ns"]) for c in contact_cases])
@@ -225,6 +262,9 @@ def main(argv: list[str] | None = None) -> None:
                     flush=True,
                 )
         print()
+        if args.rows_out is not None:
+            write_rows(args.rows_out, table)
+            print(f"wrote {args.rows_out}")
 
     if "solver" in args.parts:
         default = softarm_env.load_config(None).sim
