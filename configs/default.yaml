@@ -338,4 +338,5 @@ observation:
   progress_memory: false
   seen_person_distance: false
   seen_person_distance_max_m: 0.0
+  target_error: false
   info_level: full
