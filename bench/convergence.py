@@ -138,6 +138,30 @@ def write_rows(path: Path, rows: list[dict]) -> None:
     os.replace(tmp, path)
 
 
+def read_reference_rows(path: Path, suite_cases) -> dict:
+    """The 0.25 ms rows (no contact step) of an earlier --rows-out, by case; SystemExit unless
+    they cover exactly these cases."""
+    rows = {}
+    with path.open() as f:
+        for r in csv.DictReader(f):
+            if float(r["physics_dt_s"]) == FINEST_S:
+                case = (r["suite_scenario"], int(r["seed"]))
+                rows[case] = {
+                    "case": case,
+                    "scenario": r["scenario"],
+                    "seed": case[1],
+                    "success": r["success"] == "True",
+                    "peak_force_n": float(r["peak_force_n"]),
+                    "impulse_ns": float(r["impulse_ns"]),
+                    "steps": int(r["steps"]),
+                    "end": r["end"],
+                }
+    wanted = {(c.scenario, c.seed) for c in suite_cases}
+    if set(rows) != wanted:
+        raise SystemExit(f"--reference-rows {path}: its 0.25 ms rows cover {len(rows)} cases, not these {len(wanted)}")
+    return rows
+
+
 def rel(x: float, ref: float) -> float:
     return (x - ref) / ref if ref else (0.0 if x == ref else np.inf)
 
@@ -153,6 +177,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--suite-policy", default="baseline", help="policy spec run on the suite's episodes")
     parser.add_argument("--env-config", default=None, help="the suite's env config (YAML; a model's own)")
     parser.add_argument("--rows-out", type=Path, default=None, help="a CSV of the suite's episodes at every step")
+    parser.add_argument(
+        "--reference-rows", type=Path, default=None, help="an earlier --rows-out whose 0.25 ms rows to reuse (same cases)"
+    )
     args = parser.parse_args(argv)
     for path in (args.out, args.rows_out):
         if path is not None and path.exists():
@@ -234,6 +261,8 @@ def main(argv: list[str] | None = None) -> None:
                 runs[key] = {r["case"]: r for r in rows}
             return runs[key]
 
+        if args.reference_rows is not None:  # the 0.25 ms runs of an earlier --rows-out on the same cases
+            runs[repr(sim_overrides(FINEST_S, 0.0))] = read_reference_rows(args.reference_rows, suite_cases)
         ref_rows = suite_rows(FINEST_S, 0.0)
         contact_cases = [c for c, r in ref_rows.items() if r["peak_force_n"] > 0]
         if not contact_cases:
