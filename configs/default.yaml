@@ -6,7 +6,7 @@ sim:
   physics_dt_s: 0.0025
   control_dt_s: 0.01
   contact_physics_dt_s: 0.0005
-  contact_margin_m: 0.03
+  contact_margin_m: 0.1
   gravity_m_per_s2: 9.81
   solver_iterations: 50
   blowup_joint_speed_rad_per_s: 50.0

@@ -74,7 +74,9 @@ class SimConfig(Settings):
     # fixed body within contact_margin_m of the arm (the contact's spring is stiff: its peak
     # force converges only at a fine step, docs/physics.md); 0: physics_dt_s always
     contact_physics_dt_s: float = Field(0.0005, ge=0.0, le=0.01)
-    contact_margin_m: float = Field(0.03, ge=0.0, le=1.0)
+    # 10 cm: the suite's contact episodes converge with it at the 2.5 ms free step (3 cm: their
+    # impulse's per-episode median 15 % low; docs/physics.md)
+    contact_margin_m: float = Field(0.1, ge=0.0, le=1.0)
     gravity_m_per_s2: float = Field(9.81, ge=0.0, le=20.0)
     solver_iterations: int = Field(50, ge=1, le=1000)
     # Joint speed above which the state is a physics blow-up (rad/s); pybullet caps at 100.
