@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import os
 import time
 from pathlib import Path
 
@@ -42,6 +41,7 @@ from agents.evaluation.episodes import cases, run_episode, scenario_config
 from agents.paper.evaluate import STIFFNESS_METHODS, make_env
 from agents.policies.baselines import BaselinePolicy
 from agents.policies.loading import load_policy
+from agents.training.atomic import save_atomically
 
 STEPS_S = (0.00025, 0.0005, 0.001, 0.002, 0.0025)
 FINEST_S = STEPS_S[0]
@@ -128,14 +128,16 @@ ROW_FIELDS = (
 
 
 def write_rows(path: Path, rows: list[dict]) -> None:
-    """The suite's per-episode rows as CSV, written to a temporary file and moved into place."""
+    """The suite's per-episode rows as CSV, written atomically."""
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", newline="") as f:
+            writer = csv.DictWriter(f, ROW_FIELDS, extrasaction="ignore")
+            writer.writeheader()
+            writer.writerows(rows)
+
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    with tmp.open("w", newline="") as f:
-        writer = csv.DictWriter(f, ROW_FIELDS, extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(tmp, path)
+    save_atomically(write, path)
 
 
 def read_reference_rows(path: Path, suite_cases) -> dict:
