@@ -144,6 +144,10 @@ def test_the_zoo_hyperparameters_are_the_recipes():
     assert zoo["policy_kwargs"] == f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"
     reach = yaml.safe_load((ROOT / "hyperparams" / "sac.yml").read_text())["SoftArmHRCReach-v0"]
     assert reach["gamma"] == pytest.approx(np.exp(-0.05 / 2.0))  # 2 s horizon at 20 Hz decisions
+    tqc = yaml.safe_load((ROOT / "hyperparams" / "tqc.yml").read_text())["SoftArmHRCReach-v0"]
+    t = load_train_config(ROOT / "configs" / "train" / "reach_tqc.yaml").tqc
+    assert tqc["top_quantiles_to_drop_per_net"] == t.top_quantiles_to_drop_per_net
+    assert f"n_quantiles={t.n_quantiles}" in tqc["policy_kwargs"] and f"net_arch={list(t.net_arch)}" in tqc["policy_kwargs"]
 
 
 def test_an_episode_strip_is_written_as_a_png(tmp_path):

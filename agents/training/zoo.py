@@ -25,6 +25,7 @@ RECIPES: dict[tuple[str, str], str] = {
     ("ppo", "SoftArmHRCGain-v0"): "configs/train/from_reward.yaml",
     ("ppo", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
     ("sac", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
+    ("tqc", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
 }
 
 
@@ -43,7 +44,11 @@ def zoo_entry(cfg: TrainConfig) -> dict:
             entry |= {"use_sde": True, "sde_sample_freq": p.sde_sample_freq}
     else:
         entry |= {k: getattr(p, k) for k in ("learning_rate", "buffer_size", "batch_size", "learning_starts")}
-    entry["policy_kwargs"] = f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"
+    policy_kwargs = f"net_arch={list(p.net_arch)}, log_std_init={p.log_std_init}"
+    if cfg.algo == "tqc":  # as train.py passes them: quantiles and critics to the policy, the drop to TQC
+        entry["top_quantiles_to_drop_per_net"] = p.top_quantiles_to_drop_per_net
+        policy_kwargs += f", n_quantiles={p.n_quantiles}, n_critics={p.n_critics}"
+    entry["policy_kwargs"] = f"dict({policy_kwargs})"
     return entry
 
 

@@ -1,5 +1,5 @@
 # The sanity task SoftArmHRCReach-v0 from the reward alone (nobody present, no perception,
-# increments of the joint-position target at 20 Hz): the recipe of the benchmark's PPO and SAC rows
+# increments of the joint-position target at 20 Hz): the recipe of the benchmark's PPO, SAC and TQC rows
 # (docs/benchmarks.md; `algo` picks the section). 60k decisions = 300k control steps.
 algo: ppo
 env_id: SoftArmHRCReach-v0
@@ -28,6 +28,12 @@ ppo:
   log_std_init: -1.0
   net_arch: [64, 64]
 sac:
+  learning_rate: 0.0003
+  buffer_size: 300000
+  batch_size: 256
+  learning_starts: 1000
+  net_arch: [256, 256]
+tqc:                       # SAC's settings, with TQC's own defaults (25 quantiles, 2 dropped per net, 2 critics)
   learning_rate: 0.0003
   buffer_size: 300000
   batch_size: 256
