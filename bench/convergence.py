@@ -41,7 +41,7 @@ from agents.evaluation.episodes import cases, run_episode, scenario_config
 from agents.paper.evaluate import STIFFNESS_METHODS, make_env
 from agents.policies.baselines import BaselinePolicy
 from agents.policies.loading import load_policy
-from agents.training.atomic import save_atomically
+from softarm_env.files import save_atomically
 
 STEPS_S = (0.00025, 0.0005, 0.001, 0.002, 0.0025)
 FINEST_S = STEPS_S[0]

@@ -43,6 +43,7 @@ import softarm_env  # noqa: F401
 from agents.policies.cores import set_torch_threads, usable_cores
 from agents.policies.loading import load_policy
 from softarm_env.config import ConfigError, EnvConfig, load_config
+from softarm_env.files import open_atomically, write_text_atomically
 
 from .episodes import (
     EPISODE_S,
@@ -73,7 +74,7 @@ def suite(
 def write_table(results: dict[str, list[dict]], out: Path, baseline: str | None = None) -> str:
     """suite.md (the summary table, and the paired table against `baseline` if given),
     suite.csv, paired.csv and episodes.csv in `out`; returns the Markdown."""
-    with (out / "suite.csv").open("w", newline="") as fh:
+    with open_atomically(out / "suite.csv") as fh:
         w = csv.writer(fh)
         w.writerow(["policy", "episodes"] + [f"{m}_{k}" for m in METRICS for k in ("mean", "ci95")])
         for name, rows in results.items():
@@ -87,15 +88,15 @@ def write_table(results: dict[str, list[dict]], out: Path, baseline: str | None 
             " Paired: mean [95 % Student t interval] of the per-episode differences; time to target over"
             " the episodes both finished."
         )
-        with (out / "paired.csv").open("w", newline="") as fh:
+        with open_atomically(out / "paired.csv") as fh:
             w = csv.writer(fh)
             w.writerow(["policy", "baseline", "metric", "episodes", "mean", "low95", "high95"])
             for name, rows in results.items():
                 if name != baseline:
                     for m, d in paired_differences(rows, results[baseline]).items():
                         w.writerow([name, baseline, m, d.n, f"{d.mean:.6g}", f"{d.low:.6g}", f"{d.high:.6g}"])
-    (out / "suite.md").write_text(md + "\n\n" + notes + "\n")
-    with (out / "episodes.csv").open("w", newline="") as fh:
+    write_text_atomically(out / "suite.md", md + "\n\n" + notes + "\n")
+    with open_atomically(out / "episodes.csv") as fh:
         keys = ["policy", "suite_scenario", "seed", "success", "steps", "time_s", "time_to_target_s"]
         keys += ["impulse_ns", "peak_force_n", "contact", "violation", "cost", "end"]
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")

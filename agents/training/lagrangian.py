@@ -21,8 +21,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
 from softarm_env.config import Settings
-
-from .atomic import save_atomically
+from softarm_env.files import save_atomically
 
 
 class LagrangianParams(Settings):

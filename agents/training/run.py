@@ -27,8 +27,8 @@ from agents.policies.baselines import BaselinePolicy
 from agents.policies.cores import set_torch_threads, threads_beside
 from agents.policies.loading import NormalizedPolicy, algorithm_class, stats_path
 from softarm_env.config import EnvConfig, config_to_dict
+from softarm_env.files import save_atomically
 
-from .atomic import save_atomically
 from .config import OFF_POLICY, TrainConfig
 from .lagrangian import DualAscent, ImpulsePrice, starting_multiplier
 from .warm_start import warm_start

@@ -37,6 +37,7 @@ from pydantic import Field, model_validator
 from agents.evaluation.suite import METRICS, evaluate, suite, summarise
 from agents.policies.loading import load_model
 from softarm_env.config import ConfigError, Settings, merge, read_yaml, validate
+from softarm_env.files import open_atomically, write_text_atomically
 
 from .config import TrainConfig, read_train_yaml
 from .run import prepare_run_dir, train
@@ -231,13 +232,13 @@ def run_one(train_data: dict, run_dir: Path, suite_episodes: int, suite_per_name
     env_cfg = cfg.env_config_model()
     rows = evaluate(load_model(run_dir / "best_model.zip"), env_cfg, suite(suite_episodes, suite_per_named), run_dir.name)
     (run_dir / "suite").mkdir(exist_ok=True)
-    with (run_dir / "suite" / "episodes.csv").open("w", newline="") as fh:
+    with open_atomically(run_dir / "suite" / "episodes.csv") as fh:
         w = csv.DictWriter(fh, fieldnames=["suite_scenario", "seed", *METRICS], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     result = {m: mean for m, (mean, _) in summarise(rows).items()}
     result.update(episodes=len(rows), train_seed=cfg.seed, wall_s=round(time.time() - t0, 1), ray_node_id=_ray_node())
-    done.write_text(json.dumps(result, indent=1))
+    write_text_atomically(done, json.dumps(result, indent=1))
     return result
 
 
@@ -300,7 +301,7 @@ def run_sweep(
     saved = out / "sweep.yaml"
     if resume and saved.is_file() and yaml.safe_load(saved.read_text()) != cfg.model_dump(mode="json"):
         raise ConfigError(f"--resume: {saved} differs from the sweep config given; resume with the same config")
-    saved.write_text(yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
+    write_text_atomically(saved, yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
     base = base_train_data(cfg)
     trials_dir = out / "trials"
     started_here = not ray.is_initialized()
@@ -407,7 +408,7 @@ def summarise_sweep(cfg: SweepConfig, trials_dir: Path) -> list[dict]:
 def write_results(rows: list[dict], cfg: SweepConfig, out: Path) -> None:
     header = ["configuration", "seeds"] + list(METRICS) + ["minutes per trial"]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    with (out / "results.csv").open("w", newline="") as fh:
+    with open_atomically(out / "results.csv") as fh:
         w = csv.writer(fh)
         w.writerow(["configuration", "seeds"] + [f"{m}_{k}" for m in METRICS for k in ("mean", "ci95")] + ["wall_s_per_trial"])
         for r in rows:
@@ -422,10 +423,11 @@ def write_results(rows: list[dict], cfg: SweepConfig, out: Path) -> None:
                 + f" | {r['wall_s_per_trial'] / 60:.1f} |"
             )
     md = "\n".join(lines)
-    (out / "results.md").write_text(
+    write_text_atomically(
+        out / "results.md",
         f"# Sweep {cfg.name}\n\n{md}\n\nMean and 95 % confidence interval (Student t) "
         "over seeds of each trial's held-out suite means; time to target over "
-        "successful episodes.\n"
+        "successful episodes.\n",
     )
     print(md)
     import matplotlib

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from ..files import open_atomically
 from ..robot.kinematics import MOVING_CAPSULES, ArmKinematics
 from .camera_model import PinholeCamera
 from .grid import CSpaceGrid
@@ -244,19 +245,9 @@ def _fully_in_view(kin: ArmKinematics, camera: PinholeCamera, q: np.ndarray) -> 
 
 
 def save_table(table: ManipulatorDepthTable, path: Path, key: dict) -> None:
-    """Write atomically: a temporary file in the same folder, then rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(
-                fh, key_json=np.array(json.dumps(key, sort_keys=True)), **{name: getattr(table, name) for name in _ARRAYS}
-            )
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """Write atomically (softarm_env.files)."""
+    with open_atomically(path, "wb") as fh:
+        np.savez(fh, key_json=np.array(json.dumps(key, sort_keys=True)), **{name: getattr(table, name) for name in _ARRAYS})
 
 
 def load_table(path: Path, key: dict, camera: PinholeCamera, grid: CSpaceGrid) -> ManipulatorDepthTable:
