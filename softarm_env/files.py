@@ -1,23 +1,35 @@
 """Files written atomically: a temporary file in the same folder, then a rename onto the
 name, so that a process killed while it writes leaves the previous file (or none), never a
-cut one. Used for depth tables, checkpoints, models and every result file."""
+cut one. Used for depth tables, checkpoints, models, run configs and the suite's and
+sweeps' result files."""
 
 from __future__ import annotations
 
 import contextlib
 import os
+import stat
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO
 
 
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def _temporary(path: Path) -> Path:
     """A new empty file beside path, named after it, with its suffix (SB3 and numpy append
-    theirs to a name without it)."""
+    theirs to a name without it), and the permissions path has (or a new file would get:
+    mkstemp's own 0600 would hide shared results and caches from other users)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}")
-    os.close(fd)
+    try:
+        os.fchmod(fd, stat.S_IMODE(path.stat().st_mode) if path.exists() else 0o666 & ~_umask())  # as open() would
+    finally:
+        os.close(fd)
     return Path(tmp)
 
 

@@ -27,7 +27,7 @@ from agents.policies.baselines import BaselinePolicy
 from agents.policies.cores import set_torch_threads, threads_beside
 from agents.policies.loading import NormalizedPolicy, algorithm_class, stats_path
 from softarm_env.config import EnvConfig, config_to_dict
-from softarm_env.files import save_atomically
+from softarm_env.files import save_atomically, write_text_atomically
 
 from .config import OFF_POLICY, TrainConfig
 from .lagrangian import DualAscent, ImpulsePrice, starting_multiplier
@@ -379,9 +379,10 @@ def write_run_configs(cfg: TrainConfig, run_dir: Path) -> EnvConfig:
     import yaml
 
     env_cfg = cfg.env_config_model()
-    (run_dir / "train.yaml").write_text(yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
-    (run_dir / "env.yaml").write_text(
+    write_text_atomically(run_dir / "train.yaml", yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
+    write_text_atomically(
+        run_dir / "env.yaml",
         "# the exact env config of this run: gym.make('SoftArmHRC-v0', config='env.yaml')\n"
-        + yaml.safe_dump(config_to_dict(env_cfg), sort_keys=False)
+        + yaml.safe_dump(config_to_dict(env_cfg), sort_keys=False),
     )
     return env_cfg
