@@ -1,9 +1,9 @@
-# the env config of the shipped model (near_clone_v8): its training run's (runs/near_s0/env.yaml: python train.py --config configs/train/near_target_bc.yaml --seed 0): the C-force-gain residual with the contact reflex entry (controller.residual_reflex_gain 0.3), the contact latch at 0.3 s keeping the reflex, and the seen-person slot clipped at 0.3 m (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
+# the env config of the shipped model (near_clone_v8): its training run's (runs/near_s0/env.yaml: python train.py --config configs/train/near_target_bc.yaml --seed 0): the C-force-gain residual with the contact reflex entry (controller.residual_reflex_gain 0.3), the contact latch at 0.3 s keeping the reflex, and the seen-person slot clipped at 0.3 m (models/ppo_residual.md); the contact margin the env's default 10 cm since its re-check (models/ppo_residual.md): gym.make('SoftArmHRC-v0', config='models/ppo_residual.yaml')
 sim:
   physics_dt_s: 0.0025
   control_dt_s: 0.01
   contact_physics_dt_s: 0.0005
-  contact_margin_m: 0.03
+  contact_margin_m: 0.1
   gravity_m_per_s2: 9.81
   solver_iterations: 50
   blowup_joint_speed_rad_per_s: 50.0
