@@ -1,20 +1,41 @@
-import csv, numpy as np
+"""The reflex-range measurement's pairing: each policy at residual_reflex_gain 1.0 minus 0.3 on
+the same validation episodes, and the clone at 1.0 against the teacher at 0.3 (mean [95 % t]).
+
+    python docs/results/2026-12-24/reflex_range/pair.py
+"""
+
+import csv
+from pathlib import Path
+
+import numpy as np
 from scipy import stats
-def load(p):
-    out={}
-    for r in csv.DictReader(open(p)):
-        out.setdefault(r['policy'],{})[(r['suite_scenario'].split(':')[0], r['seed'])]=r
+
+HERE = Path(__file__).parent
+TEACHER, CLONE = "escape:0.5:0:0.05:1.0", "models/ppo_residual.zip"
+
+
+def load(path: Path) -> dict:
+    out: dict = {}
+    for r in csv.DictReader(path.open()):
+        out.setdefault(r["policy"], {})[(r["suite_scenario"].split(":")[0], r["seed"])] = r
     return out
-a=load('docs/results/2026-12-24/reflex_range/gain03/episodes.csv'); b=load('docs/results/2026-12-24/reflex_range/gain10/episodes.csv')
-def ci(x):
-    m=x.mean(); h=stats.t.ppf(0.975,len(x)-1)*x.std(ddof=1)/np.sqrt(len(x)); return f"{m:+.3f} [{m-h:+.3f}, {m+h:+.3f}]"
-for pol in ['escape:0.5:0:0.05:1.0','models/ppo_residual.zip']:
-    ka=a[pol]; kb=b[pol]; keys=sorted(set(ka)&set(kb))
-    for m in ['success','impulse_ns','peak_force_n']:
-        x=np.array([float(kb[k][m]=='True' if m=='success' else kb[k][m]) - float(ka[k][m]=='True' if m=='success' else ka[k][m]) for k in keys])
-        print(pol, m, len(keys), 'gain 1.0 - gain 0.3:', ci(x), 'means', round(np.mean([float(ka[k][m]=='True' if m=='success' else ka[k][m]) for k in keys]),3), round(np.mean([float(kb[k][m]=='True' if m=='success' else kb[k][m]) for k in keys]),3))
-# clone at 1.0 vs teacher at 0.3
-ka=a['escape:0.5:0:0.05:1.0']; kb=b['models/ppo_residual.zip']; keys=sorted(set(ka)&set(kb))
-for m in ['success','impulse_ns','peak_force_n']:
-    f=lambda r: float(r[m]=='True') if m=='success' else float(r[m])
-    print('clone@1.0 - teacher@0.3', m, ci(np.array([f(kb[k])-f(ka[k]) for k in keys])))
+
+
+def value(row: dict, metric: str) -> float:
+    return float(row[metric] == "True") if metric == "success" else float(row[metric])
+
+
+def interval(x: np.ndarray) -> str:
+    m, h = x.mean(), stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / np.sqrt(len(x))
+    return f"{m:+.3f} [{m - h:+.3f}, {m + h:+.3f}]"
+
+
+low, high = load(HERE / "gain03" / "episodes.csv"), load(HERE / "gain10" / "episodes.csv")
+pairs = [(f"{p} 1.0 - 0.3", high[p], low[p]) for p in (TEACHER, CLONE)] + [
+    ("clone 1.0 - teacher 0.3", high[CLONE], low[TEACHER])
+]
+for name, a, b in pairs:
+    keys = sorted(set(a) & set(b))
+    for metric in ("success", "impulse_ns", "peak_force_n"):
+        x = np.array([value(a[k], metric) - value(b[k], metric) for k in keys])
+        print(f"{name}: {metric} over {len(keys)}: {interval(x)}")
