@@ -41,7 +41,7 @@ from agents.evaluation.episodes import cases, run_episode, scenario_config
 from agents.paper.evaluate import STIFFNESS_METHODS, make_env
 from agents.policies.baselines import BaselinePolicy
 from agents.policies.loading import load_policy
-from softarm_env.files import save_atomically
+from softarm_env.files import open_atomically
 
 STEPS_S = (0.00025, 0.0005, 0.001, 0.002, 0.0025)
 FINEST_S = STEPS_S[0]
@@ -129,15 +129,10 @@ ROW_FIELDS = (
 
 def write_rows(path: Path, rows: list[dict]) -> None:
     """The suite's per-episode rows as CSV, written atomically."""
-
-    def write(tmp: str) -> None:
-        with open(tmp, "w", newline="") as f:
-            writer = csv.DictWriter(f, ROW_FIELDS, extrasaction="ignore")
-            writer.writeheader()
-            writer.writerows(rows)
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    save_atomically(write, path)
+    with open_atomically(path) as f:
+        writer = csv.DictWriter(f, ROW_FIELDS, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
 
 
 def read_reference_rows(path: Path, suite_cases) -> dict:

@@ -231,7 +231,6 @@ def run_one(train_data: dict, run_dir: Path, suite_episodes: int, suite_per_name
         train(cfg, run_dir, resume=resume)
     env_cfg = cfg.env_config_model()
     rows = evaluate(load_model(run_dir / "best_model.zip"), env_cfg, suite(suite_episodes, suite_per_named), run_dir.name)
-    (run_dir / "suite").mkdir(exist_ok=True)
     with open_atomically(run_dir / "suite" / "episodes.csv") as fh:
         w = csv.DictWriter(fh, fieldnames=["suite_scenario", "seed", *METRICS], extrasaction="ignore")
         w.writeheader()

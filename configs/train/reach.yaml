@@ -27,15 +27,10 @@ ppo:
   ent_coef: 0.0
   log_std_init: -1.0
   net_arch: [64, 64]
-sac:
+sac: &off_policy
   learning_rate: 0.0003
   buffer_size: 300000
   batch_size: 256
   learning_starts: 1000
   net_arch: [256, 256]
-tqc:                       # SAC's settings, with TQC's own defaults (25 quantiles, 2 dropped per net, 2 critics)
-  learning_rate: 0.0003
-  buffer_size: 300000
-  batch_size: 256
-  learning_starts: 1000
-  net_arch: [256, 256]
+tqc: *off_policy           # SAC's settings, with TQC's own defaults (25 quantiles, 2 dropped per net, 2 critics)
