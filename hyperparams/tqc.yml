@@ -13,5 +13,6 @@ SoftArmHRCReach-v0:
   buffer_size: 300000
   batch_size: 256
   learning_starts: 1000
+  ent_coef: auto
   top_quantiles_to_drop_per_net: 2
-  policy_kwargs: dict(net_arch=[256, 256], log_std_init=-1.5, n_quantiles=25, n_critics=2)
+  policy_kwargs: dict(net_arch=[256, 256], n_quantiles=25, n_critics=2)

@@ -15,7 +15,10 @@ from agents.training.warm_start import (
     collect,
     concatenate,
     discounted_returns,
+    fill_replay_buffer,
     fit,
+    fit_actor,
+    fit_critic,
     teacher_policy,
 )
 from softarm_env.config import ConfigError, load_config
@@ -148,8 +151,84 @@ def test_a_teacher_needs_the_runs_env_settings_and_a_known_spec():
         teacher_policy("escape", plain)
     with pytest.raises(ValueError, match="warm_start.teacher"):
         teacher_policy("nonsense", plain)
-    with pytest.raises(ConfigError, match="warm_start.teacher 'escape' needs algo 'ppo'"):
-        load_train_config(None, {"algo": "sac", "warm_start": {"teacher": "escape"}})
+    with pytest.raises(ConfigError, match="warm_start.teacher 'escape' needs algo 'ppo', 'sac' or 'tqc'"):
+        load_train_config(None, {"algo": "recurrent_ppo", "warm_start": {"teacher": "escape"}})
+    with pytest.raises(ConfigError, match="warm_start.dagger_rounds 2: DAgger is PPO's"):
+        load_train_config(None, {"algo": "sac", "warm_start": {"teacher": "escape", "dagger_rounds": 2}})
+    assert load_train_config(None, {"algo": "tqc", "warm_start": {"teacher": "escape"}}).warm_start.critic_steps == 5000
+
+
+@pytest.mark.parametrize("bad", ["autox", "auto_0", "auto_-1", "0.1", -0.5])
+def test_a_bad_entropy_coefficient_is_named(bad):
+    with pytest.raises(ConfigError, match="ent_coef"):
+        load_train_config(None, {"algo": "sac", "sac": {"ent_coef": bad}})
+    for good in ("auto", "auto_0.05", 0.01):
+        assert load_train_config(None, {"algo": "sac", "sac": {"ent_coef": good}}).sac.ent_coef == good
+
+
+@pytest.fixture
+def one_torch_thread():
+    """Small networks: one torch thread (two spin against each other on a busy machine)."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
+
+
+def off_policy_model(vec, algo="sac"):
+    from sb3_contrib import TQC
+    from stable_baselines3 import SAC
+
+    cls = {"sac": SAC, "tqc": TQC}[algo]
+    return cls("MlpPolicy", vec, learning_starts=0, batch_size=32, seed=0, policy_kwargs={"net_arch": [32, 32]})
+
+
+def test_the_teachers_transitions_are_stored_as_sb3_stores_its_own(one_torch_thread):
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    vec = VecNormalize(DummyVecEnv([lambda: Countdown(4), lambda: Countdown(3, truncate=True)]))
+    model = off_policy_model(vec)
+    rollouts = fill_replay_buffer(model, vec, Teacher(), steps=10)
+    buf = model.replay_buffer
+    assert rollouts == {"steps": 10, "episodes": 2, "success_rate": 0.5} and buf.pos == 5 and model.num_timesteps == 0
+    np.testing.assert_array_equal(buf.observations[:5, 0, 0], [0, 1, 2, 3, 0])  # raw, not normalised
+    np.testing.assert_array_equal(buf.observations[:5, 1, 0], [0, 1, 2, 0, 1])
+    # the next observation of an episode's last step is its terminal one, not the reset's
+    np.testing.assert_allclose(buf.next_observations[:5, 0, 0], [1, 2, 3, 4, 1], atol=1e-5)
+    np.testing.assert_allclose(buf.next_observations[:5, 1, 0], [1, 2, 3, 1, 2], atol=1e-5)
+    np.testing.assert_array_equal(buf.dones[:5, 0], [0, 0, 0, 1, 0])
+    np.testing.assert_array_equal(buf.timeouts[:5, 1], [0, 0, 1, 0, 0])  # a time limit is bootstrapped
+    np.testing.assert_allclose(buf.actions[:5, 0, 0], np.tanh(buf.observations[:5, 0, 0] - 1.5), rtol=1e-6)
+    np.testing.assert_array_equal(buf.rewards[:5], np.ones((5, 2)))  # raw rewards
+    assert vec.obs_rms.count > 9  # the teacher's rollouts set the statistics
+
+
+@pytest.mark.parametrize("algo", ["sac", "tqc"])
+def test_off_policy_warm_start_clones_the_actor_and_fits_only_the_critic(algo, one_torch_thread):
+    import torch
+
+    vec = DummyVecEnv([lambda: Countdown(4)])
+    model = off_policy_model(vec, algo)
+    fill_replay_buffer(model, vec, Teacher(), steps=400)
+    fitted = fit_actor(model, WarmStartParams(teacher="x", epochs=40, batch_size=64, learning_rate=3e-3))
+    assert fitted["action_mse"] < 0.05 * fitted["action_var"]  # the actor's action is the teacher's
+    obs = np.array([[0.0, 1.0], [2.0, 1.0], [3.0, 1.0]], np.float32)
+    np.testing.assert_allclose(
+        model.predict(obs, deterministic=True)[0], Teacher().predict(obs, deterministic=True)[0], atol=0.15
+    )
+    actor = [p.detach().clone() for p in model.actor.parameters()]
+    critic = [p.detach().clone() for p in model.critic.parameters()]
+    ent_coef = float(torch.exp(model.log_ent_coef.detach()))
+    fitted = fit_critic(model, gradient_steps=200, batch_size=32)
+    assert all(torch.equal(a, b) for a, b in zip(actor, model.actor.parameters()))  # the actor held
+    assert float(torch.exp(model.log_ent_coef.detach())) == ent_coef  # and the entropy coefficient
+    assert not all(torch.equal(a, b) for a, b in zip(critic, model.critic.parameters()))  # the critic learned
+    assert fitted["critic_steps"] == 200 and fitted["critic_loss_last"] < fitted["critic_loss_first"]
+    assert not model.actor.optimizer.state and model._custom_logger is False  # as before for learn()
+    model.learn(16)  # and learning carries on from there
+    assert model.num_timesteps == 16
 
 
 @pytest.mark.slow
@@ -178,3 +257,55 @@ def test_a_warm_started_run_checks_the_clone_at_step_0(tmp_path):
     from agents.policies.loading import NormalizedPolicy, load_model
 
     assert isinstance(load_model(tmp_path / "warm_start_model.zip"), NormalizedPolicy)  # the clone, with its statistics
+
+
+@pytest.mark.slow
+def test_an_off_policy_warm_started_run_checks_the_clone_at_step_0(tmp_path):
+    from agents.training.run import train
+
+    cfg = load_train_config(
+        "configs/train/near_target_bc.yaml",
+        {
+            "algo": "sac",
+            "total_timesteps": 32,
+            "eval_episodes": 2,
+            "eval_per_named": 0,
+            "eval_freq_steps": 10_000,
+            "progress_bar": False,
+            "warm_start": {"steps": 300, "epochs": 30, "dagger_rounds": 0, "critic_steps": 50},
+            "sac": {"learning_starts": 0, "batch_size": 32, "ent_coef": "auto_0.01"},
+        },
+    )
+    train(cfg, tmp_path)
+    summary = json.loads((tmp_path / "warm_start.json").read_text())
+    assert summary["teacher"] == "escape:0.5:0:0.05:1.0" and summary["teacher_steps"] == 300
+    assert summary["critic_steps"] == 50 and summary["action_mse"] < 0.5 * summary["action_var"]
+    rows = (tmp_path / "eval.csv").read_text().splitlines()
+    assert rows[1].endswith("baseline") and rows[2].startswith("0,") and rows[3].startswith("32,")
+    from stable_baselines3 import SAC
+
+    model = SAC.load(tmp_path / "final_model.zip")
+    assert float(model.ent_coef.removeprefix("auto_")) == 0.01
+
+
+def test_an_off_policy_actor_starts_at_the_configured_noise(tmp_path, one_torch_thread):
+    """sac.log_std_init sets SAC/TQC's log-std layer (SB3's own kwarg acts only with gSDE);
+    None keeps SB3's start."""
+    import torch
+
+    from agents.training.run import build_model
+
+    vec = DummyVecEnv([lambda: Countdown(4)])
+    obs = torch.as_tensor(np.array([[0.0, 1.0], [3.0, 1.0]], np.float32))
+    for algo in ("sac", "tqc"):
+        cfg = load_train_config(None, {"algo": algo, algo: {"log_std_init": -3.0, "net_arch": [16]}})
+        model = build_model(cfg, vec, tmp_path, gamma=0.9)
+        _, log_std, _ = model.actor.get_action_dist_params(obs)
+        np.testing.assert_allclose(log_std.detach().numpy(), -3.0)
+        plain = build_model(load_train_config(None, {"algo": algo, algo: {"net_arch": [16]}}), vec, tmp_path, gamma=0.9)
+        _, log_std, _ = plain.actor.get_action_dist_params(obs)
+        assert np.all(np.abs(log_std.detach().numpy()) < 1.5)  # SB3's own: about 0
+    with pytest.raises(ValueError, match="RL Zoo cannot start"):
+        from agents.training.zoo import zoo_entry
+
+        zoo_entry(load_train_config(None, {"algo": "sac", "sac": {"log_std_init": -3.0}}))

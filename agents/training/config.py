@@ -5,11 +5,12 @@ start; `configs/train/default.yaml`) and `load_train_config`, which reads a YAML
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from agents.policies.loading import Algo
 from softarm_env.config import ConfigError, EnvConfig, Settings, load_config, merge, read_yaml, validate
@@ -43,12 +44,32 @@ class PPOParams(Settings):
 
 class SACParams(Settings):
     learning_rate: float = Field(3e-4, gt=0.0)
+    # the entropy coefficient: "auto" (learned, starting at 1), "auto_<start>", or a fixed value
+    ent_coef: str | float = "auto"
     buffer_size: int = Field(200_000, ge=1000)
     batch_size: int = Field(256, ge=8)
     learning_starts: int = Field(2000, ge=0)
     gamma: float = Field(0.99, gt=0.0, le=1.0)
-    log_std_init: float = Field(-1.5, ge=-10.0, le=2.0)
+    # the actor's starting action noise. None: SB3's own start (its log-std is a linear layer
+    # of the features, std about 1 at first; SB3's log_std_init acts only with gSDE); a value:
+    # that layer starts as this constant (weights 0), e.g. -3 to fine-tune a clone near it
+    log_std_init: float | None = Field(None, ge=-10.0, le=2.0)
     net_arch: tuple[int, ...] = (64, 64)
+
+    @field_validator("ent_coef")
+    @classmethod
+    def _ent_coef(cls, value: str | float) -> str | float:
+        if isinstance(value, str) and value != "auto":
+            start = value.removeprefix("auto_")
+            try:
+                ok = value.startswith("auto_") and 0 < float(start) < math.inf
+            except ValueError:
+                ok = False
+            if not ok:
+                raise ValueError(f"ent_coef {value!r} must be 'auto', 'auto_<start > 0>' or a number >= 0")
+        elif not isinstance(value, str) and not 0 <= value < math.inf:
+            raise ValueError(f"ent_coef {value} must be 'auto', 'auto_<start > 0>' or a number >= 0")
+        return value
 
 
 class TQCParams(SACParams):
@@ -100,8 +121,9 @@ class TrainConfig(Settings):
     ppo: PPOParams = PPOParams()
     sac: SACParams = SACParams()
     tqc: TQCParams = TQCParams()
-    # PPO only: clone a teacher policy into the policy's mean and value before PPO's first
-    # update (agents/training/warm_start.py); the clone is checked on the validation split at step 0
+    # clone a teacher policy before the first update (agents/training/warm_start.py): PPO's
+    # mean and value; SAC/TQC's replay buffer, actor and critic. The clone is checked on the
+    # validation split at step 0
     warm_start: WarmStartParams = WarmStartParams()
     # the impulse as a constraint (dual ascent on a multiplier; agents/training/lagrangian.py)
     lagrangian: LagrangianParams = LagrangianParams()
@@ -116,8 +138,14 @@ class TrainConfig(Settings):
                 f"lagrangian.impulse_limit_ns {self.lagrangian.impulse_limit_ns} takes a dual step per rollout and needs "
                 f"an on-policy algo ('ppo', 'recurrent_ppo'), not {self.algo!r}"
             )
-        if self.warm_start.teacher and self.algo != "ppo":
-            raise ValueError(f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', not {self.algo!r}")
+        if self.warm_start.teacher and self.algo == "recurrent_ppo":
+            raise ValueError(
+                f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', 'sac' or 'tqc', not {self.algo!r}"
+            )
+        if self.warm_start.teacher and self.algo in OFF_POLICY and self.warm_start.dagger_rounds:
+            raise ValueError(
+                f"warm_start.dagger_rounds {self.warm_start.dagger_rounds}: DAgger is PPO's; with algo {self.algo!r} it must be 0"
+            )
         return self
 
     def env_config_model(self) -> EnvConfig:

@@ -31,7 +31,7 @@ from softarm_env.files import save_atomically, write_text_atomically
 
 from .config import OFF_POLICY, TrainConfig
 from .lagrangian import DualAscent, ImpulsePrice, starting_multiplier
-from .warm_start import warm_start
+from .warm_start import warm_start, warm_start_off_policy
 
 ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
 
@@ -257,22 +257,36 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
             policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
             **common,
         )
-    policy_kwargs = {"net_arch": list(p.net_arch), "log_std_init": p.log_std_init}
+    policy_kwargs = {"net_arch": list(p.net_arch)}
     extra = {}
     if cfg.algo == "tqc":
         policy_kwargs |= {"n_quantiles": p.n_quantiles, "n_critics": p.n_critics}
         extra = {"top_quantiles_to_drop_per_net": p.top_quantiles_to_drop_per_net}
-    return cls(
+    model = cls(
         "MlpPolicy",
         vec,
         learning_rate=p.learning_rate,
         buffer_size=p.buffer_size,
         batch_size=p.batch_size,
         learning_starts=p.learning_starts,
+        ent_coef=p.ent_coef,
         policy_kwargs=policy_kwargs,
         **extra,
         **common,
     )
+    if p.log_std_init is not None:
+        start_log_std(model.actor, p.log_std_init)
+    return model
+
+
+def start_log_std(actor, log_std: float) -> None:
+    """A SAC/TQC actor's log-std layer made the constant log_std (weights 0, bias log_std), in
+    place: every state starts with action std exp(log_std) before the tanh."""
+    import torch
+
+    with torch.no_grad():
+        actor.log_std.weight.zero_()
+        actor.log_std.bias.fill_(log_std)
 
 
 def save_model(model, path: Path, vecnorm=None) -> Path:
@@ -346,9 +360,12 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
         else:
             model = build_model(cfg, vec, run_dir, gamma)
             if cfg.warm_start.teacher:
-                summary = warm_start(model, vec, env_cfg, cfg.warm_start, gamma, cfg.seed)
-                (run_dir / "warm_start.json").write_text(json.dumps(summary, indent=1))
-                # the clone, before PPO's first update
+                if cfg.algo in OFF_POLICY:
+                    summary = warm_start_off_policy(model, vec, env_cfg, cfg.warm_start, cfg.seed)
+                else:
+                    summary = warm_start(model, vec, env_cfg, cfg.warm_start, gamma, cfg.seed)
+                write_text_atomically(run_dir / "warm_start.json", json.dumps(summary, indent=1))
+                # the clone, before the first update
                 save_model(model, run_dir / "warm_start_model.zip", vec if cfg.normalize else None)
                 print(f"warm start from {cfg.warm_start.teacher!r}: {summary}")
         per_env = max(cfg.checkpoint_freq_steps // cfg.n_envs, 1)

@@ -18,6 +18,14 @@ labels every state it visits, and the policy is fitted again on all the data so 
 clone that copies a sharp rule (gain 0 only when stuck and clear of a seen person) drifts
 into states the teacher never visits; this is where it learns what the teacher would do
 there. The value targets of those rollouts are the clone's own returns.
+
+For SAC and TQC (`warm_start_off_policy`) the teacher's transitions go into the replay
+buffer as SB3 stores its own (raw observations, actions scaled to [-1, 1], the terminal
+observation where an episode ended), its actions are cloned into the actor's deterministic
+action, and the critic then takes `critic_steps` updates on that buffer with the actor and
+the entropy coefficient held, so that the first actor update follows a critic that has seen
+the teacher's states rather than an untrained one. The teacher's transitions stay in the
+buffer; DAgger rounds are PPO's only.
 """
 
 from __future__ import annotations
@@ -42,6 +50,8 @@ class WarmStartParams(Settings):
     learning_rate: float = Field(1e-3, gt=0.0)
     dagger_rounds: int = Field(0, ge=0, le=20)  # rounds of the clone driving, the teacher labelling
     dagger_steps: int = Field(10_000, ge=100)  # env steps per DAgger round (all envs together)
+    # SAC/TQC only: critic updates on the teacher's transitions, the actor held, before learning
+    critic_steps: int = Field(5_000, ge=0, le=10_000_000)
 
 
 @dataclass
@@ -253,3 +263,118 @@ def clone_actions(model, data: TeacherData) -> np.ndarray:
     vecnorm = model.get_vec_normalize_env()
     obs = vecnorm.normalize_obs(data.observations) if vecnorm is not None else data.observations
     return np.asarray(model.predict(obs, deterministic=True)[0], dtype=np.float32).reshape(len(obs), -1)
+
+
+def fill_replay_buffer(model, vec, teacher, steps: int) -> dict[str, float]:
+    """Run `teacher` (deterministic, on raw observations) in `vec` for `steps` env steps in
+    all and store each transition in the off-policy `model`'s replay buffer the way SB3's
+    own rollouts do (model._store_transition). The teacher's steps are not counted in the
+    model's timesteps. Returns the episodes that ended and their success rate."""
+    from tqdm import tqdm
+
+    normalized = model.get_vec_normalize_env() is not None
+    n_envs = vec.num_envs
+    model._last_obs = vec.reset()
+    model._last_original_obs = vec.get_original_obs() if normalized else model._last_obs
+    space = model.action_space
+    successes, rounds = [], max(steps // n_envs, 1)
+    for _ in tqdm(range(rounds), desc="teacher rollouts", unit="step", unit_scale=n_envs):
+        raw = model._last_original_obs if normalized else model._last_obs  # as _store_transition keeps them
+        action = np.asarray(teacher.predict(raw, deterministic=True)[0], dtype=np.float32)
+        action = np.clip(action.reshape(n_envs, -1), space.low, space.high)
+        new_obs, reward, done, infos = vec.step(action)
+        model._store_transition(model.replay_buffer, model.policy.scale_action(action), new_obs, reward, done, infos)
+        successes += [bool(info.get("is_success", False)) for i, info in enumerate(infos) if done[i]]
+    rate = float(np.mean(successes)) if successes else float("nan")
+    return {"steps": rounds * n_envs, "episodes": len(successes), "success_rate": rate}
+
+
+def buffer_samples(model) -> tuple[np.ndarray, np.ndarray]:
+    """The replay buffer's observations (N, D), normalised as the model's VecNormalize now
+    does, and its actions (N, A) in [-1, 1]."""
+    buf = model.replay_buffer
+    n = buf.buffer_size if buf.full else buf.pos
+    obs = buf.observations[:n].reshape(n * buf.n_envs, -1)
+    vecnorm = model.get_vec_normalize_env()
+    obs = vecnorm.normalize_obs(obs) if vecnorm is not None else obs
+    return obs.astype(np.float32), buf.actions[:n].reshape(n * buf.n_envs, -1).astype(np.float32)
+
+
+def fit_actor(model, params: WarmStartParams, seed: int = 0) -> dict[str, float]:
+    """Behaviour cloning of the replay buffer's actions into the SAC/TQC actor's
+    deterministic action (tanh of its mean), mean squared error, in place."""
+    import torch
+
+    obs, actions = (torch.as_tensor(x) for x in buffer_samples(model))
+    actor = model.actor
+    optimizer = torch.optim.Adam(actor.parameters(), lr=params.learning_rate)
+    generator = torch.Generator().manual_seed(seed)
+    actor.set_training_mode(True)
+    for _ in range(params.epochs):
+        order = torch.randperm(len(obs), generator=generator)
+        for start in range(0, len(obs), params.batch_size):
+            idx = order[start : start + params.batch_size]
+            loss = torch.mean((actor(obs[idx], deterministic=True) - actions[idx]) ** 2)
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+    actor.set_training_mode(False)
+    with torch.no_grad():
+        mse = float(torch.mean((actor(obs, deterministic=True) - actions) ** 2))
+    return {"action_mse": mse, "action_var": float(actions.var())}
+
+
+def fit_critic(model, gradient_steps: int, batch_size: int) -> dict[str, float]:
+    """`gradient_steps` of the model's own update (SAC/TQC `train`) with the actor's and the
+    entropy coefficient's learning rates at 0, so that only the critic (and its target, by
+    Polyak averaging) learns; the actor's optimizer state is cleared afterwards. Returns the
+    critic loss of the first and the last hundred steps."""
+    from stable_baselines3.common.logger import Logger
+
+    if gradient_steps == 0:
+        return {}
+    critic_lr = model.lr_schedule(1.0)
+
+    def critic_only(optimizers) -> None:
+        for optimizer in optimizers:
+            for group in optimizer.param_groups:
+                group["lr"] = critic_lr if optimizer is model.critic.optimizer else 0.0
+
+    losses = []
+
+    class Record(Logger):
+        def record(self, key, value, exclude=None) -> None:
+            if key == "train/critic_loss":
+                losses.append(float(value))
+
+    had_logger, custom = getattr(model, "_logger", None), model._custom_logger
+    model._logger = Record(folder=None, output_formats=[])
+    model._update_learning_rate = critic_only  # an instance attribute: shadows the method
+    try:
+        chunk = 100
+        for done in range(0, gradient_steps, chunk):
+            model.train(gradient_steps=min(chunk, gradient_steps - done), batch_size=batch_size)
+    finally:
+        del model._update_learning_rate
+        model._logger, model._custom_logger = had_logger, custom
+        model.actor.optimizer.state.clear()
+    return {"critic_loss_first": losses[0], "critic_loss_last": losses[-1], "critic_steps": gradient_steps}
+
+
+def warm_start_off_policy(model, vec, env_cfg: EnvConfig, params: WarmStartParams, seed: int) -> dict[str, float]:
+    """Warm start a SAC/TQC `model` (in place) from params.teacher: its transitions in the
+    replay buffer, its actions cloned into the actor, the critic fitted on them."""
+    if params.dagger_rounds:
+        raise ValueError(f"warm_start.dagger_rounds {params.dagger_rounds}: DAgger is for PPO; an off-policy run takes 0")
+    teacher = teacher_policy(params.teacher, env_cfg)
+    rollouts = fill_replay_buffer(model, vec, teacher, params.steps)
+    actor = fit_actor(model, params, seed)
+    critic = fit_critic(model, params.critic_steps, model.batch_size)
+    return {
+        "teacher": params.teacher,
+        "teacher_steps": rollouts["steps"],
+        "teacher_episodes": rollouts["episodes"],
+        "teacher_success_rate": rollouts["success_rate"],
+        **actor,
+        **critic,
+    }
