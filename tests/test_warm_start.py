@@ -1,4 +1,4 @@
-"""Warm start of PPO from a teacher: returns of the teacher's rollouts, cloning, the run."""
+"""Warm start from a teacher: returns of the teacher's rollouts, cloning, the run (PPO; SAC and TQC)."""
 
 import json
 
@@ -154,16 +154,34 @@ def test_a_teacher_needs_the_runs_env_settings_and_a_known_spec():
     with pytest.raises(ConfigError, match="warm_start.teacher 'escape' needs algo 'ppo', 'sac' or 'tqc'"):
         load_train_config(None, {"algo": "recurrent_ppo", "warm_start": {"teacher": "escape"}})
     with pytest.raises(ConfigError, match="warm_start.dagger_rounds 2: DAgger is PPO's"):
-        load_train_config(None, {"algo": "sac", "warm_start": {"teacher": "escape", "dagger_rounds": 2}})
-    assert load_train_config(None, {"algo": "tqc", "warm_start": {"teacher": "escape"}}).warm_start.critic_steps == 5000
+        load_train_config(
+            None, {"algo": "sac", "warm_start": {"teacher": "escape", "dagger_rounds": 2}, "sac": {"learning_starts": 0}}
+        )
+    tqc = {"algo": "tqc", "warm_start": {"teacher": "escape"}, "tqc": {"learning_starts": 0}}
+    assert load_train_config(None, tqc).warm_start.critic_steps == 5000
 
 
-@pytest.mark.parametrize("bad", ["autox", "auto_0", "auto_-1", "0.1", -0.5])
+@pytest.mark.parametrize("bad", ["autox", "auto_0", "auto_-1", "auto_0_5", "auto_", "x", -0.5, True])
 def test_a_bad_entropy_coefficient_is_named(bad):
     with pytest.raises(ConfigError, match="ent_coef"):
         load_train_config(None, {"algo": "sac", "sac": {"ent_coef": bad}})
-    for good in ("auto", "auto_0.05", 0.01):
-        assert load_train_config(None, {"algo": "sac", "sac": {"ent_coef": good}}).sac.ent_coef == good
+
+
+def test_entropy_coefficients_are_read_as_sb3_reads_them():
+    for given, read in (("auto", "auto"), ("auto_0.05", "auto_0.05"), (0.01, 0.01), ("1e-3", 0.001), (0, 0.0)):
+        assert load_train_config(None, {"algo": "sac", "sac": {"ent_coef": given}}).sac.ent_coef == read
+
+
+def test_an_off_policy_warm_start_needs_learning_to_start_at_once():
+    with pytest.raises(ConfigError, match="sac.learning_starts 0, not 2000"):
+        load_train_config(None, {"algo": "sac", "warm_start": {"teacher": "escape"}})
+
+
+def test_an_old_run_configs_sac_log_std_init_is_dropped_with_a_warning():
+    """It never acted (SB3 reads it only with gSDE): dropping it keeps such a config's run."""
+    with pytest.warns(UserWarning, match="log_std_init is ignored"):
+        cfg = load_train_config(None, {"algo": "tqc", "tqc": {"log_std_init": -1.5}})
+    assert cfg.tqc.initial_log_std is None
 
 
 @pytest.fixture
@@ -227,8 +245,11 @@ def test_off_policy_warm_start_clones_the_actor_and_fits_only_the_critic(algo, o
     assert not all(torch.equal(a, b) for a, b in zip(critic, model.critic.parameters()))  # the critic learned
     assert fitted["critic_steps"] == 200 and fitted["critic_loss_last"] < fitted["critic_loss_first"]
     assert not model.actor.optimizer.state and model._custom_logger is False  # as before for learn()
-    model.learn(16)  # and learning carries on from there
-    assert model.num_timesteps == 16
+    assert model.actor.optimizer.param_groups[0]["lr"] == model.lr_schedule(1.0)
+    held = [p.detach().clone() for p in model.actor.parameters()]
+    model.learn(16)  # and learning carries on from there, with the teacher's transitions kept
+    assert model.num_timesteps == 16 and model.replay_buffer.pos == 400 + 16
+    assert not all(torch.equal(a, b) for a, b in zip(held, model.actor.parameters()))  # the actor learns again
 
 
 @pytest.mark.slow
@@ -289,8 +310,8 @@ def test_an_off_policy_warm_started_run_checks_the_clone_at_step_0(tmp_path):
 
 
 def test_an_off_policy_actor_starts_at_the_configured_noise(tmp_path, one_torch_thread):
-    """sac.log_std_init sets SAC/TQC's log-std layer (SB3's own kwarg acts only with gSDE);
-    None keeps SB3's start."""
+    """sac.initial_log_std sets SAC/TQC's log-std layer (SB3's log_std_init acts only with
+    gSDE); None keeps SB3's start."""
     import torch
 
     from agents.training.run import build_model
@@ -298,7 +319,7 @@ def test_an_off_policy_actor_starts_at_the_configured_noise(tmp_path, one_torch_
     vec = DummyVecEnv([lambda: Countdown(4)])
     obs = torch.as_tensor(np.array([[0.0, 1.0], [3.0, 1.0]], np.float32))
     for algo in ("sac", "tqc"):
-        cfg = load_train_config(None, {"algo": algo, algo: {"log_std_init": -3.0, "net_arch": [16]}})
+        cfg = load_train_config(None, {"algo": algo, algo: {"initial_log_std": -3.0, "net_arch": [16]}})
         model = build_model(cfg, vec, tmp_path, gamma=0.9)
         _, log_std, _ = model.actor.get_action_dist_params(obs)
         np.testing.assert_allclose(log_std.detach().numpy(), -3.0)
@@ -308,4 +329,4 @@ def test_an_off_policy_actor_starts_at_the_configured_noise(tmp_path, one_torch_
     with pytest.raises(ValueError, match="RL Zoo cannot start"):
         from agents.training.zoo import zoo_entry
 
-        zoo_entry(load_train_config(None, {"algo": "sac", "sac": {"log_std_init": -3.0}}))
+        zoo_entry(load_train_config(None, {"algo": "sac", "sac": {"initial_log_std": -3.0}}))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from typing import Any, Literal
 
 import numpy as np
@@ -51,25 +52,51 @@ class SACParams(Settings):
     learning_starts: int = Field(2000, ge=0)
     gamma: float = Field(0.99, gt=0.0, le=1.0)
     # the actor's starting action noise. None: SB3's own start (its log-std is a linear layer
-    # of the features, std about 1 at first; SB3's log_std_init acts only with gSDE); a value:
-    # that layer starts as this constant (weights 0), e.g. -3 to fine-tune a clone near it
-    log_std_init: float | None = Field(None, ge=-10.0, le=2.0)
+    # of the features, std about 1 at first); a value: that layer starts as this constant
+    # (weights 0), e.g. -3 (std 0.05 before the tanh) to fine-tune a clone near it
+    initial_log_std: float | None = Field(None, ge=-10.0, le=2.0)
     net_arch: tuple[int, ...] = (64, 64)
 
-    @field_validator("ent_coef")
+    @model_validator(mode="before")
     @classmethod
-    def _ent_coef(cls, value: str | float) -> str | float:
-        if isinstance(value, str) and value != "auto":
-            start = value.removeprefix("auto_")
+    def _old_log_std_init(cls, data: Any) -> Any:
+        """Run configs written before initial_log_std hold sac/tqc.log_std_init: SB3's own
+        setting, which acts only with gSDE, so those runs ran SB3's start. It is dropped (a
+        warning), so that such a config still reproduces its run."""
+        if isinstance(data, dict) and "log_std_init" in data:
+            data = {k: v for k, v in data.items() if k != "log_std_init"}
+            warnings.warn(
+                "sac/tqc.log_std_init is ignored (it never acted: SB3 uses it only with gSDE); "
+                "initial_log_std sets the actor's starting noise",
+                UserWarning,
+                stacklevel=2,
+            )
+        return data
+
+    @field_validator("ent_coef", mode="before")
+    @classmethod
+    def _ent_coef(cls, value: Any) -> str | float:
+        """SB3's forms: "auto", "auto_<start>" (split at the one "_"), or a number >= 0 (a
+        string YAML leaves unparsed, such as "1e-3", is read as one)."""
+        bad = f"ent_coef {value!r} must be 'auto', 'auto_<start > 0>' or a number >= 0"
+        if isinstance(value, str) and value.startswith("auto"):
+            parts = value.split("_")
+            if value == "auto":
+                return value
             try:
-                ok = value.startswith("auto_") and 0 < float(start) < math.inf
+                ok = len(parts) == 2 and parts[0] == "auto" and 0 < float(parts[1]) < math.inf
             except ValueError:
                 ok = False
             if not ok:
-                raise ValueError(f"ent_coef {value!r} must be 'auto', 'auto_<start > 0>' or a number >= 0")
-        elif not isinstance(value, str) and not 0 <= value < math.inf:
-            raise ValueError(f"ent_coef {value} must be 'auto', 'auto_<start > 0>' or a number >= 0")
-        return value
+                raise ValueError(bad)
+            return value
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(bad) from None
+        if isinstance(value, bool) or not 0 <= number < math.inf:
+            raise ValueError(bad)
+        return number
 
 
 class TQCParams(SACParams):
@@ -141,6 +168,11 @@ class TrainConfig(Settings):
         if self.warm_start.teacher and self.algo == "recurrent_ppo":
             raise ValueError(
                 f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', 'sac' or 'tqc', not {self.algo!r}"
+            )
+        if self.warm_start.teacher and self.algo in OFF_POLICY and self.algo_params().learning_starts:
+            raise ValueError(
+                f"warm_start.teacher with algo {self.algo!r} needs {self.algo}.learning_starts 0, not "
+                f"{self.algo_params().learning_starts} (SB3 acts at random before it: the clone would not drive)"
             )
         if self.warm_start.teacher and self.algo in OFF_POLICY and self.warm_start.dagger_rounds:
             raise ValueError(

@@ -274,8 +274,8 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
         **extra,
         **common,
     )
-    if p.log_std_init is not None:
-        start_log_std(model.actor, p.log_std_init)
+    if p.initial_log_std is not None:
+        start_log_std(model.actor, p.initial_log_std)
     return model
 
 

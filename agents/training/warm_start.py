@@ -40,7 +40,7 @@ from softarm_env.config import EnvConfig, Settings, config_to_dict
 
 
 class WarmStartParams(Settings):
-    """A teacher to clone before PPO fine-tunes ("" = no warm start)."""
+    """A teacher to clone before the first update ("" = no warm start)."""
 
     # a suite policy spec: escape[:<after s>[:<gain>[:<clear m>[:<near rad>[:<near clear m>]]]]], baseline, ...
     teacher: str = ""
@@ -327,7 +327,8 @@ def fit_actor(model, params: WarmStartParams, seed: int = 0) -> dict[str, float]
 def fit_critic(model, gradient_steps: int, batch_size: int) -> dict[str, float]:
     """`gradient_steps` of the model's own update (SAC/TQC `train`) with the actor's and the
     entropy coefficient's learning rates at 0, so that only the critic (and its target, by
-    Polyak averaging) learns; the actor's optimizer state is cleared afterwards. Returns the
+    Polyak averaging) learns; their optimizers' state is cleared and their rates restored
+    afterwards (`train` sets them from the schedule again at every call). Returns the
     critic loss of the first and the last hundred steps."""
     from stable_baselines3.common.logger import Logger
 
@@ -357,7 +358,11 @@ def fit_critic(model, gradient_steps: int, batch_size: int) -> dict[str, float]:
     finally:
         del model._update_learning_rate
         model._logger, model._custom_logger = had_logger, custom
-        model.actor.optimizer.state.clear()
+        held = [model.actor.optimizer] + ([model.ent_coef_optimizer] if model.ent_coef_optimizer is not None else [])
+        for optimizer in held:  # their moments, gathered at lr 0 against a critic in training, dropped
+            optimizer.state.clear()
+            for group in optimizer.param_groups:
+                group["lr"] = critic_lr
     return {"critic_loss_first": losses[0], "critic_loss_last": losses[-1], "critic_steps": gradient_steps}
 
 
@@ -366,6 +371,8 @@ def warm_start_off_policy(model, vec, env_cfg: EnvConfig, params: WarmStartParam
     replay buffer, its actions cloned into the actor, the critic fitted on them."""
     if params.dagger_rounds:
         raise ValueError(f"warm_start.dagger_rounds {params.dagger_rounds}: DAgger is for PPO; an off-policy run takes 0")
+    if model.learning_starts:
+        raise ValueError(f"learning_starts {model.learning_starts}: SB3 would act at random before it; a warm start needs 0")
     teacher = teacher_policy(params.teacher, env_cfg)
     rollouts = fill_replay_buffer(model, vec, teacher, params.steps)
     actor = fit_actor(model, params, seed)

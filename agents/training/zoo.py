@@ -47,10 +47,12 @@ def zoo_entry(cfg: TrainConfig) -> dict:
         entry |= {k: getattr(p, k) for k in ("learning_rate", "buffer_size", "batch_size", "learning_starts", "ent_coef")}
     if cfg.algo in ("ppo", "recurrent_ppo"):
         policy_kwargs = f"net_arch={list(p.net_arch)}, log_std_init={p.log_std_init}"
-    elif p.log_std_init is None:
+    elif p.initial_log_std is None:
         policy_kwargs = f"net_arch={list(p.net_arch)}"
     else:  # train.py sets the actor's log-std layer after building it; the Zoo has no such setting
-        raise ValueError(f"{cfg.algo}.log_std_init {p.log_std_init}: RL Zoo cannot start SAC/TQC's noise there (use None)")
+        raise ValueError(
+            f"{cfg.algo}.initial_log_std {p.initial_log_std}: RL Zoo cannot start SAC/TQC's noise there (use None)"
+        )
     if cfg.algo == "tqc":  # as train.py passes them: quantiles and critics to the policy, the drop to TQC
         entry["top_quantiles_to_drop_per_net"] = p.top_quantiles_to_drop_per_net
         policy_kwargs += f", n_quantiles={p.n_quantiles}, n_critics={p.n_critics}"

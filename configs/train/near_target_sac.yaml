@@ -3,7 +3,7 @@
 # it). The teacher's 30k transitions go into the replay buffer, its actions are cloned into the
 # actor, and the critic takes 20k updates on them with the actor held (agents/training/warm_start.py);
 # then SAC learns from the env's reward with contact priced at 60 per N s (the from-reward
-# recipe's price), the actor's noise starting small (log-std -3, as the PPO fine-tunes' gSDE),
+# recipe's price), the actor's noise starting small (log-std -3: std 0.05 before the tanh),
 # the entropy coefficient learned from 0.01, a third of SAC's usual learning rate. The clone is
 # checked at step 0 and stays a candidate in model selection. Pre-registered in docs/training.md.
 base: near_target_bc.yaml
@@ -23,5 +23,5 @@ sac:
   batch_size: 256
   learning_starts: 0
   ent_coef: auto_0.01
-  log_std_init: -3.0
+  initial_log_std: -3.0
   net_arch: [64, 64]
