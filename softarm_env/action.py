@@ -8,7 +8,9 @@ With residual_torque "cforce_gain" the torque entries a_j instead set the C-forc
 1 - a_j in joint j's torque: u_tau = clip((tau_base - a_j F_R,j) / max torque), tau_base the
 base's torque before clipping (a = 0: the baseline).
 Other action interfaces (controller.action_interface): "shared_gain", one entry a, the
-C-force gain 1 - a of every joint, the stiffness the baseline's; "joint_position" and
+C-force gain 1 - a of every joint, the stiffness the baseline's; "shared_gain_stiffness", two
+entries (a, b), that gain and the stiffness command base + beta * b of every joint (b = 0: the
+baseline's stiffness, b < 0 softer); "joint_position" and
 "joint_delta", three entries that set the target the arm's PD tracks
 (softarm_env.commander, which decides every step's command).
 With controller.residual_reflex_gain k > 0 (residual mode) the action has a last entry r:
@@ -24,13 +26,20 @@ from typing import Any, get_args
 import numpy as np
 from gymnasium import spaces
 
-from .names import N_ACTIONS, N_JOINTS, ActionInterface, ActionMode, ResidualTorque
+from .names import N_ACTIONS, N_JOINTS, SHARED_GAIN_INTERFACES, ActionInterface, ActionMode, ResidualTorque
 
 # the entries each interface's action has before the reflex entry
-INTERFACE_SIZES: dict[str, int] = {"command": N_ACTIONS, "shared_gain": 1, "joint_position": N_JOINTS, "joint_delta": N_JOINTS}
+INTERFACE_SIZES: dict[str, int] = {
+    "command": N_ACTIONS,
+    "shared_gain": 1,
+    "shared_gain_stiffness": 2,
+    "joint_position": N_JOINTS,
+    "joint_delta": N_JOINTS,
+}
 INTERFACE_MEANINGS: dict[str, str] = {
     "command": "torque commands of joints 1-3, then stiffness commands",
     "shared_gain": "the C-force gain residual of every joint",
+    "shared_gain_stiffness": "the C-force gain residual of every joint, then the stiffness residual of every joint",
     "joint_position": "joint-position targets of joints 1-3",
     "joint_delta": "joint-position target increments of joints 1-3",
 }
@@ -68,7 +77,7 @@ class ActionCodec:
             raise ValueError(f"action interface {interface!r} is not one of {list(INTERFACE_SIZES)}")
         self.interface = interface
         self.n_main = INTERFACE_SIZES[interface]  # entries before the reflex entry
-        self.cforce_gain = residual_torque == "cforce_gain" or interface == "shared_gain"
+        self.cforce_gain = residual_torque == "cforce_gain" or interface in SHARED_GAIN_INTERFACES
         # the gain scales the C-force inside the base's torque (none with cforce_in_torque False)
         self.cforce_share = 1.0 if cforce_in_torque else 0.0
         if not (np.isfinite(reflex_gain) and reflex_gain >= 0):
@@ -125,8 +134,9 @@ class ActionCodec:
         if not self.residual:
             return action
         reflex, action = (action[self.n_main], action[: self.n_main]) if self.reflex else (0.0, action)
-        if self.interface == "shared_gain":  # one gain for every joint, the stiffness the baseline's
-            action = np.concatenate([np.full(N_JOINTS, action[0]), np.zeros(N_JOINTS)])
+        if self.interface in SHARED_GAIN_INTERFACES:  # one gain for every joint (and one stiffness residual)
+            stiffness = action[1] if self.interface == "shared_gain_stiffness" else 0.0
+            action = np.concatenate([np.full(N_JOINTS, action[0]), np.full(N_JOINTS, stiffness)])
         if not self.cforce_gain:
             if self.fade_length_rad > 0.0:
                 action = action.copy()

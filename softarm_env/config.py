@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from .names import (
     BODY_PART_NAMES,
     N_JOINTS,
+    SHARED_GAIN_INTERFACES,
     ActionInterface,
     ActionMode,
     BodyPartName,
@@ -350,7 +351,8 @@ class ControllerConfig(Settings):
     action_mode: ActionMode = "residual"
     # what the action's entries are (softarm_env.action): "command" (torque and stiffness
     # commands, 6), "shared_gain" (residual only: one C-force gain 1 - a for every joint,
-    # stiffness the law's, 1), "joint_position" (3 targets the arm's PD tracks; absolute: the
+    # stiffness the law's, 1), "shared_gain_stiffness" (residual only: that gain and one
+    # stiffness residual, base + residual_scale * b for every joint, 2), "joint_position" (3 targets the arm's PD tracks; absolute: the
     # joint range, residual: the task target + joint_offset_max_rad * a), "joint_delta" (3
     # increments of that target per decision, joint_delta_max_rad * a); with the joint
     # interfaces the stiffness is the stiffness law's and the PD is the Arimoto law's
@@ -403,9 +405,9 @@ class ControllerConfig(Settings):
 
     @model_validator(mode="after")
     def _gain_needs_residual(self) -> ControllerConfig:
-        if self.action_interface == "shared_gain" and self.action_mode != "residual":
+        if self.action_interface in SHARED_GAIN_INTERFACES and self.action_mode != "residual":
             raise ValueError(
-                f"action_interface 'shared_gain' acts on the baseline's C-force and needs action_mode 'residual', "
+                f"action_interface {self.action_interface!r} acts on the baseline's C-force and needs action_mode 'residual', "
                 f"not {self.action_mode!r}"
             )
         if self.action_interface != "command" and self.residual_torque != "additive":

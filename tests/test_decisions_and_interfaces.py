@@ -130,6 +130,28 @@ def test_the_shared_gain_is_the_per_joint_gain_on_every_joint():
         assert r1 == r2
 
 
+def test_the_shared_gain_and_stiffness_is_the_per_joint_gain_and_stiffness_on_every_joint():
+    shared = make({"controller": {"action_interface": "shared_gain_stiffness", "residual_scale": 0.8}})
+    per_joint = make({"controller": {"residual_torque": "cforce_gain", "residual_scale": 0.8}})
+    gain_only = make({"controller": {"action_interface": "shared_gain", "residual_scale": 0.8}})
+    assert shared.action_space.shape == (2,)
+    for env in (shared, per_joint, gain_only):
+        env.reset(seed=0)
+    rng = np.random.default_rng(1)
+    softer = False
+    for i in range(60):
+        a, b = rng.uniform(-1, 1), (rng.uniform(-1, 1) if i % 2 else 0.0)
+        o1, r1, *_ = shared.step(np.array([a, b], np.float32))
+        o2, r2, *_ = per_joint.step(np.array([a, a, a, b, b, b], np.float32))
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2
+        o3, *_ = gain_only.step(np.array([a], np.float32))
+        softer |= not np.array_equal(o1, o3)  # the stiffness entry acts
+    assert softer
+    with pytest.raises(ConfigError, match="shared_gain_stiffness"):
+        load_config(None, {"controller": {"action_interface": "shared_gain_stiffness", "action_mode": "absolute"}})
+
+
 @pytest.mark.parametrize("interface", ["joint_position", "joint_delta"])
 def test_a_joint_interface_at_zero_residual_is_the_baseline(interface):
     joint = make({"controller": {"action_interface": interface}})
