@@ -90,6 +90,19 @@ def test_bad_training_configs_fail_before_training_naming_the_key():
         load_train_config(None, {"algo": "dqn"})
 
 
+@pytest.mark.parametrize("path", sorted((ROOT / "configs" / "train").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_training_config_loads_with_its_env(path):
+    cfg = load_train_config(path)  # a key renamed in the code and not in a recipe fails here, by name
+    cfg.env_config_model()
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "configs" / "sweep").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_sweep_config_loads_with_its_trials(path):
+    from agents.training.sweep import load_sweep_config
+
+    assert load_sweep_config(path).seeds
+
+
 def test_default_training_config_is_the_from_reward_recipe():
     cfg = load_train_config(ROOT / "configs" / "train" / "default.yaml")
     assert cfg == load_train_config(ROOT / "configs" / "train" / "from_reward.yaml")
