@@ -8,9 +8,11 @@ With residual_torque "cforce_gain" the torque entries a_j instead set the C-forc
 1 - a_j in joint j's torque: u_tau = clip((tau_base - a_j F_R,j) / max torque), tau_base the
 base's torque before clipping (a = 0: the baseline).
 Other action interfaces (controller.action_interface): "shared_gain", one entry a, the
-C-force gain 1 - a of every joint, the stiffness the baseline's; "shared_gain_stiffness", two
-entries (a, b), that gain and the stiffness command base + beta * b of every joint (b = 0: the
-baseline's stiffness, b < 0 softer); "joint_position" and
+C-force gain 1 - a of every joint, the stiffness the baseline's; "shared_gain_softening", two
+entries (a, b), that gain and the stiffness law's softening scaled by 4^b on every joint: the
+stiffness command u_base - (4^b - 1)(u_max - u_base), u_max the command of the law's maximum
+fraction, so that b acts only where the law softens (near people: CF-VST) and b = 0 is the
+baseline (b > 0 softer, down to the arm's minimum); "joint_position" and
 "joint_delta", three entries that set the target the arm's PD tracks
 (softarm_env.commander, which decides every step's command).
 With controller.residual_reflex_gain k > 0 (residual mode) the action has a last entry r:
@@ -32,17 +34,21 @@ from .names import N_ACTIONS, N_JOINTS, SHARED_GAIN_INTERFACES, ActionInterface,
 INTERFACE_SIZES: dict[str, int] = {
     "command": N_ACTIONS,
     "shared_gain": 1,
-    "shared_gain_stiffness": 2,
+    "shared_gain_softening": 2,
     "joint_position": N_JOINTS,
     "joint_delta": N_JOINTS,
 }
 INTERFACE_MEANINGS: dict[str, str] = {
     "command": "torque commands of joints 1-3, then stiffness commands",
     "shared_gain": "the C-force gain residual of every joint",
-    "shared_gain_stiffness": "the C-force gain residual of every joint, then the stiffness residual of every joint",
+    "shared_gain_softening": "the C-force gain residual of every joint, then the stiffness law's softening exponent",
     "joint_position": "joint-position targets of joints 1-3",
     "joint_delta": "joint-position target increments of joints 1-3",
 }
+
+
+# "shared_gain_softening": b in [-1, 1] scales the stiffness law's softening by this ** b
+SOFTENING_BASE = 4.0
 
 
 class ActionCodec:
@@ -61,6 +67,7 @@ class ActionCodec:
         cforce_in_torque: bool = True,
         reflex_gain: float = 0.0,
         interface: ActionInterface = "command",
+        law_max_stiffness_fraction: float = 1.0,
     ) -> None:
         self.max_torque_nm = np.asarray(max_torque_nm, float)
         self.max_stiffness_nm_per_rad = np.asarray(max_stiffness_nm_per_rad, float)
@@ -84,6 +91,9 @@ class ActionCodec:
             raise ValueError(f"reflex_gain {reflex_gain!r} must be a finite number >= 0")
         self.reflex = has_reflex_entry(mode, reflex_gain)  # a 7th action entry
         self.reflex_gain = float(reflex_gain) if self.reflex else 0.0
+        # the command of the stiffness law's maximum fraction, from which its softening is measured
+        s_min = self.min_stiffness_fraction
+        self.law_max_command = 2.0 * (law_max_stiffness_fraction - s_min) / (1.0 - s_min) - 1.0 if s_min < 1 else 1.0
         self.space = spaces.Box(-1.0, 1.0, shape=(self.n_main + self.reflex,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
@@ -134,9 +144,9 @@ class ActionCodec:
         if not self.residual:
             return action
         reflex, action = (action[self.n_main], action[: self.n_main]) if self.reflex else (0.0, action)
-        if self.interface in SHARED_GAIN_INTERFACES:  # one gain for every joint (and one stiffness residual)
-            stiffness = action[1] if self.interface == "shared_gain_stiffness" else 0.0
-            action = np.concatenate([np.full(N_JOINTS, action[0]), np.full(N_JOINTS, stiffness)])
+        softening = action[1] if self.interface == "shared_gain_softening" else None
+        if self.interface in SHARED_GAIN_INTERFACES:  # one gain for every joint, the stiffness the baseline's
+            action = np.concatenate([np.full(N_JOINTS, action[0]), np.zeros(N_JOINTS)])
         if not self.cforce_gain:
             if self.fade_length_rad > 0.0:
                 action = action.copy()
@@ -151,7 +161,16 @@ class ActionCodec:
             command = base_command + self.residual_scale * action
             torque = np.asarray(base_torque_nm, float) - weight * action[:N_JOINTS] * cforce_nm
             command[:N_JOINTS] = torque / self.max_torque_nm
+        if softening is not None:
+            command[N_JOINTS:] = self.softened(command[N_JOINTS:], softening)
         return self.add_reflex(command, reflex, reflex_nm)
+
+    def softened(self, base_stiffness_command: np.ndarray, exponent: float) -> np.ndarray:
+        """The stiffness command (3,) with the law's softening below its maximum scaled by
+        SOFTENING_BASE ** exponent (exponent 0: exactly the base command; clipped later)."""
+        u = np.asarray(base_stiffness_command, float)
+        depth = np.maximum(self.law_max_command - u, 0.0)
+        return u - (SOFTENING_BASE**exponent - 1.0) * depth
 
     def add_reflex(self, command: np.ndarray, reflex: float, reflex_nm: np.ndarray | None) -> np.ndarray:
         """command (6,) with the reflex's torque added, gain * max(reflex, 0) * reflex_nm (3,)
@@ -235,4 +254,5 @@ def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: 
         cforce_in_torque=cfg.controller.cforce_in_torque,
         reflex_gain=cfg.controller.residual_reflex_gain,
         interface=cfg.controller.action_interface,
+        law_max_stiffness_fraction=cfg.controller.stiffness.max_fraction,
     )

@@ -3,7 +3,7 @@
 From the baseline's command, the policy's action (held for a decision of
 controller.decision_steps control steps), the contact latch and the contact reflex:
     latched   -> the baseline's command (with the reflex, if reflex_after_latch)
-    "command" / "shared_gain" / "shared_gain_stiffness" -> the codec's mix of the action with the baseline's command
+    "command" / "shared_gain" / "shared_gain_softening" -> the codec's mix of the action with the baseline's command
     "joint_position" / "joint_delta" -> the PD toward the action's target (plus the C-force in
                  residual mode) at the stiffness law's stiffness
 then the reflex's torque on top. The commander owns the latch and the reflex; the env tells it

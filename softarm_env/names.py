@@ -18,12 +18,12 @@ ActionMode = Literal["absolute", "residual"]
 ResidualTorque = Literal["additive", "cforce_gain"]
 # what an action's entries are (controller.action_interface): "command", the actuators'
 # torque and stiffness commands; "shared_gain", one C-force gain for every joint (residual
-# only); "shared_gain_stiffness", that gain and one stiffness residual for every joint
+# only); "shared_gain_softening", that gain and one exponent of the stiffness law's softening
 # (residual only); "joint_position", joint-position targets the arm's PD tracks; "joint_delta",
 # increments of that target per decision
-ActionInterface = Literal["command", "shared_gain", "shared_gain_stiffness", "joint_position", "joint_delta"]
+ActionInterface = Literal["command", "shared_gain", "shared_gain_softening", "joint_position", "joint_delta"]
 # the interfaces whose first entry is one C-force gain for every joint (residual only)
-SHARED_GAIN_INTERFACES = ("shared_gain", "shared_gain_stiffness")
+SHARED_GAIN_INTERFACES = ("shared_gain", "shared_gain_softening")
 CForceVariant = Literal["none", "static", "md", "pd", "cog"]
 StiffnessPolicy = Literal["max", "min", "v_vst", "cf_vst", "combined"]
 # Named stiffness set-ups of the paper's Table I (plus the combined law): see control.stiffness.PRESETS

@@ -130,26 +130,54 @@ def test_the_shared_gain_is_the_per_joint_gain_on_every_joint():
         assert r1 == r2
 
 
-def test_the_shared_gain_and_stiffness_is_the_per_joint_gain_and_stiffness_on_every_joint():
-    shared = make({"controller": {"action_interface": "shared_gain_stiffness", "residual_scale": 0.8}})
-    per_joint = make({"controller": {"residual_torque": "cforce_gain", "residual_scale": 0.8}})
-    gain_only = make({"controller": {"action_interface": "shared_gain", "residual_scale": 0.8}})
-    assert shared.action_space.shape == (2,)
-    for env in (shared, per_joint, gain_only):
+def test_the_softening_entry_scales_the_stiffness_laws_softening_and_zero_is_the_shared_gain():
+    # V-VST softens the arm while it moves fast (no perception here, so CF-VST would not)
+    vst = {"policy": "v_vst", "max_fraction": 1.0, "min_fraction": 0.68}
+    softening = make({"controller": {"action_interface": "shared_gain_softening", "stiffness": vst}})
+    gain_only = make({"controller": {"action_interface": "shared_gain", "stiffness": vst}})
+    softer = make({"controller": {"action_interface": "shared_gain_softening", "stiffness": vst}})
+    assert softening.action_space.shape == (2,)
+    for env in (softening, gain_only, softer):
         env.reset(seed=0)
     rng = np.random.default_rng(1)
-    softer = False
-    for i in range(60):
-        a, b = rng.uniform(-1, 1), (rng.uniform(-1, 1) if i % 2 else 0.0)
-        o1, r1, *_ = shared.step(np.array([a, b], np.float32))
-        o2, r2, *_ = per_joint.step(np.array([a, a, a, b, b, b], np.float32))
-        np.testing.assert_array_equal(o1, o2)
+    differs = False
+    for _ in range(60):
+        a = rng.uniform(-1, 1)
+        o1, r1, *_ = softening.step(np.array([a, 0.0], np.float32))
+        o2, r2, *_ = gain_only.step(np.array([a], np.float32))
+        np.testing.assert_array_equal(o1, o2)  # b = 0: exactly the shared gain
         assert r1 == r2
-        o3, *_ = gain_only.step(np.array([a], np.float32))
-        softer |= not np.array_equal(o1, o3)  # the stiffness entry acts
-    assert softer
-    with pytest.raises(ConfigError, match="shared_gain_stiffness"):
-        load_config(None, {"controller": {"action_interface": "shared_gain_stiffness", "action_mode": "absolute"}})
+        o3, *_ = softer.step(np.array([a, 1.0], np.float32))
+        differs |= not np.array_equal(o1, o3)
+    assert differs  # the sweep softens the law, so b acts
+    with pytest.raises(ConfigError, match="shared_gain_softening"):
+        load_config(None, {"controller": {"action_interface": "shared_gain_softening", "action_mode": "absolute"}})
+
+
+def test_the_softening_acts_only_below_the_laws_maximum_and_stops_at_the_arms_minimum():
+    from softarm_env.action import SOFTENING_BASE, ActionCodec
+
+    codec = ActionCodec(
+        np.ones(3), np.ones(3), 0.1, "residual", 0.3, interface="shared_gain_softening", law_max_stiffness_fraction=1.0
+    )
+    u_base = np.array([1.0, 0.2, -0.5])  # at the law's maximum, softened a little, softened more
+    base = np.concatenate([np.zeros(3), u_base])
+    cforce, torque = np.zeros(3), np.zeros(3)
+    for b in (-1.0, -0.3, 0.0, 0.5, 1.0):
+        u = codec.mix(base, np.array([0.0, b]), cforce_nm=cforce, base_torque_nm=torque)[3:]
+        expected = np.clip(u_base - (SOFTENING_BASE**b - 1.0) * (1.0 - u_base), -1.0, 1.0)
+        np.testing.assert_allclose(u, expected)
+        assert u[0] == 1.0  # where the law does not soften, the entry does nothing
+    u_softest = codec.mix(base, np.array([0.0, 1.0]), cforce_nm=cforce, base_torque_nm=torque)[3:]
+    assert u_softest[2] == -1.0 and u_softest[1] < 0.2  # the arm's minimum, then clipped
+    # a law whose maximum is below the arm's: softening is measured from the law's own maximum
+    capped = ActionCodec(
+        np.ones(3), np.ones(3), 0.1, "residual", 0.3, interface="shared_gain_softening", law_max_stiffness_fraction=0.55
+    )
+    u_cap = np.full(3, capped.law_max_command)
+    out = capped.mix(np.concatenate([np.zeros(3), u_cap]), np.array([0.0, 1.0]), cforce_nm=cforce, base_torque_nm=torque)
+    np.testing.assert_allclose(out[3:], u_cap)
+    assert capped.law_max_command == pytest.approx(0.0)
 
 
 @pytest.mark.parametrize("interface", ["joint_position", "joint_delta"])
