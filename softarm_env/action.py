@@ -84,6 +84,7 @@ class ActionCodec:
             raise ValueError(f"action interface {interface!r} is not one of {list(INTERFACE_SIZES)}")
         self.interface = interface
         self.n_main = INTERFACE_SIZES[interface]  # entries before the reflex entry
+        self.softening = interface == "shared_gain_softening"  # its 2nd entry scales the law's softening
         self.cforce_gain = residual_torque == "cforce_gain" or interface in SHARED_GAIN_INTERFACES
         # the gain scales the C-force inside the base's torque (none with cforce_in_torque False)
         self.cforce_share = 1.0 if cforce_in_torque else 0.0
@@ -97,7 +98,7 @@ class ActionCodec:
         self.space = spaces.Box(-1.0, 1.0, shape=(self.n_main + self.reflex,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
-        """The action as a float64 array (6,) or (7,) with the reflex channel, clipped to [-1, 1] (Gymnasium's convention for
+        """The action as a float64 array (the interface's entries, then the reflex's if any), clipped to [-1, 1] (Gymnasium's convention for
         finite out-of-range values). ValueError for a wrong shape, a complex, non-numeric or
         non-finite entry, naming it."""
         if isinstance(action, (Mapping, str, bytes)):
@@ -140,13 +141,14 @@ class ActionCodec:
         (distance_to_target_rad in rad sets the torque part's fade, see torque_gain). With
         "cforce_gain" the torque part is (base_torque_nm - w a F_R) / max torque, clipped:
         base_torque_nm (3,) the base's torque before clipping, cforce_nm (3,) the C-force in it.
-        With the reflex channel, reflex_nm (3,) N*m: the reflex's held external torque."""
+        With the reflex channel, reflex_nm (3,) N*m: the reflex's held external torque. With
+        "shared_gain_softening" the stiffness part is the base's, softened (see softened)."""
         if not self.residual:
             return action
         reflex, action = (action[self.n_main], action[: self.n_main]) if self.reflex else (0.0, action)
-        softening = action[1] if self.interface == "shared_gain_softening" else None
-        if self.interface in SHARED_GAIN_INTERFACES:  # one gain for every joint, the stiffness the baseline's
-            action = np.concatenate([np.full(N_JOINTS, action[0]), np.zeros(N_JOINTS)])
+        softening = action[1] if self.softening else None
+        if self.interface in SHARED_GAIN_INTERFACES:  # one gain for every joint; the stiffness the base's,
+            action = np.concatenate([np.full(N_JOINTS, action[0]), np.zeros(N_JOINTS)])  # then softened
         if not self.cforce_gain:
             if self.fade_length_rad > 0.0:
                 action = action.copy()

@@ -353,8 +353,9 @@ class ControllerConfig(Settings):
     # commands, 6), "shared_gain" (residual only: one C-force gain 1 - a for every joint,
     # stiffness the law's, 1), "shared_gain_softening" (residual only: that gain, then the
     # stiffness law's softening below its max_fraction scaled by 4^b on every joint, 2),
-    # "joint_position" (3 targets the arm's PD tracks; absolute: the joint range, residual: the task target + joint_offset_max_rad * a), "joint_delta" (3
-    # increments of that target per decision, joint_delta_max_rad * a); with the joint
+    # "joint_position" (3 targets the arm's PD tracks; absolute: the joint range, residual:
+    # the task target + joint_offset_max_rad * a), "joint_delta" (3 increments of that target
+    # per decision, joint_delta_max_rad * a); with the joint
     # interfaces the stiffness is the stiffness law's and the PD is the Arimoto law's
     action_interface: ActionInterface = "command"
     joint_delta_max_rad: float = Field(0.05, gt=0.0, le=1.0)

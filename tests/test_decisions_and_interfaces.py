@@ -154,6 +154,25 @@ def test_the_softening_entry_scales_the_stiffness_laws_softening_and_zero_is_the
         load_config(None, {"controller": {"action_interface": "shared_gain_softening", "action_mode": "absolute"}})
 
 
+def test_the_softening_entry_comes_before_the_reflex_and_reads_the_laws_maximum_from_the_config():
+    vst = {"policy": "v_vst", "max_fraction": 0.8, "min_fraction": 0.5}
+    reflex = {"residual_reflex_gain": 1.0, "stiffness": vst}
+    softening = make({"controller": {"action_interface": "shared_gain_softening", **reflex}})
+    gain_only = make({"controller": {"action_interface": "shared_gain", **reflex}})
+    codec = softening.unwrapped.codec
+    s_min = softening.unwrapped.config.arm.min_stiffness_fraction
+    assert codec.law_max_command == pytest.approx(2 * (0.8 - s_min) / (1 - s_min) - 1)
+    assert softening.action_space.shape == (3,)
+    softening.reset(seed=0)
+    gain_only.reset(seed=0)
+    for i in range(60):
+        a, r = 0.5, (1.0 if i % 3 else -1.0)
+        o1, r1, *_ = softening.step(np.array([a, 0.0, r], np.float32))
+        o2, r2, *_ = gain_only.step(np.array([a, r], np.float32))
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2
+
+
 def test_the_softening_acts_only_below_the_laws_maximum_and_stops_at_the_arms_minimum():
     from softarm_env.action import SOFTENING_BASE, ActionCodec
 
@@ -167,6 +186,8 @@ def test_the_softening_acts_only_below_the_laws_maximum_and_stops_at_the_arms_mi
         u = codec.mix(base, np.array([0.0, b]), cforce_nm=cforce, base_torque_nm=torque)[3:]
         expected = np.clip(u_base - (SOFTENING_BASE**b - 1.0) * (1.0 - u_base), -1.0, 1.0)
         np.testing.assert_allclose(u, expected)
+        if b == 0.0:
+            np.testing.assert_array_equal(u, u_base)  # bit for bit the base
         assert u[0] == 1.0  # where the law does not soften, the entry does nothing
     u_softest = codec.mix(base, np.array([0.0, 1.0]), cforce_nm=cforce, base_torque_nm=torque)[3:]
     assert u_softest[2] == -1.0 and u_softest[1] < 0.2  # the arm's minimum, then clipped

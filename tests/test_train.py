@@ -91,7 +91,7 @@ def test_bad_training_configs_fail_before_training_naming_the_key():
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "configs" / "train").glob("*.yaml")), ids=lambda p: p.name)
-def test_every_shipped_training_config_loads_with_its_env(path):
+def test_every_shipped_training_config_loads_with_its_env_config(path):
     cfg = load_train_config(path)  # a key renamed in the code and not in a recipe fails here, by name
     cfg.env_config_model()
 
