@@ -93,8 +93,7 @@ class ActionCodec:
         self.reflex = has_reflex_entry(mode, reflex_gain)  # a 7th action entry
         self.reflex_gain = float(reflex_gain) if self.reflex else 0.0
         # the command of the stiffness law's maximum fraction, from which its softening is measured
-        s_min = self.min_stiffness_fraction
-        self.law_max_command = 2.0 * (law_max_stiffness_fraction - s_min) / (1.0 - s_min) - 1.0 if s_min < 1 else 1.0
+        self.law_max_command = float(self.stiffness_command(np.asarray(law_max_stiffness_fraction)))
         self.space = spaces.Box(-1.0, 1.0, shape=(self.n_main + self.reflex,), dtype=np.float32)
 
     def check(self, action: Any) -> np.ndarray:
@@ -193,13 +192,18 @@ class ActionCodec:
     def encode(self, torque_nm: np.ndarray, stiffness_fraction: np.ndarray) -> np.ndarray:
         """The command (6,) for a torque (N*m) and a stiffness fraction, clipped to [-1, 1]
         (inverse of decode inside the range)."""
-        s_min = self.min_stiffness_fraction
         u_tau = np.asarray(torque_nm) / self.max_torque_nm
-        if s_min < 1:
-            u_s = 2.0 * (np.asarray(stiffness_fraction) - s_min) / (1.0 - s_min) - 1.0
-        else:
-            u_s = np.ones(N_JOINTS)
+        u_s = np.broadcast_to(self.stiffness_command(np.asarray(stiffness_fraction)), (N_JOINTS,))
         return np.clip(np.concatenate([u_tau, u_s]), -1.0, 1.0)
+
+    def stiffness_command(self, stiffness_fraction: np.ndarray) -> np.ndarray:
+        """The stiffness command in [-1, 1] of a fraction of the maximum stiffness, unclipped
+        (1 everywhere if the arm has one stiffness); decode's inverse. The one formula, so that
+        encode and the softening's zero (the law's maximum) agree bit for bit."""
+        s_min = self.min_stiffness_fraction
+        if s_min >= 1:
+            return np.ones_like(stiffness_fraction, dtype=float)
+        return 2.0 * (stiffness_fraction - s_min) / (1.0 - s_min) - 1.0
 
     def action_for(self, command: np.ndarray, base_command: np.ndarray) -> np.ndarray:
         """The action (6,) that makes the env apply `command` given the base command (in

@@ -1,6 +1,9 @@
 """Warm start from a teacher: returns of the teacher's rollouts, cloning, the run (PPO; SAC and TQC)."""
 
 import json
+import re
+import warnings
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -22,6 +25,8 @@ from agents.training.warm_start import (
     teacher_policy,
 )
 from softarm_env.config import ConfigError, load_config
+
+RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results" / "2026-12-24"
 
 
 class Countdown(gym.Env):
@@ -163,7 +168,7 @@ def test_a_teacher_needs_the_runs_env_settings_and_a_known_spec():
 
 @pytest.mark.parametrize("bad", ["autox", "auto_0", "auto_-1", "auto_0_5", "auto_", "x", -0.5, True])
 def test_a_bad_entropy_coefficient_is_named(bad):
-    with pytest.raises(ConfigError, match="ent_coef"):
+    with pytest.raises(ConfigError, match=r"ent_coef " + re.escape(repr(bad)) + " must be"):
         load_train_config(None, {"algo": "sac", "sac": {"ent_coef": bad}})
 
 
@@ -178,10 +183,20 @@ def test_an_off_policy_warm_start_needs_learning_to_start_at_once():
 
 
 def test_an_old_run_configs_sac_log_std_init_is_dropped_with_a_warning():
-    """It never acted (SB3 reads it only with gSDE): dropping it keeps such a config's run."""
-    with pytest.warns(UserWarning, match="log_std_init is ignored"):
+    """Before ebe14a0 it never acted (SB3 reads it only with gSDE): dropping it keeps such a
+    config's run; the warning names the value and the key that now sets it."""
+    with pytest.warns(UserWarning, match=r"log_std_init -1\.5 is ignored.*initial_log_std -1\.5"):
         cfg = load_train_config(None, {"algo": "tqc", "tqc": {"log_std_init": -1.5}})
     assert cfg.tqc.initial_log_std is None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a null is dropped without a word
+        assert load_train_config(None, {"algo": "sac", "sac": {"log_std_init": None}}).sac.initial_log_std is None
+
+
+def test_the_recorded_near_target_sac_run_reads_its_acting_start():
+    """That run (commit ebe14a0) set the actor's noise by log_std_init; its record says so."""
+    cfg = load_train_config(RESULTS / "near_target_sac_s0" / "train.yaml", {})
+    assert cfg.sac.initial_log_std == -3.0
 
 
 @pytest.fixture

@@ -17,7 +17,7 @@ from agents.policies.loading import Algo
 from softarm_env.config import ConfigError, EnvConfig, Settings, load_config, merge, read_yaml, validate
 
 from .lagrangian import LagrangianParams
-from .warm_start import WarmStartParams
+from .warm_start import WarmStartParams, check_off_policy_warm_start
 
 OFF_POLICY = ("sac", "tqc")  # with a replay buffer (checkpointed beside the model)
 
@@ -60,17 +60,22 @@ class SACParams(Settings):
     @model_validator(mode="before")
     @classmethod
     def _old_log_std_init(cls, data: Any) -> Any:
-        """Run configs written before initial_log_std hold sac/tqc.log_std_init: SB3's own
-        setting, which acts only with gSDE, so those runs ran SB3's start. It is dropped (a
-        warning), so that such a config still reproduces its run."""
+        """Run configs written before initial_log_std hold sac/tqc.log_std_init. Before commit
+        ebe14a0 it was SB3's own setting, which acts only with gSDE, so those runs ran SB3's
+        start: it is dropped, so that such a config still reproduces its run (a warning names
+        a value; null is dropped silently). From ebe14a0 to 63839f1 it acted: such a config
+        needs its value as initial_log_std, which the warning says."""
         if isinstance(data, dict) and "log_std_init" in data:
+            value = data["log_std_init"]
             data = {k: v for k, v in data.items() if k != "log_std_init"}
-            warnings.warn(
-                "sac/tqc.log_std_init is ignored (it never acted: SB3 uses it only with gSDE); "
-                "initial_log_std sets the actor's starting noise",
-                UserWarning,
-                stacklevel=2,
-            )
+            if value is not None:
+                warnings.warn(
+                    f"sac/tqc.log_std_init {value!r} is ignored: before commit ebe14a0 it never acted (SB3 uses it "
+                    "only with gSDE); a run config written from ebe14a0 to 63839f1, where it set the actor's "
+                    f"starting noise, needs initial_log_std {value!r} instead",
+                    UserWarning,
+                    stacklevel=1,
+                )
         return data
 
     @field_validator("ent_coef", mode="before")
@@ -169,15 +174,8 @@ class TrainConfig(Settings):
             raise ValueError(
                 f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', 'sac' or 'tqc', not {self.algo!r}"
             )
-        if self.warm_start.teacher and self.algo in OFF_POLICY and self.algo_params().learning_starts:
-            raise ValueError(
-                f"warm_start.teacher with algo {self.algo!r} needs {self.algo}.learning_starts 0, not "
-                f"{self.algo_params().learning_starts} (SB3 acts at random before it: the clone would not drive)"
-            )
-        if self.warm_start.teacher and self.algo in OFF_POLICY and self.warm_start.dagger_rounds:
-            raise ValueError(
-                f"warm_start.dagger_rounds {self.warm_start.dagger_rounds}: DAgger is PPO's; with algo {self.algo!r} it must be 0"
-            )
+        if self.warm_start.teacher and self.algo in OFF_POLICY:
+            check_off_policy_warm_start(self.algo, self.algo_params().learning_starts, self.warm_start.dagger_rounds)
         return self
 
     def env_config_model(self) -> EnvConfig:

@@ -324,16 +324,17 @@ def fit_actor(model, params: WarmStartParams, seed: int = 0) -> dict[str, float]
     return {"action_mse": mse, "action_var": float(actions.var())}
 
 
-def fit_critic(model, gradient_steps: int, batch_size: int) -> dict[str, float]:
+def fit_critic(model, gradient_steps: int, batch_size: int) -> dict[str, float | None]:
     """`gradient_steps` of the model's own update (SAC/TQC `train`) with the actor's and the
     entropy coefficient's learning rates at 0, so that only the critic (and its target, by
     Polyak averaging) learns; their optimizers' state is cleared and their rates restored
     afterwards (`train` sets them from the schedule again at every call). Returns the
-    critic loss of the first and the last hundred steps."""
+    critic loss of the first and the last hundred steps (None without steps). SB3 counts the
+    steps in `_n_updates`, so a warm-started run's logged train/n_updates is ahead by them."""
     from stable_baselines3.common.logger import Logger
 
     if gradient_steps == 0:
-        return {}
+        return {"critic_loss_first": None, "critic_loss_last": None, "critic_steps": 0}
     critic_lr = model.lr_schedule(1.0)
 
     def critic_only(optimizers) -> None:
@@ -366,13 +367,22 @@ def fit_critic(model, gradient_steps: int, batch_size: int) -> dict[str, float]:
     return {"critic_loss_first": losses[0], "critic_loss_last": losses[-1], "critic_steps": gradient_steps}
 
 
+def check_off_policy_warm_start(algo: str, learning_starts: int, dagger_rounds: int) -> None:
+    """Raise ValueError unless a SAC/TQC warm start can run: learning at once (SB3 acts at
+    random before learning_starts, so the clone would not drive) and no DAgger rounds."""
+    if learning_starts:
+        raise ValueError(
+            f"warm_start.teacher with algo {algo!r} needs {algo}.learning_starts 0, not {learning_starts} "
+            "(SB3 acts at random before it: the clone would not drive)"
+        )
+    if dagger_rounds:
+        raise ValueError(f"warm_start.dagger_rounds {dagger_rounds}: DAgger is PPO's; with algo {algo!r} it must be 0")
+
+
 def warm_start_off_policy(model, vec, env_cfg: EnvConfig, params: WarmStartParams, seed: int) -> dict[str, float]:
     """Warm start a SAC/TQC `model` (in place) from params.teacher: its transitions in the
     replay buffer, its actions cloned into the actor, the critic fitted on them."""
-    if params.dagger_rounds:
-        raise ValueError(f"warm_start.dagger_rounds {params.dagger_rounds}: DAgger is for PPO; an off-policy run takes 0")
-    if model.learning_starts:
-        raise ValueError(f"learning_starts {model.learning_starts}: SB3 would act at random before it; a warm start needs 0")
+    check_off_policy_warm_start(type(model).__name__.lower(), model.learning_starts, params.dagger_rounds)
     teacher = teacher_policy(params.teacher, env_cfg)
     rollouts = fill_replay_buffer(model, vec, teacher, params.steps)
     actor = fit_actor(model, params, seed)

@@ -54,7 +54,8 @@ sac:
   batch_size: 256
   learning_starts: 0
   gamma: 0.995
-  log_std_init: -3.0
+  # written as log_std_init by commit ebe14a0, where that key set the actor's starting noise
+  initial_log_std: -3.0
   net_arch:
   - 64
   - 64
@@ -65,7 +66,7 @@ tqc:
   batch_size: 256
   learning_starts: 2000
   gamma: 0.99
-  log_std_init: null
+  initial_log_std: null
   net_arch:
   - 64
   - 64
