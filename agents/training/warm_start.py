@@ -379,9 +379,7 @@ def check_off_policy_warm_start(algo: str, learning_starts: int, dagger_rounds: 
         raise ValueError(f"warm_start.dagger_rounds {dagger_rounds}: DAgger is PPO's; with algo {algo!r} it must be 0")
 
 
-def warm_start_off_policy(
-    model, vec, env_cfg: EnvConfig, params: WarmStartParams, seed: int
-) -> dict[str, float | str | None]:
+def warm_start_off_policy(model, vec, env_cfg: EnvConfig, params: WarmStartParams, seed: int) -> dict[str, float | str | None]:
     """Warm start a SAC/TQC `model` (in place) from params.teacher: its transitions in the
     replay buffer, its actions cloned into the actor, the critic fitted on them."""
     check_off_policy_warm_start(type(model).__name__.lower(), model.learning_starts, params.dagger_rounds)
