@@ -89,6 +89,7 @@ task:
   min_clearance_above_floor_m: 0.05
   holdable_torque_fraction: 0.8
   terminate_on_success: true
+  success_needs_free_arm: true
   start_rad: []
   target_rad: []
 reward:

@@ -287,6 +287,10 @@ class TaskConfig(Settings):
     holdable_torque_fraction: float = Field(0.8, ge=0.01, le=1.0)
     # False: success is reported in info but the episode goes on (holding tasks).
     terminate_on_success: bool = True
+    # Success also needs the arm free of contact (no person or fixed body touching it) at
+    # that control step: an episode never ends in success, and its impulse is never cut
+    # off, while the arm is pressed against someone. False: the state alone (before 2026-12-25).
+    success_needs_free_arm: bool = True
     # Fixed start / target (3 angles, rad); empty = drawn at random at every reset.
     start_rad: tuple[Angle, ...] = ()
     target_rad: tuple[Angle, ...] = ()

@@ -183,7 +183,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             self._perceive_and_plan()
         q, qdot = self.robot.q, self.robot.qdot
         distance = self._distance if blowup else self.task.distance_rad(q)
-        success = not blowup and self.task.is_success(q, qdot)
+        success = not blowup and self.task.is_success(q, qdot, in_contact)
         terms = self.task.reward_terms(self._distance, distance, success, impact["impulse_ns"], self.control_dt_s)
         self._distance = distance
         self.progress.update(distance)

@@ -97,7 +97,11 @@ class PointToPointTask:
     def distance_rad(self, q: np.ndarray) -> float:
         return float(np.linalg.norm(self.target_rad - q))
 
-    def is_success(self, q: np.ndarray, qdot: np.ndarray) -> bool:
+    def is_success(self, q: np.ndarray, qdot: np.ndarray, in_contact: bool = False) -> bool:
+        """Within success_tolerance_rad of the target, slower than success_max_speed_rad_per_s,
+        and (task.success_needs_free_arm) not in contact at this control step."""
+        if in_contact and self.cfg.success_needs_free_arm:
+            return False
         return (
             self.distance_rad(q) <= self.cfg.success_tolerance_rad
             and float(np.linalg.norm(qdot)) <= self.cfg.success_max_speed_rad_per_s
