@@ -2,6 +2,7 @@
 recovery (README: "Errors and recovery"). Copies never share a physics world."""
 
 import copy
+import csv
 import math
 import pickle
 import warnings
@@ -457,3 +458,43 @@ def test_suite_in_processes_gives_the_rows_of_one_process():
     assert [r["final_distance_rad"] for r in spread["baseline:none:min"]] != [
         r["final_distance_rad"] for r in spread["baseline"]
     ]
+
+
+def test_suite_from_recorded_episodes_tables_them_again_and_pairs_them(tmp_path, monkeypatch):
+    """`--from-episodes`: the recorded rows of two suites, tabled and paired as one run of both
+    would; no episode runs; a policy in two files, an unknown name and a bad value are refused."""
+    import agents.evaluation.suite as suite_cli
+    from agents.evaluation.episodes import cases, evaluate, paired_differences
+    from agents.policies.loading import load_policy
+    from softarm_env.config import load_config
+
+    cfg = load_config(None)
+    suite_cases = cases("validation", 3, 0)
+    rows = {}
+    for spec in ("baseline", "baseline:none:max"):
+        policy, run_cfg = load_policy(spec, cfg)
+        rows[spec] = evaluate(policy, run_cfg, suite_cases, spec, episode_s=1.0, progress=False)
+        (tmp_path / spec).mkdir()
+        suite_cli.write_table({spec: rows[spec]}, tmp_path / spec)
+    files = [str(tmp_path / spec / "episodes.csv") for spec in rows]
+
+    def never(*args, **kwargs):
+        raise AssertionError("--from-episodes ran an episode")
+
+    monkeypatch.setattr(suite_cli, "evaluate", never)
+    out = tmp_path / "both"
+    argv = ["--from-episodes", *files, "--policy", "baseline", "--policy", "baseline:none:max", "--out", str(out)]
+    tabled = suite_cli.main(argv)
+    expected = paired_differences(rows["baseline:none:max"], rows["baseline"])
+    paired = {r["metric"]: r for r in csv.DictReader(open(out / "paired.csv"))}
+    for metric, d in expected.items():
+        assert float(paired[metric]["mean"]) == pytest.approx(d.mean, rel=1e-5, abs=1e-9, nan_ok=True)
+    assert [r["seed"] for r in tabled["baseline"]] == [r["seed"] for r in rows["baseline"]]
+    with pytest.raises(SystemExit, match="more than one file"):
+        suite_cli.main(["--from-episodes", files[0], files[0], "--policy", "baseline", "--out", str(tmp_path / "x")])
+    with pytest.raises(SystemExit, match="'privileged'"):
+        suite_cli.main(["--from-episodes", *files, "--policy", "privileged", "--out", str(tmp_path / "y")])
+    bad = tmp_path / "bad.csv"
+    bad.write_text(open(files[0]).read().replace(",True,", ",yes,", 1))
+    with pytest.raises(SystemExit, match=r"line \d+: success = 'yes'"):
+        suite_cli.main(["--from-episodes", str(bad), "--policy", "baseline", "--out", str(tmp_path / "z")])

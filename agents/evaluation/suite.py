@@ -28,6 +28,10 @@ violation, and cost, as mean and 95 % Student t interval over episodes; then, ag
 --baseline (default the first policy), the paired differences (policy - baseline per
 episode) of success, impulse, peak force and time to target with 95 % Student t intervals.
 Existing output files are never overwritten unless --overwrite is given.
+
+`--from-episodes a/episodes.csv b/episodes.csv` runs no episode: it tables rows recorded
+before (the `episodes.csv` of earlier suites, each policy in one file), e.g. a policy's recorded
+rows against a baseline re-run under a changed env; --policy picks them by their recorded name.
 """
 
 from __future__ import annotations
@@ -107,6 +111,44 @@ def write_table(results: dict[str, list[dict]], out: Path, baseline: str | None 
     return md
 
 
+EPISODE_TYPES = {"seed": int, "steps": int, "success": bool, "contact": bool, "violation": bool}
+EPISODE_TEXT = ("policy", "suite_scenario", "end")
+
+
+def read_episodes(paths: list[Path]) -> dict[str, list[dict]]:
+    """policy -> rows, from episodes.csv files `write_table` wrote (a policy in two files is refused)."""
+    results: dict[str, list[dict]] = {}
+    for path in paths:
+        try:
+            with open(path, newline="") as fh:
+                rows = list(csv.DictReader(fh))
+        except OSError as exc:
+            raise SystemExit(f"--from-episodes {str(path)!r}: {exc.strerror}") from None
+        mine: dict[str, list[dict]] = {}
+        for i, raw in enumerate(rows, start=2):
+            try:
+                row = {k: v if k in EPISODE_TEXT else _parse(k, v) for k, v in raw.items()}
+            except (TypeError, ValueError) as exc:
+                raise SystemExit(f"--from-episodes {str(path)!r} line {i}: {exc}") from None
+            mine.setdefault(row.pop("policy"), []).append(row)
+        for name, policy_rows in mine.items():
+            if name in results:
+                raise SystemExit(f"--from-episodes: policy {name!r} is in more than one file ({str(path)!r})")
+            results[name] = policy_rows
+    return results
+
+
+def _parse(key: str, value: str | None):
+    if value is None:
+        raise ValueError(f"column {key!r} is missing")
+    kind = EPISODE_TYPES.get(key, float)
+    if kind is bool:
+        if value not in ("True", "False"):
+            raise ValueError(f"{key} = {value!r} is not True or False")
+        return value == "True"
+    return kind(value)
+
+
 def plot(results: dict[str, list[dict]], out: Path) -> None:
     import matplotlib
 
@@ -165,7 +207,16 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     parser.add_argument("--out", type=Path, default=Path("results") / "suite")
     parser.add_argument("--overwrite", action="store_true")
     parser.add_argument("--workers", type=int, default=1, help="processes to run the episodes in (the same rows)")
+    parser.add_argument(
+        "--from-episodes",
+        type=Path,
+        nargs="+",
+        default=None,
+        help="episodes.csv files of earlier suites: table them, run nothing",
+    )
     args = parser.parse_args(argv)
+    if args.from_episodes:
+        return _table_recorded(args)
     if args.workers < 1:
         raise SystemExit(f"--workers {args.workers}: must be 1 or more")
     if args.workers > 1 and "random" in args.policy:
@@ -209,6 +260,30 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
         f"{args.split} split, {len(suite_cases)} episodes per policy; env config: {env_path or 'defaults'}; wrote {args.out}/"
     )
     print(f"reproduce: python -m agents.suite {' '.join(sys.argv[1:] if argv is None else argv)}")
+    return results
+
+
+def _table_recorded(args: argparse.Namespace) -> dict[str, list[dict]]:
+    """main for --from-episodes: the recorded rows of the --policy names, tabled and paired."""
+    recorded = read_episodes(args.from_episodes)
+    missing = [p for p in args.policy if p not in recorded]
+    if missing:
+        raise SystemExit(f"--policy {missing}: not in the --from-episodes files, which hold {sorted(recorded)}")
+    baseline = args.baseline or args.policy[0]
+    if baseline not in args.policy:
+        raise SystemExit(f"--baseline {baseline!r} is not one of the --policy values {args.policy}")
+    check_out(args.out, OUTPUTS, args.overwrite)
+    results = {p: recorded[p] for p in args.policy}
+    for name, rows in results.items():  # every pair checked before any file is written
+        try:
+            paired_differences(rows, results[baseline])
+        except ValueError as exc:
+            raise SystemExit(f"--from-episodes: {name!r} against {baseline!r}: {exc}") from None
+    args.out.mkdir(parents=True, exist_ok=True)
+    md = write_table(results, args.out, baseline)
+    plot(results, args.out)
+    print(md)
+    print(f"recorded episodes of {len(results)} policies from {[str(p) for p in args.from_episodes]}; wrote {args.out}/")
     return results
 
 
