@@ -1,0 +1,13 @@
+# python -m agents.sweep --config configs/sweep/bench_absolute_tqc.yaml
+# The benchmark's TQC row on SoftArmHRCAbsolute-v0 from the reward alone
+# (configs/train/absolute_tqc.yaml: 60k decisions = 300k control steps, the Reach rows' budget),
+# 3 seeds, each trial one env on one core, then its selected model on the 221-episode held-out
+# suite. The pre-registered pilot (seed 0 through train.py, docs/training.md) comes first;
+# seeds 1-2 only if it learns the task.
+name: bench_absolute_tqc
+train_config: configs/train/absolute_tqc.yaml
+seeds: [0, 1, 2]
+cpus_per_trial: 1
+max_concurrent_trials: 1
+suite_episodes: 200
+suite_per_named: 3
