@@ -112,3 +112,30 @@ def test_an_arrived_hand_does_not_withdraw_and_an_arriving_one_does(make_env):
     assert people.withdrawals == 0 and people.clocks[0].rate == 1.0
     people.feel(0.5 * end_s + 0.1, {hand: 100.0})  # pressed on its way in
     assert people.withdrawals == 1 and people.clocks[0].rate == 0.0  # blocked at once
+
+
+def test_the_impulse_by_phase_sums_to_the_episode_and_finds_the_blocked_hand(make_env):
+    """bench/blocked_impulse.py: each control step's impulse goes to one phase of the people's
+    clocks; a hand that hits the held arm is blocked for the reaction time, pressing."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "bench" / "blocked_impulse.py"
+    spec = importlib.util.spec_from_file_location("blocked_impulse", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    env = make_env(config={**HELD, "people": {"scenario": "hand_approach_fast"}})
+    recorder = bench.PhaseRecorder()
+    env.reset(seed=0)
+    recorder.install(env)
+    recorder.install(env)  # once only
+    recorder.reset()
+    impulse, blocked_steps = 0.0, 0
+    for _ in range(120):
+        _, _, _, _, info = env.step(np.zeros(6, np.float32))
+        impulse += info["impulse_ns"]
+        blocked_steps += bench.phase_of(env.unwrapped.people.clocks) == "blocked"
+    totals = recorder.totals
+    assert sum(t[0] for t in totals.values()) == pytest.approx(impulse, rel=1e-12)
+    assert env.unwrapped.people.withdrawals >= 1 and blocked_steps > 0
+    assert totals["blocked"][0] > 0.0 and totals["blocked"][2] > 0  # pressed while blocked
