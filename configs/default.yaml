@@ -232,6 +232,7 @@ people:
     contact_damping_ns_per_m: 100.0
     quasi_static_force_limit_n: 140.0
     transient_force_limit_n: 280.0
+    effective_mass_kg: 0.6
   - name: forearm
     shape: capsule
     radius_m: 0.04
@@ -245,6 +246,7 @@ people:
     contact_damping_ns_per_m: 100.0
     quasi_static_force_limit_n: 160.0
     transient_force_limit_n: 320.0
+    effective_mass_kg: 2.0
   - name: upper_arm
     shape: capsule
     radius_m: 0.05
@@ -258,6 +260,7 @@ people:
     contact_damping_ns_per_m: 100.0
     quasi_static_force_limit_n: 150.0
     transient_force_limit_n: 300.0
+    effective_mass_kg: 3.0
   - name: head
     shape: sphere
     radius_m: 0.1
@@ -271,6 +274,7 @@ people:
     contact_damping_ns_per_m: 200.0
     quasi_static_force_limit_n: 130.0
     transient_force_limit_n: 130.0
+    effective_mass_kg: 4.4
   - name: torso
     shape: box
     radius_m: 0.04
@@ -284,6 +288,7 @@ people:
     contact_damping_ns_per_m: 150.0
     quasi_static_force_limit_n: 140.0
     transient_force_limit_n: 280.0
+    effective_mass_kg: 40.0
   layout:
     torso_below_shoulder_m: 0.3
     torso_sideways_m: 0.2
@@ -295,6 +300,11 @@ people:
     reaction_delay_s: 0.15
     retreat_s: 0.5
     pause_s: 1.0
+  drive:
+    mode: kinematic
+    push_force_n: 100.0
+    tracking_acceleration_m_per_s2: 10.0
+    constraint_erp: 0.8
 controller:
   action_mode: residual
   action_interface: command

@@ -620,6 +620,9 @@ class BodyPartConfig(Settings):
     contact_damping_ns_per_m: float = Field(100.0, ge=0.0, le=1e7)
     quasi_static_force_limit_n: float = Field(140.0, ge=1.0, le=1e5)
     transient_force_limit_n: float = Field(280.0, ge=1.0, le=1e5)
+    # ISO/TS 15066's effective mass of the body region (kg): the part's mass when people are
+    # driven (people.drive.mode: force_limited); kinematic people have none
+    effective_mass_kg: float = Field(0.6, gt=0.0, le=500.0)
 
 
 DEFAULT_BODY_PARTS = (
@@ -633,6 +636,7 @@ DEFAULT_BODY_PARTS = (
         contact_damping_ns_per_m=100.0,
         quasi_static_force_limit_n=140.0,
         transient_force_limit_n=280.0,
+        effective_mass_kg=0.6,
     ),
     BodyPartConfig(
         name="forearm",
@@ -644,6 +648,7 @@ DEFAULT_BODY_PARTS = (
         contact_damping_ns_per_m=100.0,
         quasi_static_force_limit_n=160.0,
         transient_force_limit_n=320.0,
+        effective_mass_kg=2.0,
     ),
     BodyPartConfig(
         name="upper_arm",
@@ -655,6 +660,7 @@ DEFAULT_BODY_PARTS = (
         contact_damping_ns_per_m=100.0,
         quasi_static_force_limit_n=150.0,
         transient_force_limit_n=300.0,
+        effective_mass_kg=3.0,
     ),
     BodyPartConfig(
         name="head",
@@ -666,6 +672,7 @@ DEFAULT_BODY_PARTS = (
         contact_damping_ns_per_m=200.0,
         quasi_static_force_limit_n=130.0,
         transient_force_limit_n=130.0,
+        effective_mass_kg=4.4,
     ),
     BodyPartConfig(
         name="torso",
@@ -676,6 +683,7 @@ DEFAULT_BODY_PARTS = (
         contact_damping_ns_per_m=150.0,
         quasi_static_force_limit_n=140.0,
         transient_force_limit_n=280.0,
+        effective_mass_kg=40.0,
     ),
 )
 
@@ -750,6 +758,31 @@ class WithdrawalConfig(Settings):
     pause_s: float = Field(1.0, ge=0.0, le=60.0)
 
 
+class DriveConfig(Settings):
+    """How people's body parts follow their scripts.
+
+    `kinematic`: posed at every physics substep, whatever they touch (an infinite mass and
+    strength: a part blocked against the arm holds its pose, however deep, for the reaction
+    time). `force_limited`: each part is a body of its region's `effective_mass_kg` (ISO/TS
+    15066), pulled onto its scripted pose by a constraint of at most `push_force_n` plus the
+    force that holds its weight and gives it `tracking_acceleration_m_per_s2`: it hits with
+    its own momentum and presses with at most that force; pushed harder, it gives way. Driven
+    parts collide with the arm and the fixed bodies (tables), not with each other or the floor.
+    The cameras see the scripted pose.
+    """
+
+    mode: Literal["kinematic", "force_limited"] = "kinematic"
+    push_force_n: float = Field(100.0, ge=0.0, le=1e5)
+    tracking_acceleration_m_per_s2: float = Field(10.0, ge=0.0, le=1e4)
+    # pybullet's error reduction of the constraints (`erp`), set for the whole world while
+    # people are driven: 0.8 tracks a 1.5 m/s script within 1 mm (0.2, pybullet's default: 15 mm)
+    constraint_erp: float = Field(0.8, gt=0.0, le=1.0)
+
+    def max_force_n(self, mass_kg: float, gravity_m_per_s2: float) -> float:
+        """The drive's force limit (N) for a part of mass_kg."""
+        return self.push_force_n + mass_kg * (gravity_m_per_s2 + self.tracking_acceleration_m_per_s2)
+
+
 class PeopleConfig(Settings):
     """Which scenario (people and their scripted motions) populates the workspace.
 
@@ -764,6 +797,7 @@ class PeopleConfig(Settings):
     body_parts: tuple[BodyPartConfig, ...] = DEFAULT_BODY_PARTS
     layout: BodyLayoutConfig = BodyLayoutConfig()
     withdrawal: WithdrawalConfig = WithdrawalConfig()
+    drive: DriveConfig = DriveConfig()
 
     @model_validator(mode="after")
     def _all_parts(self) -> PeopleConfig:

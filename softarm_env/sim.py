@@ -77,6 +77,11 @@ class _BulletClient(BulletClient):
 
 
 FLOOR_RGBA = (0.85, 0.85, 0.85, 1.0)
+# collision filter groups and masks (Bullet's defaults: 1 for moving bodies such as the arm's
+# links, 2 for static ones): driven bodies meet the arm's links and static bodies; the floor,
+# once driven bodies exist, meets the arm's links only
+DRIVEN_GROUP, DRIVEN_MASK = 4, 1 | 2
+FLOOR_GROUP, FLOOR_MASK = 8, 1
 INVISIBLE_RGBA = (1.0, 1.0, 1.0, 0.0)
 
 
@@ -92,7 +97,7 @@ class PhysicsClient:
         if self._client._client < 0:
             raise RuntimeError("pybullet could not start a physics client")
         c = self._client
-        self.physics_dt_s = physics_dt_s
+        self.physics_dt_s, self.gravity_m_per_s2 = physics_dt_s, gravity_m_per_s2
         c.setTimeStep(physics_dt_s)
         c.setGravity(0.0, 0.0, -gravity_m_per_s2)
         c.setPhysicsEngineParameter(numSolverIterations=solver_iterations, deterministicOverlappingPairs=1)
@@ -102,6 +107,8 @@ class PhysicsClient:
         self._set_motors = c.setJointMotorControlArray
         self._get_contacts = c.getContactPoints
         self._reset_base = c.resetBasePositionAndOrientation
+        self._change_constraint = c.changeConstraint
+        self._drives: dict[int, tuple[int, float]] = {}  # driven body -> (its constraint, its force limit N)
         # the static primitive bodies and their last poses, for renderers that draw them
         # without asking pybullet (sensors.analytic): body -> Primitive, body -> (position, quaternion)
         self._primitives: dict[int, Primitive] = {}
@@ -146,6 +153,62 @@ class PhysicsClient:
         lateral_friction: float,
     ) -> int:
         """A massless (static, kinematically posed) body of one primitive with a soft contact."""
+        return self._primitive_body(
+            primitive, position_m, rgba, contact_stiffness_n_per_m, contact_damping_ns_per_m, lateral_friction
+        )
+
+    def create_driven_body(
+        self,
+        primitive: Primitive,
+        position_m: Sequence[float],
+        rgba: Sequence[float],
+        contact_stiffness_n_per_m: float,
+        contact_damping_ns_per_m: float,
+        lateral_friction: float,
+        mass_kg: float,
+        max_force_n: float,
+    ) -> int:
+        """A body of one primitive and mass_kg with a soft contact, held at its pose by a fixed
+        constraint of at most max_force_n (N) that `drive_pose` moves. It collides with the arm's
+        moving links and with static bodies but the floor, not with other driven bodies."""
+        c = self.client
+        body = self._primitive_body(
+            primitive, position_m, rgba, contact_stiffness_n_per_m, contact_damping_ns_per_m, lateral_friction, mass_kg
+        )
+        c.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0)
+        c.setCollisionFilterGroupMask(body, -1, DRIVEN_GROUP, DRIVEN_MASK)
+        if not self._drives:  # the floor stops colliding with driven bodies (it keeps the arm's links)
+            c.setCollisionFilterGroupMask(self.floor_id, -1, FLOOR_GROUP, FLOOR_MASK)
+        constraint = c.createConstraint(body, -1, -1, -1, pb.JOINT_FIXED, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], list(position_m))
+        c.changeConstraint(constraint, list(position_m), [0.0, 0.0, 0.0, 1.0], maxForce=max_force_n)
+        self._drives[body] = (constraint, max_force_n)
+        return body
+
+    def set_constraint_erp(self, erp: float) -> None:
+        """pybullet's error reduction of (non-contact) constraints, for the whole world."""
+        self.client.setPhysicsEngineParameter(erp=erp)
+
+    def drive_pose(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:
+        """Move a driven body's target pose (it follows under its force limit); recorded as
+        its pose for the primitive scene."""
+        position_m, quaternion_xyzw = list(position_m), list(quaternion_xyzw)
+        if self._poses.get(body) == (position_m, quaternion_xyzw):
+            return
+        constraint, max_force_n = self._drives[body]
+        self._change_constraint(constraint, position_m, quaternion_xyzw, maxForce=max_force_n)
+        self._poses[body] = (position_m, quaternion_xyzw)
+        self._scene_version += 1
+
+    def _primitive_body(
+        self,
+        primitive: Primitive,
+        position_m: Sequence[float],
+        rgba: Sequence[float],
+        contact_stiffness_n_per_m: float,
+        contact_damping_ns_per_m: float,
+        lateral_friction: float,
+        mass_kg: float = 0.0,
+    ) -> int:
         c = self.client
         if primitive.shape == "capsule":
             col = c.createCollisionShape(pb.GEOM_CAPSULE, radius=primitive.radius_m, height=primitive.length_m)
@@ -160,7 +223,7 @@ class PhysicsClient:
             vis = c.createVisualShape(pb.GEOM_BOX, halfExtents=list(primitive.half_extents_m), rgbaColor=list(rgba))
         else:
             raise ValueError(f"primitive shape {primitive.shape!r} is not capsule, sphere or box")
-        body = c.createMultiBody(0.0, col, vis, basePosition=list(position_m))
+        body = c.createMultiBody(mass_kg, col, vis, basePosition=list(position_m))
         self._primitives[body] = primitive
         self._poses[body] = (list(position_m), [0.0, 0.0, 0.0, 1.0])
         self._scene_version += 1
@@ -284,10 +347,16 @@ class PhysicsClient:
         if self._poses.get(body) == (position_m, quaternion_xyzw):
             return
         self._reset_base(body, position_m, quaternion_xyzw)
+        if body in self._drives:  # a driven body: at rest there, its target with it
+            constraint, max_force_n = self._drives[body]
+            self.client.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+            self._change_constraint(constraint, position_m, quaternion_xyzw, maxForce=max_force_n)
         self._poses[body] = (position_m, quaternion_xyzw)
         self._scene_version += 1
 
     def remove_body(self, body: int) -> None:
+        if body in self._drives:
+            self.client.removeConstraint(self._drives.pop(body)[0])
         self.client.removeBody(body)
         self._primitives.pop(body, None)
         self._poses.pop(body, None)
@@ -304,6 +373,7 @@ class PhysicsClient:
         live = {c.getBodyUniqueId(i) for i in range(n)}
         for body in [b for b in self._primitives if b not in live]:
             del self._primitives[body], self._poses[body]
+            self._drives.pop(body, None)
             self._scene_version += 1
 
     def primitive_scene(self) -> PrimitiveScene:
@@ -343,7 +413,12 @@ class PhysicsClient:
 
     def set_time_step(self, dt_s: float) -> None:
         """The physics step (s) of the following steps."""
-        self.client.setTimeStep(dt_s)
+        c = self.client
+        c.setTimeStep(dt_s)
+        # pybullet turns a constraint's maxForce into an impulse with the step of the moment it
+        # is set: set again, or a drive would push with its force times the step ratio
+        for constraint, max_force_n in self._drives.values():
+            c.changeConstraint(constraint, maxForce=max_force_n)
 
     # ------------------------------------------------------------------ rendering
     def view_matrix(self, eye_m: Sequence[float], target_m: Sequence[float], up: Sequence[float]) -> tuple:

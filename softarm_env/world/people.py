@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..config import BodyLayoutConfig, BodyPartConfig, WithdrawalConfig
+from ..config import BodyLayoutConfig, BodyPartConfig, DriveConfig, WithdrawalConfig
 from ..sim import PhysicsClient, Primitive
 from .generator import ScenarioGenerator
 from .motions import MotionScript, PersonConfig, ScenarioConfig
@@ -91,7 +91,7 @@ class People:
         from .generator import load_scenario  # the generator imports this module
 
         source = load_scenario(cfg.scenario, cfg.scenarios_file, cfg.random)
-        return cls(sim, source, cfg.body_parts, cfg.layout, lateral_friction, cfg.withdrawal, arm_sphere)
+        return cls(sim, source, cfg.body_parts, cfg.layout, lateral_friction, cfg.withdrawal, arm_sphere, cfg.drive)
 
     def __init__(
         self,
@@ -102,10 +102,15 @@ class People:
         lateral_friction: float,
         withdrawal: WithdrawalConfig = WithdrawalConfig(),
         arm_sphere: tuple[np.ndarray, float] | None = None,
+        drive: DriveConfig = DriveConfig(),
     ) -> None:
         """arm_sphere: (centre (3,) m, radius m) holding everything of the arm that moves or
-        can be touched; None poses every part at every substep."""
+        can be touched; None poses every part at every substep. drive: kinematic parts, or
+        bodies of their effective mass pulled onto their poses (`DriveConfig`)."""
         self.sim = sim
+        self.driven = drive.mode == "force_limited"
+        if self.driven:
+            sim.set_constraint_erp(drive.constraint_erp)
         self.withdrawal = withdrawal
         self.arm_sphere = arm_sphere
         self.generator = source if isinstance(source, ScenarioGenerator) else None
@@ -119,14 +124,13 @@ class People:
         for i, person in enumerate(template.people):
             for name in person.parts:
                 part = self.part_cfg[name]
-                body = sim.create_static_body(
-                    part_primitive(part),
-                    PARKED_M,
-                    SKIN_RGBA,
-                    part.contact_stiffness_n_per_m,
-                    part.contact_damping_ns_per_m,
-                    lateral_friction,
-                )
+                shape = (part_primitive(part), PARKED_M, SKIN_RGBA)
+                contact = (part.contact_stiffness_n_per_m, part.contact_damping_ns_per_m, lateral_friction)
+                if self.driven:
+                    mass = part.effective_mass_kg
+                    body = sim.create_driven_body(*shape, *contact, mass, drive.max_force_n(mass, sim.gravity_m_per_s2))
+                else:
+                    body = sim.create_static_body(*shape, *contact)
                 self._bodies[(i, name)] = PartBody(body, part, i)
         for fixed in template.fixed_bodies:
             box = Primitive("box", half_extents_m=tuple(fixed.half_extents_m))
@@ -147,6 +151,7 @@ class People:
         self.withdrawals = 0  # withdrawals started since reset
         self.moving = False
         self._plan: list[list[tuple[list[float], list[float]]]] = []
+        self._near: list[bool] = []  # per part: within reach of the arm at some planned time
 
     def _set_parts(self, parts: list[PartBody]) -> None:
         """The parts in use, in scenario order, and their extents (P,) in m."""
@@ -242,7 +247,7 @@ class People:
         stays out of the arm's reach (`arm_sphere`, plus NEAR_MARGIN_M) at all T times cannot
         touch the arm in between: it is posed only at the last time (what the cameras see)."""
         if not self.parts:
-            self._plan = [[] for _ in times_s]
+            self._plan, self._near = [[] for _ in times_s], []
             return
         poses = [
             self._person_poses(person, script.positions(clock.times(times_s)))
@@ -261,6 +266,7 @@ class People:
             near = (np.linalg.norm(pos - centre, axis=2) - self._extent_m < radius + NEAR_MARGIN_M).any(axis=0).tolist()
         # per time step, per part: (position list, quaternion list), or None: not posed then
         pos_list, quat_list = pos.tolist(), quat.tolist()
+        self._near = near
         if all(near):
             self._plan = [list(zip(pk, qk)) for pk, qk in zip(pos_list, quat_list)]
             return
@@ -270,8 +276,16 @@ class People:
         ]
 
     def apply(self, k: int) -> None:
-        """Move the parts to their planned pose k (those planned at k)."""
+        """Move the parts to their planned pose k (those planned at k). Driven parts are pulled
+        there; one planned only at the last substep (out of the arm's reach) is put there."""
         set_pose = self.sim.set_base_pose
+        if self.driven:
+            last = k == len(self._plan) - 1
+            drive = self.sim.drive_pose
+            for part, pose, near in zip(self.parts, self._plan[k], self._near):
+                if pose is not None:
+                    (drive if near or not last else set_pose)(part.body_id, *pose)
+            return
         for part, pose in zip(self.parts, self._plan[k]):
             if pose is not None:
                 set_pose(part.body_id, *pose)
@@ -300,6 +314,8 @@ class People:
         return pos[:, index], quat[:, index]
 
     def update(self, t_s: float) -> None:
-        """Pose every part for time t_s."""
+        """Put every part at its pose for time t_s (driven parts at rest there)."""
         self.plan(np.array([t_s]))
-        self.apply(0)
+        for part, pose in zip(self.parts, self._plan[0]):
+            if pose is not None:
+                self.sim.set_base_pose(part.body_id, *pose)
