@@ -30,6 +30,7 @@ from softarm_env.robot import ArmBody
 from softarm_env.sim import PhysicsClient
 
 PEOPLE = {"people": {"scenario": "random_waypoints"}}
+DRIVEN = {"people": {"scenario": "random_waypoints", "drive": {"mode": "force_limited"}}}
 STAGE_ORDER = (  # "  of which": part of the stage above
     "people's poses for the substeps",
     "physics substeps (VSA torque, pybullet, contacts)",
@@ -133,14 +134,16 @@ def main() -> None:
     full, full_actions, stages = make_env(n, timed_stages=True, config=PEOPLE)
     # what any perception is added to: the arm's physics with a person posed at every substep
     bound, bound_actions, _ = make_env(n, config={**PEOPLE, "perception": {"enabled": False}})
+    driven, driven_actions, _ = make_env(n, config=DRIVEN)  # the people as driven bodies
     panda = panda_env(n)
     # in turns: a chunk of each per round
     chunk = n // args.rounds
-    full_s, bound_s, panda_s, ratios, bound_ratios = 0.0, 0.0, 0.0, [], []
+    full_s, bound_s, driven_s, panda_s, ratios, bound_ratios = 0.0, 0.0, 0.0, 0.0, [], []
     for r in range(args.rounds):
         part = slice(r * chunk, n if r == args.rounds - 1 else (r + 1) * chunk)
         t_full = timed_steps(full, full_actions[part])
         t_bound = timed_steps(bound, bound_actions[part])
+        driven_s += timed_steps(driven, driven_actions[part])
         full_s, bound_s = full_s + t_full, bound_s + t_bound
         if panda is not None:
             t_panda = timed_steps(panda[0], panda[1][part])
@@ -149,9 +152,11 @@ def main() -> None:
             bound_ratios.append(t_panda / t_bound)
     full.close()
     bound.close()
+    driven.close()
     full_rate, per_step = n / full_s, full_s / n
     rows.append(("no perception, a person moving", n / bound_s))
     rows.append(("everything on: 2 cameras, a person moving", full_rate))
+    rows.append(("everything on, the person driven (force_limited)", n / driven_s))
     print(f"{'configuration':<48} {'steps/s':>9} {'x floor':>8}")
     for name, rate in rows:
         print(f"{name:<48} {rate:>9.0f} {raw / rate:>8.2f}")
@@ -169,6 +174,7 @@ def main() -> None:
             f"no perception, a person moving / PandaReach-v3 = {n / bound_s / panda_rate:.2f} (the same turns; "
             f"per-turn {min(bound_ratios):.2f}-{max(bound_ratios):.2f}): what any perception is added to"
         )
+    print(f"everything on, the person driven / kinematic = {full_s / driven_s:.2f} (the same turns)")
     print(f"\nper-stage time, everything on ({per_step * 1e3:.3f} ms per step):")
     top = 0.0
     for name in STAGE_ORDER:
