@@ -344,8 +344,8 @@ class PhysicsClient:
         for the primitive scene). A body already at exactly this pose is left alone: a static
         body does not move by itself, so pybullet is not called and the scene stays as it was."""
         position_m, quaternion_xyzw = list(position_m), list(quaternion_xyzw)
-        if self._poses.get(body) == (position_m, quaternion_xyzw):
-            return
+        if body not in self._drives and self._poses.get(body) == (position_m, quaternion_xyzw):
+            return  # (a driven body may have been pushed off its recorded pose: always put)
         self._reset_base(body, position_m, quaternion_xyzw)
         if body in self._drives:  # a driven body: at rest there, its target with it
             constraint, max_force_n = self._drives[body]

@@ -76,3 +76,20 @@ def test_the_drive_force_limit_grows_with_the_parts_mass():
 
     drive = DriveConfig(push_force_n=50.0, tracking_acceleration_m_per_s2=5.0)
     assert drive.max_force_n(2.0, 9.81) == pytest.approx(50.0 + 2.0 * 14.81)
+
+
+def test_a_reset_puts_a_pushed_driven_part_back_on_its_pose(make_env):
+    """The arm held inside the static hand's reach pushes the parts off their poses; the next
+    reset puts them back at rest, so the episode does not depend on the one before."""
+    held = {"start_rad": [0.0, 0.3, 0.0], "target_rad": [0.0, 0.3, 0.0], "terminate_on_success": False}
+    env = make_env(config={"task": held, "people": {"scenario": "static_hand", "drive": {"mode": "force_limited"}}})
+    env.reset(seed=0)
+    for _ in range(20):
+        env.step(np.zeros(6, np.float32))
+    actual, planned = _actual_and_planned(env)
+    assert np.abs(actual - planned).max() > 0.02  # pushed off
+    env.reset(seed=0)
+    actual, planned = _actual_and_planned(env)
+    np.testing.assert_allclose(actual, planned, atol=1e-9)
+    velocity = [env.unwrapped.sim.client.getBaseVelocity(b)[0] for b in env.unwrapped.people.body_ids]
+    np.testing.assert_allclose(velocity, 0.0, atol=1e-12)
