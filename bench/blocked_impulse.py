@@ -32,7 +32,8 @@ PHASES = ("no_reaction", "blocked", "retreating")
 
 
 def phase_of(clocks) -> str:
-    """The phase of a control step from the people's motion clocks at its start."""
+    """The phase of a control step from the people's motion clocks at its start (every
+    person's: the scenarios have one person each; a table's contact goes to that person's)."""
     if any(c.rate == 0.0 and c.schedule and c.schedule[0][1] == -1.0 for c in clocks):
         return "blocked"
     if any(c.rate == -1.0 for c in clocks):

@@ -764,18 +764,21 @@ class DriveConfig(Settings):
     `kinematic`: posed at every physics substep, whatever they touch (an infinite mass and
     strength: a part blocked against the arm holds its pose, however deep, for the reaction
     time). `force_limited`: each part is a body of its region's `effective_mass_kg` (ISO/TS
-    15066), pulled onto its scripted pose by a constraint of at most `push_force_n` plus the
-    force that holds its weight and gives it `tracking_acceleration_m_per_s2`: it hits with
-    its own momentum and presses with at most that force; pushed harder, it gives way. Driven
-    parts collide with the arm and the fixed bodies (tables), not with each other or the floor.
-    The cameras see the scripted pose.
+    15066), pulled onto its scripted pose by pybullet's fixed constraint with `max_force_n`:
+    `push_force_n` plus the force that holds its weight and gives it
+    `tracking_acceleration_m_per_s2`. It hits with its own momentum and, pushed harder than
+    that, gives way. pybullet limits each of the constraint's rows, so the limit holds per
+    world axis: along a diagonal a part can press up to sqrt(3) times it. Driven parts collide
+    with the arm and the fixed bodies (tables), not with each other or the floor. The analytic
+    renderer (the default) draws the scripted pose, pybullet's TinyRenderer the body's.
     """
 
     mode: Literal["kinematic", "force_limited"] = "kinematic"
     push_force_n: float = Field(100.0, ge=0.0, le=1e5)
     tracking_acceleration_m_per_s2: float = Field(10.0, ge=0.0, le=1e4)
     # pybullet's error reduction of the constraints (`erp`), set for the whole world while
-    # people are driven: 0.8 tracks a 1.5 m/s script within 1 mm (0.2, pybullet's default: 15 mm)
+    # people are driven (the arm's joint limits too): 0.8 tracks a 1.5 m/s script within 1 mm
+    # once moving (0.2, pybullet's default: 15 mm); a constraint's own erp has no effect here
     constraint_erp: float = Field(0.8, gt=0.0, le=1.0)
 
     def max_force_n(self, mass_kg: float, gravity_m_per_s2: float) -> float:

@@ -49,26 +49,42 @@ def test_a_driven_person_at_rest_stays_put(make_env):
     np.testing.assert_allclose(end, planned, atol=1e-3)
 
 
-def _pressed_episode(make_env, mode: str) -> tuple[np.ndarray, object]:
+def _pressed_episode(make_env, mode: str) -> tuple[np.ndarray, dict[int, list[float]], object]:
+    """The episode's peak contact force (N) per control step, and per person's part."""
     env = make_env(config={"task": {"time_limit_s": 8.0}, "people": {"scenario": "random", "drive": {"mode": mode}}})
     env.reset(seed=PRESSED_SEED)
-    forces = []
+    base = env.unwrapped
+    forces, by_part = [], {p.body_id: [] for p in base.people.parts}
+    end_step = base.impact.end_step
+
+    def recorded_end_step():
+        for body, series in by_part.items():
+            series.append(base.impact.step_peak_by_body_n.get(body, 0.0))
+        return end_step()
+
+    base.impact.end_step = recorded_end_step
     while True:
         _, _, terminated, truncated, info = env.step(np.zeros(env.action_space.shape, np.float32))
         forces.append(info["peak_contact_force_n"])
         if terminated or truncated:
-            return np.array(forces), env.unwrapped
+            return np.array(forces), {b: np.array(f) for b, f in by_part.items()}, base
 
 
 def test_a_driven_hand_presses_with_at_most_its_drive_force(make_env):
-    kinematic, _ = _pressed_episode(make_env, "kinematic")
-    driven, base = _pressed_episode(make_env, "force_limited")
-    drive, gravity = base.config.people.drive, base.sim.gravity_m_per_s2
-    limit = sum(drive.max_force_n(p.part.effective_mass_kg, gravity) for p in base.people.parts)  # all parts pushing
+    kinematic, _, _ = _pressed_episode(make_env, "kinematic")
+    driven, by_part, base = _pressed_episode(make_env, "force_limited")
     steady = lambda f: float(np.median(f[f > 0.0][5:]))  # noqa: E731 (after the first steps of the hit)
     assert steady(kinematic) > 300.0  # the kinematic hand holds its pose inside the arm
-    assert steady(driven) <= 1.05 * limit, (steady(driven), limit)  # the driven one gives way beyond its strength
     assert steady(driven) < 0.75 * steady(kinematic)
+    drive, gravity = base.config.people.drive, base.sim.gravity_m_per_s2
+    pressing = 0
+    for part in base.people.parts:
+        f = by_part[part.body_id]
+        if (f > 0.0).sum() > 10:  # each part that presses for a while, against its own limit
+            pressing += 1
+            limit = drive.max_force_n(part.part.effective_mass_kg, gravity)
+            assert steady(f) <= np.sqrt(3.0) * limit, (part.part.name, steady(f), limit)  # per axis: up to sqrt(3)
+    assert pressing >= 1
 
 
 def test_the_drive_force_limit_grows_with_the_parts_mass():

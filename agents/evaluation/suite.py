@@ -146,7 +146,10 @@ def _parse(key: str, value: str | None):
         if value not in ("True", "False"):
             raise ValueError(f"{key} = {value!r} is not True or False")
         return value == "True"
-    return kind(value)
+    try:
+        return kind(value)
+    except ValueError:
+        raise ValueError(f"{key} = {value!r} is not a{'n integer' if kind is int else ' number'}") from None
 
 
 def plot(results: dict[str, list[dict]], out: Path) -> None:

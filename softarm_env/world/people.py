@@ -22,6 +22,7 @@ from .pose_kernels import PART_ORDER, person_part_poses, quat_z_to_rows
 SKIN_RGBA = (0.95, 0.75, 0.6, 1.0)
 TABLE_RGBA = (0.5, 0.35, 0.2, 1.0)
 PARKED_M = (0.0, 0.0, -10.0)  # where parts wait before their first pose (below the floor)
+PARKED_DRIVEN_M = (10.0, 0.0, -10.0)  # driven parts wait away from the parked tables (they would touch)
 
 
 def quat_z_to(direction: np.ndarray) -> np.ndarray:
@@ -109,6 +110,7 @@ class People:
         bodies of their effective mass pulled onto their poses (`DriveConfig`)."""
         self.sim = sim
         self.driven = drive.mode == "force_limited"
+        self._parked_m = PARKED_DRIVEN_M if self.driven else PARKED_M
         if self.driven:
             sim.set_constraint_erp(drive.constraint_erp)
         self.withdrawal = withdrawal
@@ -124,7 +126,7 @@ class People:
         for i, person in enumerate(template.people):
             for name in person.parts:
                 part = self.part_cfg[name]
-                shape = (part_primitive(part), PARKED_M, SKIN_RGBA)
+                shape = (part_primitive(part), self._parked_m, SKIN_RGBA)
                 contact = (part.contact_stiffness_n_per_m, part.contact_damping_ns_per_m, lateral_friction)
                 if self.driven:
                     mass = part.effective_mass_kg
@@ -151,7 +153,6 @@ class People:
         self.withdrawals = 0  # withdrawals started since reset
         self.moving = False
         self._plan: list[list[tuple[list[float], list[float]]]] = []
-        self._near: list[bool] = []  # per part: within reach of the arm at some planned time
 
     def _set_parts(self, parts: list[PartBody]) -> None:
         """The parts in use, in scenario order, and their extents (P,) in m."""
@@ -170,7 +171,7 @@ class People:
         in_use = {p.body_id for p in self.parts}
         for part in self._bodies.values():
             if part.body_id not in in_use:
-                self.sim.set_base_pose(part.body_id, list(PARKED_M), [0.0, 0.0, 0.0, 1.0])
+                self.sim.set_base_pose(part.body_id, list(self._parked_m), [0.0, 0.0, 0.0, 1.0])
         for k, body in enumerate(self.fixed_body_ids):
             placed = scenario.fixed_bodies[k].position_m if k < len(scenario.fixed_bodies) else PARKED_M
             self.sim.set_base_pose(body, list(placed), [0.0, 0.0, 0.0, 1.0])
@@ -247,7 +248,7 @@ class People:
         stays out of the arm's reach (`arm_sphere`, plus NEAR_MARGIN_M) at all T times cannot
         touch the arm in between: it is posed only at the last time (what the cameras see)."""
         if not self.parts:
-            self._plan, self._near = [[] for _ in times_s], []
+            self._plan = [[] for _ in times_s]
             return
         poses = [
             self._person_poses(person, script.positions(clock.times(times_s)))
@@ -259,14 +260,13 @@ class People:
             pos = np.concatenate([p for p, _ in poses], axis=1)  # (T, P, 3)
             quat = np.concatenate([q for _, q in poses], axis=1)  # (T, P, 4)
         last = len(times_s) - 1
-        if self.arm_sphere is None:
+        if self.arm_sphere is None or self.driven:  # a driven part is pulled along at every substep
             near = [True] * len(self.parts)
         else:
             centre, radius = self.arm_sphere
             near = (np.linalg.norm(pos - centre, axis=2) - self._extent_m < radius + NEAR_MARGIN_M).any(axis=0).tolist()
         # per time step, per part: (position list, quaternion list), or None: not posed then
         pos_list, quat_list = pos.tolist(), quat.tolist()
-        self._near = near
         if all(near):
             self._plan = [list(zip(pk, qk)) for pk, qk in zip(pos_list, quat_list)]
             return
@@ -276,19 +276,12 @@ class People:
         ]
 
     def apply(self, k: int) -> None:
-        """Move the parts to their planned pose k (those planned at k). Driven parts are pulled
-        there; one planned only at the last substep (out of the arm's reach) is put there."""
-        set_pose = self.sim.set_base_pose
-        if self.driven:
-            last = k == len(self._plan) - 1
-            drive = self.sim.drive_pose
-            for part, pose, near in zip(self.parts, self._plan[k], self._near):
-                if pose is not None:
-                    (drive if near or not last else set_pose)(part.body_id, *pose)
-            return
+        """Move the parts to their planned pose k (those planned at k); driven parts are pulled
+        there (all of them, at every substep: a part entering the arm's reach comes at its speed)."""
+        move = self.sim.drive_pose if self.driven else self.sim.set_base_pose
         for part, pose in zip(self.parts, self._plan[k]):
             if pose is not None:
-                set_pose(part.body_id, *pose)
+                move(part.body_id, *pose)
 
     def _person_poses(self, person: PersonConfig, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Positions (T, p, 3) and quaternions (T, p, 4) of the person's p parts, in
