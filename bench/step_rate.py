@@ -134,7 +134,8 @@ def main() -> None:
     full, full_actions, stages = make_env(n, timed_stages=True, config=PEOPLE)
     # what any perception is added to: the arm's physics with a person posed at every substep
     bound, bound_actions, _ = make_env(n, config={**PEOPLE, "perception": {"enabled": False}})
-    driven, driven_actions, _ = make_env(n, config=DRIVEN)  # the people as driven bodies
+    # the people as driven bodies, its stages timed too (the same wrappers' cost as `full`)
+    driven, driven_actions, _ = make_env(n, timed_stages=True, config=DRIVEN)
     panda = panda_env(n)
     # in turns: a chunk of each per round
     chunk = n // args.rounds
