@@ -194,8 +194,14 @@ class PhysicsClient:
         position_m, quaternion_xyzw = list(position_m), list(quaternion_xyzw)
         if self._poses.get(body) == (position_m, quaternion_xyzw):
             return
+        self._drive_to(body, position_m, quaternion_xyzw)
+        self._record_pose(body, position_m, quaternion_xyzw)
+
+    def _drive_to(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:
         constraint, max_force_n = self._drives[body]
         self._change_constraint(constraint, position_m, quaternion_xyzw, maxForce=max_force_n)
+
+    def _record_pose(self, body: int, position_m: list[float], quaternion_xyzw: list[float]) -> None:
         self._poses[body] = (position_m, quaternion_xyzw)
         self._scene_version += 1
 
@@ -225,8 +231,7 @@ class PhysicsClient:
             raise ValueError(f"primitive shape {primitive.shape!r} is not capsule, sphere or box")
         body = c.createMultiBody(mass_kg, col, vis, basePosition=list(position_m))
         self._primitives[body] = primitive
-        self._poses[body] = (list(position_m), [0.0, 0.0, 0.0, 1.0])
-        self._scene_version += 1
+        self._record_pose(body, list(position_m), [0.0, 0.0, 0.0, 1.0])
         c.changeDynamics(
             body,
             -1,
@@ -344,15 +349,14 @@ class PhysicsClient:
         for the primitive scene). A body already at exactly this pose is left alone: a static
         body does not move by itself, so pybullet is not called and the scene stays as it was."""
         position_m, quaternion_xyzw = list(position_m), list(quaternion_xyzw)
-        if body not in self._drives and self._poses.get(body) == (position_m, quaternion_xyzw):
-            return  # (a driven body may have been pushed off its recorded pose: always put)
+        driven = body in self._drives  # may have been pushed off its recorded pose: always put
+        if not driven and self._poses.get(body) == (position_m, quaternion_xyzw):
+            return
         self._reset_base(body, position_m, quaternion_xyzw)
-        if body in self._drives:  # a driven body: at rest there, its target with it
-            constraint, max_force_n = self._drives[body]
+        if driven:  # at rest there, its target with it
             self.client.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
-            self._change_constraint(constraint, position_m, quaternion_xyzw, maxForce=max_force_n)
-        self._poses[body] = (position_m, quaternion_xyzw)
-        self._scene_version += 1
+            self._drive_to(body, position_m, quaternion_xyzw)
+        self._record_pose(body, position_m, quaternion_xyzw)
 
     def remove_body(self, body: int) -> None:
         if body in self._drives:
