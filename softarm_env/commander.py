@@ -17,6 +17,7 @@ import numpy as np
 from .action import ActionCodec, joint_position_target
 from .control import BaselineController, Command
 from .control.reflex import ContactReflex
+from .names import JOINT_INTERFACES
 from .progress import ContactLatch
 
 
@@ -39,7 +40,7 @@ class StepCommander:
         self.lower_rad, self.upper_rad = np.asarray(lower_rad, float), np.asarray(upper_rad, float)
         self.latch, self.reflex, self.reflex_after_latch = latch, reflex, reflex_after_latch
         self.delta_max_rad, self.offset_max_rad = float(joint_delta_max_rad), float(joint_offset_max_rad)
-        self.joint = codec.interface in ("joint_position", "joint_delta")
+        self.joint = codec.interface in JOINT_INTERFACES
         self.reset(np.zeros(3))
 
     def reset(self, q: np.ndarray) -> None:

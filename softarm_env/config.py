@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from .names import (
     BODY_PART_NAMES,
     N_JOINTS,
+    JOINT_INTERFACES,
     SHARED_GAIN_INTERFACES,
     ActionInterface,
     ActionMode,
@@ -472,6 +473,9 @@ class ObservationConfig(Settings):
     seen_person_distance_max_m: float = Field(0.0, ge=0.0, le=100.0)
     # True: a slot of 3 more entries, last: target minus joint angles (rad) per joint
     target_error: bool = False
+    # True (a joint interface only): a slot of 3 more entries, last: the task's target minus the
+    # target the arm's PD tracks (rad): what the joint_delta increments have still to add
+    tracked_target_error: bool = False
     # info of a step: "full" (every key) or "minimal" (what training, the suite and the cost
     # convention read: impact and cost, percept, reward terms, success, distance, episode
     # ends; no command or actuator arrays: softarm_env.step_info.command_info)
@@ -851,6 +855,11 @@ class EnvConfig(Settings):
             raise ValueError(
                 f"controller.observer_gain_per_s = {self.controller.observer_gain_per_s} times sim.control_dt_s = "
                 f"{self.sim.control_dt_s} is {gain_step:g}; the observer, updated once per control step, needs it below 1"
+            )
+        if self.observation.tracked_target_error and self.controller.action_interface not in JOINT_INTERFACES:
+            raise ValueError(
+                f"observation.tracked_target_error needs a joint interface {JOINT_INTERFACES}; "
+                f"controller.action_interface is {self.controller.action_interface!r} (no tracked target)"
             )
         p = self.perception
         if p.enabled:

@@ -24,6 +24,8 @@ ResidualTorque = Literal["additive", "cforce_gain"]
 ActionInterface = Literal["command", "shared_gain", "shared_gain_softening", "joint_position", "joint_delta"]
 # the interfaces whose first entry is one C-force gain for every joint (residual only)
 SHARED_GAIN_INTERFACES = ("shared_gain", "shared_gain_softening")
+# the interfaces whose action sets the target the arm's PD tracks
+JOINT_INTERFACES = ("joint_position", "joint_delta")
 CForceVariant = Literal["none", "static", "md", "pd", "cog"]
 StiffnessPolicy = Literal["max", "min", "v_vst", "cf_vst", "combined"]
 # Named stiffness set-ups of the paper's Table I (plus the combined law): see control.stiffness.PRESETS

@@ -37,7 +37,7 @@ class Readings:
     time_since_progress_s: float = 0.0
     # observation.seen_person_distance: distance (m) from the arm to the seen people's surfaces
     seen_person_distance_m: float = np.inf
-    # action_interface "joint_delta": the target (3,) rad the arm's PD tracks
+    # a joint action_interface: the target (3,) rad the arm's PD tracks
     joint_target_rad: np.ndarray | None = None
 
 
@@ -194,12 +194,24 @@ TARGET_ERROR_SLOT = Slot(
 )
 
 
+# appended last with observation.tracked_target_error (a joint interface): what the increments
+# have still to add, given directly (otherwise a sum of three slots: error, q, tracked target)
+TRACKED_TARGET_ERROR_SLOT = Slot(
+    "tracked_target_error_rad",
+    N_JOINTS,
+    "the task's target minus the target the arm's PD tracks, rad",
+    lambda c: (c.lower_limit_rad - c.upper_limit_rad, c.upper_limit_rad - c.lower_limit_rad),
+    lambda r: r.target_rad - r.joint_target_rad,
+)
+
+
 def slots_for(cfg: EnvConfig) -> tuple[Slot, ...]:
     """The observation's slots under this config."""
     slots = SLOTS + PROGRESS_SLOTS if cfg.observation.progress_memory else SLOTS
     slots = slots + (SEEN_PERSON_SLOT,) if cfg.observation.seen_person_distance else slots
     slots = slots + (JOINT_TARGET_SLOT,) if cfg.controller.action_interface == "joint_delta" else slots
-    return slots + (TARGET_ERROR_SLOT,) if cfg.observation.target_error else slots
+    slots = slots + (TARGET_ERROR_SLOT,) if cfg.observation.target_error else slots
+    return slots + (TRACKED_TARGET_ERROR_SLOT,) if cfg.observation.tracked_target_error else slots
 
 
 def obs_slices(slots: tuple[Slot, ...] = SLOTS) -> dict[str, slice]:
