@@ -350,4 +350,5 @@ observation:
   seen_person_distance: false
   seen_person_distance_max_m: 0.0
   target_error: false
+  tracked_target_error: false
   info_level: full

@@ -27,8 +27,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from .names import (
     BODY_PART_NAMES,
-    N_JOINTS,
     JOINT_INTERFACES,
+    N_JOINTS,
     SHARED_GAIN_INTERFACES,
     ActionInterface,
     ActionMode,

@@ -259,6 +259,21 @@ def test_the_target_error_slot_is_target_minus_joint_angles_and_comes_last():
     assert without.observation_space.shape[0] == env.observation_space.shape[0] - 3
 
 
+def test_the_tracked_target_error_slot_is_what_the_increments_still_have_to_add():
+    env = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"tracked_target_error": True}})
+    obs, _ = env.reset(seed=3)
+    u = env.unwrapped
+    assert u.obs_slices["tracked_target_error_rad"] == slice(obs.shape[0] - 3, obs.shape[0])
+    for action in ([1.0, 0.0, -1.0], [0.5, -0.5, 1.0], [0.0, 1.0, 0.0]):
+        tracked = u.commander.joint_target_rad(u.task.target_rad)
+        np.testing.assert_allclose(obs[-3:], u.task.target_rad - tracked, atol=1e-6)
+        obs, *_ = env.step(np.array(action, np.float32))
+    # the baseline policy (it reads the tracked target by name) still reaches
+    assert run_episode(BaselinePolicy(env), env, seed=2)["success"]
+    with pytest.raises(ConfigError, match="tracked_target_error needs a joint interface"):
+        load_config(None, {"observation": {"tracked_target_error": True}})
+
+
 @pytest.mark.parametrize("target_error", [True, False])
 def test_the_baseline_policy_reaches_in_the_reach_task_whatever_slots_follow(target_error):
     # it reads the tracked target by its slot's name, not by its place
