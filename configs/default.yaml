@@ -351,4 +351,5 @@ observation:
   seen_person_distance_max_m: 0.0
   target_error: false
   tracked_target_error: false
+  tracked_target_error_max_rad: 0.0
   info_level: full

@@ -476,6 +476,9 @@ class ObservationConfig(Settings):
     # True (a joint interface only): a slot of 3 more entries, last: the task's target minus the
     # target the arm's PD tracks (rad): what the joint_delta increments have still to add
     tracked_target_error: bool = False
+    # > 0: that slot is clipped to +-this (rad), so that after normalisation it resolves the last
+    # centimetres to the target (as seen_person_distance_max_m does near people); 0: no clip
+    tracked_target_error_max_rad: float = Field(0.0, ge=0.0, le=10.0)
     # info of a step: "full" (every key) or "minimal" (what training, the suite and the cost
     # convention read: impact and cost, percept, reward terms, success, distance, episode
     # ends; no command or actuator arrays: softarm_env.step_info.command_info)
@@ -487,6 +490,11 @@ class ObservationConfig(Settings):
             raise ValueError(
                 f"seen_person_distance_max_m {self.seen_person_distance_max_m} clips the seen-person slot; "
                 "set seen_person_distance: true"
+            )
+        if self.tracked_target_error_max_rad > 0 and not self.tracked_target_error:
+            raise ValueError(
+                f"tracked_target_error_max_rad {self.tracked_target_error_max_rad} clips the tracked-target "
+                "error slot; set tracked_target_error: true"
             )
         return self
 

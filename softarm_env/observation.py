@@ -199,10 +199,16 @@ TARGET_ERROR_SLOT = Slot(
 TRACKED_TARGET_ERROR_SLOT = Slot(
     "tracked_target_error_rad",
     N_JOINTS,
-    "the task's target minus the target the arm's PD tracks, rad",
-    lambda c: (c.lower_limit_rad - c.upper_limit_rad, c.upper_limit_rad - c.lower_limit_rad),
+    "the task's target minus the target the arm's PD tracks, rad "
+    "(clipped to +-observation.tracked_target_error_max_rad if > 0)",
+    lambda c: _symmetric(c.cfg.observation.tracked_target_error_max_rad or c.upper_limit_rad - c.lower_limit_rad),
     lambda r: r.target_rad - r.joint_target_rad,
 )
+
+
+def _symmetric(half_width: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+    width = np.broadcast_to(np.asarray(half_width, float), (N_JOINTS,))
+    return -width, width.copy()
 
 
 def slots_for(cfg: EnvConfig) -> tuple[Slot, ...]:

@@ -272,6 +272,16 @@ def test_the_tracked_target_error_slot_is_what_the_increments_still_have_to_add(
     assert run_episode(BaselinePolicy(env), env, seed=2)["success"]
     with pytest.raises(ConfigError, match="tracked_target_error needs a joint interface"):
         load_config(None, {"observation": {"tracked_target_error": True}})
+    with pytest.raises(ConfigError, match="set tracked_target_error: true"):
+        load_config(None, {"observation": {"tracked_target_error_max_rad": 0.1}})
+    clipped = gym.make(
+        "SoftArmHRCReach-v0", overrides={"observation": {"tracked_target_error": True, "tracked_target_error_max_rad": 0.1}}
+    )
+    obs, _ = clipped.reset(seed=3)
+    c = clipped.unwrapped
+    error = c.task.target_rad - c.commander.joint_target_rad(c.task.target_rad)
+    assert np.abs(error).max() > 0.1  # the episode starts far from its target
+    np.testing.assert_allclose(obs[-3:], np.clip(error, -0.1, 0.1), atol=1e-6)
 
 
 @pytest.mark.parametrize("target_error", [True, False])
