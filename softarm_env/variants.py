@@ -9,6 +9,10 @@ from typing import Any
 # where a learner meets the people: the progress slots and the seen-person distance (clipped
 # at 0.3 m so that centimetres near a person stay resolved after normalisation)
 _LEARNER_OBSERVATION = {"progress_memory": True, "seen_person_distance": True, "seen_person_distance_max_m": 0.3}
+# where a learner sets the PD's target by increments: the target error, and what the increments
+# still have to add (clipped at 0.1 rad so that the last centimetres stay resolved after
+# normalisation; without the slot and the clip PPO's Reach policies stopped 0.05-0.17 rad short)
+_JOINT_TARGET_OBSERVATION = {"target_error": True, "tracked_target_error": True, "tracked_target_error_max_rad": 0.1}
 
 VARIANTS: dict[str, dict[str, Any]] = {
     # the residual on the C-force / CF-VST baseline, torque and stiffness commands at 100 Hz
@@ -16,18 +20,18 @@ VARIANTS: dict[str, dict[str, Any]] = {
     # the sanity task: the same arm and reward, nobody present (the random distribution
     # draws only its "nobody" kind, so the suite's random episodes stay empty), no
     # perception; increments of the joint-position target the arm's PD tracks, a decision every
-    # 5 control steps, the target error as a slot
+    # 5 control steps, the target error and the tracked target's error as slots
     "SoftArmHRCReach-v0": {
         "people": {"scenario": "random", "random": {"kind_weights": [0.0, 0.0, 0.0, 0.0, 1.0]}},
         "perception": {"enabled": False},
         "controller": {"action_mode": "absolute", "action_interface": "joint_delta", "decision_steps": 5},
-        "observation": {"target_error": True},
+        "observation": dict(_JOINT_TARGET_OBSERVATION),
     },
     # people of the random distribution, absolute joint-position increments: no baseline under the action
     "SoftArmHRCAbsolute-v0": {
         "people": {"scenario": "random"},
         "controller": {"action_mode": "absolute", "action_interface": "joint_delta", "decision_steps": 5},
-        "observation": {**_LEARNER_OBSERVATION, "target_error": True},
+        "observation": {**_LEARNER_OBSERVATION, **_JOINT_TARGET_OBSERVATION},
     },
     # people of the random distribution, one C-force gain residual shared by the joints at 20 Hz
     "SoftArmHRCGain-v0": {

@@ -248,19 +248,20 @@ def test_joint_increments_move_the_tracked_target_once_per_decision_within_the_l
 
 
 def test_the_target_error_slot_is_target_minus_joint_angles_and_comes_last():
-    env = gym.make("SoftArmHRCReach-v0")
+    only = {"target_error": True, "tracked_target_error": False, "tracked_target_error_max_rad": 0.0}
+    env = gym.make("SoftArmHRCReach-v0", overrides={"observation": only})
     obs, _ = env.reset(seed=3)
     u = env.unwrapped
     for _ in range(3):
         np.testing.assert_allclose(obs[-3:], u.task.target_rad - u.robot.q, atol=1e-6)
         np.testing.assert_allclose(obs[:3], u.robot.q, atol=1e-6)
         obs, *_ = env.step(np.array([0.5, -0.5, 1.0], np.float32))
-    without = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"target_error": False}})
+    without = gym.make("SoftArmHRCReach-v0", overrides={"observation": {**only, "target_error": False}})
     assert without.observation_space.shape[0] == env.observation_space.shape[0] - 3
 
 
 def test_the_tracked_target_error_slot_is_what_the_increments_still_have_to_add():
-    env = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"tracked_target_error": True}})
+    env = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"tracked_target_error_max_rad": 0.0}})
     obs, _ = env.reset(seed=3)
     u = env.unwrapped
     assert u.obs_slices["tracked_target_error_rad"] == slice(obs.shape[0] - 3, obs.shape[0])
@@ -274,9 +275,8 @@ def test_the_tracked_target_error_slot_is_what_the_increments_still_have_to_add(
         load_config(None, {"observation": {"tracked_target_error": True}})
     with pytest.raises(ConfigError, match="set tracked_target_error: true"):
         load_config(None, {"observation": {"tracked_target_error_max_rad": 0.1}})
-    clipped = gym.make(
-        "SoftArmHRCReach-v0", overrides={"observation": {"tracked_target_error": True, "tracked_target_error_max_rad": 0.1}}
-    )
+    clipped = gym.make("SoftArmHRCReach-v0")  # the preset clips it at 0.1 rad
+    assert clipped.unwrapped.config.observation.tracked_target_error_max_rad == 0.1
     obs, _ = clipped.reset(seed=3)
     c = clipped.unwrapped
     error = c.task.target_rad - c.commander.joint_target_rad(c.task.target_rad)
@@ -287,7 +287,9 @@ def test_the_tracked_target_error_slot_is_what_the_increments_still_have_to_add(
 @pytest.mark.parametrize("target_error", [True, False])
 def test_the_baseline_policy_reaches_in_the_reach_task_whatever_slots_follow(target_error):
     # it reads the tracked target by its slot's name, not by its place
-    env = gym.make("SoftArmHRCReach-v0", overrides={"observation": {"target_error": target_error}})
+    slots = {"target_error": target_error, "tracked_target_error": target_error}
+    slots["tracked_target_error_max_rad"] = 0.1 if target_error else 0.0
+    env = gym.make("SoftArmHRCReach-v0", overrides={"observation": slots})
     policy = BaselinePolicy(env)
     row = run_episode(policy, env, seed=2)
     assert row["success"], row

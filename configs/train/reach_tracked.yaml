@@ -6,4 +6,4 @@
 # Pilot of 2026-12-25, pre-registered in docs/benchmarks.md.
 base: reach.yaml
 env:
-  observation: {tracked_target_error: true}
+  observation: {tracked_target_error: true, tracked_target_error_max_rad: 0.0}  # the preset clips it now; pilot 1 did not
