@@ -352,4 +352,6 @@ observation:
   target_error: false
   tracked_target_error: false
   tracked_target_error_max_rad: 0.0
+  felt_torque: false
+  felt_torque_max_nm: 10.0
   info_level: full

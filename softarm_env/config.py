@@ -479,6 +479,11 @@ class ObservationConfig(Settings):
     # > 0: that slot is clipped to +-this (rad), so that after normalisation it resolves the last
     # centimetres to the target (as seen_person_distance_max_m does near people); 0: no clip
     tracked_target_error_max_rad: float = Field(0.0, ge=0.0, le=10.0)
+    # True: a slot of 3 more entries, last: the external joint torque the arm feels (N*m), from
+    # controller.external_torque (the momentum observer's estimate, or the simulator's contact
+    # forces), clipped to +-felt_torque_max_nm so that small contacts stay resolved
+    felt_torque: bool = False
+    felt_torque_max_nm: float = Field(10.0, gt=0.0, le=1e4)
     # info of a step: "full" (every key) or "minimal" (what training, the suite and the cost
     # convention read: impact and cost, percept, reward terms, success, distance, episode
     # ends; no command or actuator arrays: softarm_env.step_info.command_info)

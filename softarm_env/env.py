@@ -227,6 +227,7 @@ class SoftArmHRCEnv(gym.Env, EzPickle):
             robot.q, robot.qdot, robot.stiffness_fraction, self.task.target_rad, p.d_min_m, p.cartesian_distance_m,
             base.cforce_nm, self._base_action, seen_person_distance_m=p.seen_person_distance_m, **self.progress.readings(),
             joint_target_rad=self.commander.joint_target_rad(self.task.target_rad) if self.commander.joint else None,
+            felt_torque_nm=self.contact_sensing.torque_nm,
         )  # fmt: skip
         obs = self.obs_spec.assemble(readings)
         if not self.config.observation.include_depth_image:

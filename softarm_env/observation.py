@@ -39,6 +39,8 @@ class Readings:
     seen_person_distance_m: float = np.inf
     # a joint action_interface: the target (3,) rad the arm's PD tracks
     joint_target_rad: np.ndarray | None = None
+    # observation.felt_torque: the external joint torque (3,) N*m the arm's contact sensing felt
+    felt_torque_nm: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -211,13 +213,26 @@ def _symmetric(half_width: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
     return -width, width.copy()
 
 
+# appended last with observation.felt_torque: contact as the arm feels it (with the observer,
+# from its own signals), so that a policy can tell pressing on someone from being stuck
+FELT_TORQUE_SLOT = Slot(
+    "felt_torque_nm",
+    N_JOINTS,
+    "the external joint torque the arm feels (controller.external_torque: the momentum observer "
+    "or the simulator's contact forces), N*m, clipped to +-observation.felt_torque_max_nm",
+    lambda c: _symmetric(c.cfg.observation.felt_torque_max_nm),
+    lambda r: r.felt_torque_nm,
+)
+
+
 def slots_for(cfg: EnvConfig) -> tuple[Slot, ...]:
     """The observation's slots under this config."""
     slots = SLOTS + PROGRESS_SLOTS if cfg.observation.progress_memory else SLOTS
     slots = slots + (SEEN_PERSON_SLOT,) if cfg.observation.seen_person_distance else slots
     slots = slots + (JOINT_TARGET_SLOT,) if cfg.controller.action_interface == "joint_delta" else slots
     slots = slots + (TARGET_ERROR_SLOT,) if cfg.observation.target_error else slots
-    return slots + (TRACKED_TARGET_ERROR_SLOT,) if cfg.observation.tracked_target_error else slots
+    slots = slots + (TRACKED_TARGET_ERROR_SLOT,) if cfg.observation.tracked_target_error else slots
+    return slots + (FELT_TORQUE_SLOT,) if cfg.observation.felt_torque else slots
 
 
 def obs_slices(slots: tuple[Slot, ...] = SLOTS) -> dict[str, slice]:

@@ -70,3 +70,24 @@ def test_an_unknown_source_is_refused_by_name():
 def test_a_gain_too_high_for_the_control_step_is_refused():
     with pytest.raises(ConfigError, match="observer_gain_per_s = 150.0 times sim.control_dt_s"):
         load_config(None, {"controller": {"external_torque": "observer", "observer_gain_per_s": 150.0}})
+
+
+@pytest.mark.parametrize("source", ["observer", "contacts"])
+def test_the_felt_torque_slot_reads_what_the_arm_feels(source):
+    env = make("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], external_torque=source)
+    env = gym.make("SoftArmHRC-v0", config=env.unwrapped.config, overrides={"observation": {"felt_torque": True}})
+    obs, _ = env.reset(seed=0)
+    u = env.unwrapped
+    limit = u.config.observation.felt_torque_max_nm
+    assert u.obs_slices["felt_torque_nm"] == slice(obs.shape[0] - 3, obs.shape[0])
+    np.testing.assert_array_equal(obs[-3:], 0.0)
+    pressed = 0
+    for _ in range(150):
+        obs, _, _, _, info = env.step(np.zeros(6))
+        felt = u.contact_sensing.torque_nm
+        if source == "contacts":
+            expected = u.robot.body.external_torque_nm() if info["peak_contact_force_n"] > 0 else np.zeros(3)
+            np.testing.assert_allclose(felt, expected, atol=1e-9)
+        np.testing.assert_allclose(obs[-3:], np.clip(felt, -limit, limit), atol=1e-5)
+        pressed += np.abs(felt).max() > 1.0
+    assert pressed > 10  # the arm pressed on the hand for many steps

@@ -63,6 +63,9 @@ class ContactSensing:
             raise ValueError(f"external torque source {source!r} is not 'contacts' or 'observer'")
         self.robot, self.source, self.threshold_nm = robot, source, float(threshold_nm)
         self.observer = MomentumObserver(gain_per_s) if source == "observer" else None
+        # the last control step's external torque (3,) N*m as felt, below the threshold too
+        # (the observer's residual; the contact forces' torque, zero without contact)
+        self.torque_nm = np.zeros(N_JOINTS)
 
     @classmethod
     def from_config(cls, robot, controller) -> ContactSensing:
@@ -70,16 +73,20 @@ class ContactSensing:
         return cls(robot, controller.external_torque, controller.observer_gain_per_s, controller.observer_threshold_nm)
 
     def reset(self) -> None:
+        self.torque_nm = np.zeros(N_JOINTS)
         if self.observer is not None:
             self.observer.reset(self.robot.mass_matrix(), self.robot.qdot)
 
     def feel(self, touched: bool) -> tuple[bool, np.ndarray | None]:
         """After a control step; touched: whether the simulator had any arm contact in it."""
         if self.observer is None:
-            return touched, (self.robot.body.external_torque_nm() if touched else None)
+            torque = self.robot.body.external_torque_nm() if touched else None
+            self.torque_nm = np.zeros(N_JOINTS) if torque is None else torque.copy()
+            return touched, torque
         robot = self.robot
         r = self.observer.update(
             robot.mass_matrix(), robot.qdot, robot.bias_torque_nm(), robot.torque_impulse_nms, robot.control_dt_s
         )
+        self.torque_nm = r.copy()
         sensed = bool(np.any(np.abs(r) > self.threshold_nm))
         return sensed, (r.copy() if sensed else None)
