@@ -265,10 +265,14 @@ def test_the_tracked_target_error_slot_is_what_the_increments_still_have_to_add(
     obs, _ = env.reset(seed=3)
     u = env.unwrapped
     assert u.obs_slices["tracked_target_error_rad"] == slice(obs.shape[0] - 3, obs.shape[0])
+    tracked = u.robot.q.copy()  # the increments' sum starts at the start configuration
+    step = u.config.controller.joint_delta_max_rad
     for action in ([1.0, 0.0, -1.0], [0.5, -0.5, 1.0], [0.0, 1.0, 0.0]):
-        tracked = u.commander.joint_target_rad(u.task.target_rad)
         np.testing.assert_allclose(obs[-3:], u.task.target_rad - tracked, atol=1e-6)
+        np.testing.assert_allclose(obs[u.obs_slices["joint_target_rad"]], tracked, atol=1e-6)
+        np.testing.assert_allclose(obs[u.obs_slices["target_error_rad"]], u.task.target_rad - u.robot.q, atol=1e-6)
         obs, *_ = env.step(np.array(action, np.float32))
+        tracked = tracked + step * np.array(action)
     # the baseline policy (it reads the tracked target by name) still reaches
     assert run_episode(BaselinePolicy(env), env, seed=2)["success"]
     with pytest.raises(ConfigError, match="tracked_target_error needs a joint interface"):

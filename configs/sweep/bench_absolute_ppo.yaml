@@ -5,6 +5,9 @@
 # (200 of the random distribution, 3 of each named scenario). The pre-registered pilot (seed 0
 # through train.py, then agents.suite paired against the variant's baseline: docs/training.md)
 # comes first; seeds 1-2 only if it learns the task.
+# Its rows in docs/benchmarks.md ran on the variant's preset before the tracked-target error slot
+# (2026-12-25); to reproduce them add to `overrides`: env: {observation: {tracked_target_error: false,
+# tracked_target_error_max_rad: 0.0}} (or run at commit 33d74d0).
 name: bench_absolute_ppo
 train_config: configs/train/absolute.yaml
 seeds: [0, 1, 2]

@@ -4,6 +4,9 @@
 # 3 seeds, each trial one env on one core, then its selected model on the 221-episode held-out
 # suite. The pre-registered pilot (seed 0 through train.py, docs/training.md) comes first;
 # seeds 1-2 only if it learns the task.
+# Its rows in docs/benchmarks.md ran on the variant's preset before the tracked-target error slot
+# (2026-12-25); to reproduce them add to `overrides`: env: {observation: {tracked_target_error: false,
+# tracked_target_error_max_rad: 0.0}} (or run at commit 33d74d0).
 name: bench_absolute_tqc
 train_config: configs/train/absolute_tqc.yaml
 seeds: [0, 1, 2]

@@ -2,6 +2,9 @@
 # The benchmark's TQC row on SoftArmHRCReach-v0 from the reward alone
 # (configs/train/reach_tqc.yaml: 60k decisions = 300k control steps, the PPO row's budget), 3 seeds,
 # each trial one env on one core, then its selected model on 100 held-out episodes (nobody present).
+# Its rows in docs/benchmarks.md ran on the variant's preset before the tracked-target error slot
+# (2026-12-25); to reproduce them add to `overrides`: env: {observation: {tracked_target_error: false,
+# tracked_target_error_max_rad: 0.0}} (or run at commit 33d74d0).
 name: bench_reach_tqc
 train_config: configs/train/reach_tqc.yaml
 seeds: [0, 1, 2]
