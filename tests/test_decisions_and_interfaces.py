@@ -344,3 +344,16 @@ def test_every_variant_is_registered_as_a_preset_of_the_one_env(env_id):
 def test_an_unknown_variant_is_refused():
     with pytest.raises(ValueError, match="SoftArmHRCNope-v0"):
         preset("SoftArmHRCNope-v0")
+
+
+def test_the_tracked_target_error_slot_under_joint_position_targets():
+    # absolute joint_position: the PD tracks the action's target itself (no increments)
+    overrides = {"controller": {"action_interface": "joint_position"}, "observation": {"tracked_target_error_max_rad": 0.0}}
+    env = gym.make("SoftArmHRCReach-v0", overrides=overrides)
+    obs, _ = env.reset(seed=4)
+    u = env.unwrapped
+    lower, upper = u.robot.kinematics.lower_limit_rad, u.robot.kinematics.upper_limit_rad
+    for action in ([0.2, -0.4, 0.6], [-1.0, 1.0, 0.0]):
+        obs, *_ = env.step(np.array(action, np.float32))
+        target = lower + (np.array(action) + 1.0) / 2.0 * (upper - lower)
+        np.testing.assert_allclose(obs[-3:], u.task.target_rad - target, atol=1e-5)
