@@ -3,7 +3,8 @@
 # (configs/train/reach_sac_quiet.yaml: the SAC row's settings with sac.initial_log_std -1.5),
 # 300k control steps, 3 seeds, each trial one env on one core, then its selected model on 100
 # held-out episodes (nobody present).
-# Its rows in docs/benchmarks.md ran on the variant's preset before the tracked-target error slot
+# On the preset since 2026-12-25 its row is 1.00, 1.00, 1.00 (docs/benchmarks.md). Its first
+# rows there ran on the variant's preset before the tracked-target error slot
 # (2026-12-25); to reproduce them add to `overrides`: env: {observation: {tracked_target_error: false,
 # tracked_target_error_max_rad: 0.0}} (or run at commit 33d74d0).
 name: bench_reach_sac_quiet
