@@ -53,11 +53,16 @@ def test_train_evaluate_and_resume(tmp_path):
     assert plot_run(run).is_file()
     checkpoints = sorted((run / "checkpoints").glob("*.zip"), key=lambda p: int(p.stem.split("_")[1]))
     assert checkpoints
-    # resume from the checkpoint to a larger budget
-    resumed = train(tiny(total_timesteps=256), run, resume=checkpoints[-1])
+    # resume from the checkpoint to a larger budget, at the config's new learning rate and clipping
+    fine_tune = {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "learning_rate": 1e-5, "clip_range": 0.05}
+    resumed = train(tiny(total_timesteps=256, ppo=fine_tune), run, resume=checkpoints[-1])
     from stable_baselines3 import PPO
 
-    assert PPO.load(resumed).num_timesteps >= 256
+    model = PPO.load(resumed)
+    assert model.num_timesteps >= 256
+    assert model.learning_rate == 1e-5 and model.lr_schedule(0.5) == 1e-5 and model.clip_range(0.5) == 0.05
+    with pytest.raises(ValueError, match="policy kwargs"):  # another network cannot be resumed
+        train(tiny(total_timesteps=320, ppo={**fine_tune, "net_arch": [8]}), run, resume=resumed)
     rows = (run / "eval.csv").read_text().splitlines()
     assert sum(r.endswith("baseline") for r in rows) == 1  # the baseline is not evaluated again
     resumed_at = int(checkpoints[-1].stem.split("_")[1])

@@ -235,45 +235,76 @@ def learner_threads(cfg: TrainConfig) -> int | None:
     return None
 
 
-def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
-    """A new model of cfg.algo on `vec` logging to run_dir/tb, discounting by gamma per decision."""
-    cls = algorithm_class(cfg.algo)
-    common = {"seed": cfg.seed, "device": "cpu", "tensorboard_log": str(run_dir / "tb"), "verbose": 0, "gamma": gamma}
+def algorithm_settings(cfg: TrainConfig, gamma: float) -> dict:
+    """cfg.algo's constructor settings from its config section, discounting by gamma per
+    decision: the one place a new model and a resumed one take them from."""
     p = cfg.algo_params()
     if cfg.algo in ("ppo", "recurrent_ppo"):
-        return cls(
-            "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy",
-            vec,
-            n_steps=p.n_steps,
-            batch_size=p.batch_size,
-            n_epochs=p.n_epochs,
-            learning_rate=p.learning_rate,
-            gae_lambda=p.gae_lambda,
-            clip_range=p.clip_range,
-            target_kl=p.target_kl,
-            ent_coef=p.ent_coef,
-            use_sde=p.use_sde,
-            sde_sample_freq=p.sde_sample_freq,
-            policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
-            **common,
-        )
+        return {
+            "n_steps": p.n_steps,
+            "batch_size": p.batch_size,
+            "n_epochs": p.n_epochs,
+            "learning_rate": p.learning_rate,
+            "gae_lambda": p.gae_lambda,
+            "clip_range": p.clip_range,
+            "target_kl": p.target_kl,
+            "ent_coef": p.ent_coef,
+            "use_sde": p.use_sde,
+            "sde_sample_freq": p.sde_sample_freq,
+            "gamma": gamma,
+            "policy_kwargs": {"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
+        }
     policy_kwargs = {"net_arch": list(p.net_arch)}
     extra = {}
     if cfg.algo == "tqc":
         policy_kwargs |= {"n_quantiles": p.n_quantiles, "n_critics": p.n_critics}
         extra = {"top_quantiles_to_drop_per_net": p.top_quantiles_to_drop_per_net}
-    model = cls(
-        "MlpPolicy",
-        vec,
-        learning_rate=p.learning_rate,
-        buffer_size=p.buffer_size,
-        batch_size=p.batch_size,
-        learning_starts=p.learning_starts,
-        ent_coef=p.ent_coef,
-        policy_kwargs=policy_kwargs,
+    return {
+        "learning_rate": p.learning_rate,
+        "buffer_size": p.buffer_size,
+        "batch_size": p.batch_size,
+        "learning_starts": p.learning_starts,
+        "ent_coef": p.ent_coef,
+        "gamma": gamma,
+        "policy_kwargs": policy_kwargs,
         **extra,
-        **common,
-    )
+    }
+
+
+# what a resumed model keeps of its own, whatever the config says: the noise's form (PPO's gSDE),
+# the replay buffer's size and the entropy coefficient's learned state (SAC, TQC)
+KEPT_ON_RESUME = ("use_sde", "sde_sample_freq", "buffer_size", "ent_coef")
+
+
+def resume_settings(cfg: TrainConfig, gamma: float, model_path: str | os.PathLike) -> dict:
+    """The settings a resume of model_path takes from cfg (the learning rate, the update's size
+    and clipping, the discount, ...; not KEPT_ON_RESUME, PPO's ent_coef excepted): so a config
+    that lowers the learning rate for a fine-tune is what the fine-tune runs. Prints the ones
+    that differ from the model's. The network (policy_kwargs) must be the model's: SB3's load
+    refuses another, naming both."""
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    keep = KEPT_ON_RESUME if cfg.algo in OFF_POLICY else KEPT_ON_RESUME[:2]
+    settings = {k: v for k, v in algorithm_settings(cfg, gamma).items() if k not in keep}
+    saved, _, _ = load_from_zip_file(model_path, load_data=True, device="cpu")
+    for key, value in settings.items():
+        old = saved.get(key) if saved else None
+        old = old(1.0) if callable(old) else old  # a schedule at the start of training
+        numbers = isinstance(old, (int, float)) and isinstance(value, (int, float))
+        if key != "policy_kwargs" and (not np.isclose(old, value, rtol=1e-9, atol=0.0) if numbers else old != value):
+            print(f"resume: {key} {old!r} -> {value!r} (the config's)")
+    return settings
+
+
+def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
+    """A new model of cfg.algo on `vec` logging to run_dir/tb, discounting by gamma per decision."""
+    cls = algorithm_class(cfg.algo)
+    common = {"seed": cfg.seed, "device": "cpu", "tensorboard_log": str(run_dir / "tb"), "verbose": 0}
+    if cfg.algo in ("ppo", "recurrent_ppo"):
+        policy = "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy"
+        return cls(policy, vec, **algorithm_settings(cfg, gamma), **common)
+    model = cls("MlpPolicy", vec, **algorithm_settings(cfg, gamma), **common)
+    p = cfg.algo_params()
     if p.initial_log_std is not None:
         start_log_std(model.actor, p.initial_log_std)
     return model
@@ -350,7 +381,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
                 from stable_baselines3.common.vec_env import VecNormalize
 
                 vec = VecNormalize.load(str(resume_stats_path(resume)), vec.venv)
-            model = algorithm_class(cfg.algo).load(resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb"))
+            model = algorithm_class(cfg.algo).load(
+                resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb"), **resume_settings(cfg, gamma, resume)
+            )
             name = Path(resume).name  # a checkpoint's replay buffer: model_replay_buffer_<N>_steps.pkl beside it
             buffer = Path(resume).with_name(name.replace("model_", "model_replay_buffer_", 1)).with_suffix(".pkl")
             if cfg.algo in OFF_POLICY and buffer.is_file():
