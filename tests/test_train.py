@@ -265,6 +265,16 @@ def test_seed_curves_average_the_checks_every_run_reached(tmp_path):
         main(["curves", *map(str, runs), "--out", str(out)])
     with pytest.raises(SystemExit, match="no eval.csv"):
         main(["curves", str(tmp_path / "missing"), "--out", str(tmp_path / "other.png")])
+    # a run resumed into a new folder: its phases make one curve, the later check at a step winning
+    later = tmp_path / "s0_resumed"
+    later.mkdir()
+    zeros = ",".join(["0"] * (len(EVAL_COLUMNS) - 1 + len(PAIRED_COLUMNS)))
+    later_checks = [header, f"0,0.6,{zeros},1,baseline", f"100000,0.85,{zeros},1,", f"150000,0.97,{zeros},1,"]
+    (later / "eval.csv").write_text("\n".join(later_checks) + "\n")
+    steps, _, table = seed_table([[runs[0], later], runs[1]])
+    assert steps == [50_000, 100_000, 150_000]
+    np.testing.assert_allclose(table["success"], [[0.7, 0.85, 0.97], [0.7, 0.9, 0.95]])
+    assert main(["curves", f"{runs[0]}+{later}", str(runs[1]), "--out", str(tmp_path / "phases.png")]).is_file()
 
 
 def test_a_resume_finds_the_statistics_of_a_checkpoint_or_a_saved_model_or_refuses(tmp_path):

@@ -2,6 +2,7 @@
 train.py draws at a run's end) and one recipe's seeds, mean and band (`plot_seeds`).
 
     python -m agents.training curves RUN [RUN ...] --out PNG
+    python -m agents.training curves A1+A2 B1+B2 --out PNG   # runs resumed into new folders
 """
 
 from __future__ import annotations
@@ -54,33 +55,55 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
     return out
 
 
-def seed_table(run_dirs: list[Path]) -> tuple[list[int], dict[str, float], dict[str, np.ndarray]]:
-    """(steps every run has checked, the baseline's values, metric -> (runs, steps) array)
-    of the eval.csv files of runs of one recipe (success and impulse_ns)."""
-    if not run_dirs:
-        raise ValueError("plot_seeds needs at least one run folder")
-    runs = []
-    for run_dir in run_dirs:
+Run = Path | list[Path]  # a run folder, or the folders of one run's phases (resumed into new folders), in order
+
+
+def run_rows(run: Run) -> tuple[dict | None, dict[int, dict]]:
+    """(the baseline's row, control steps -> check row) of a run's eval.csv; of a run in phases,
+    their checks together (a later phase's check at the same step wins), the first phase's
+    baseline."""
+    base_row, by_step = None, {}
+    for run_dir in [run] if isinstance(run, (str, Path)) else run:
         path = Path(run_dir) / "eval.csv"
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no eval.csv (has the run made its first check?)")
-        runs.append(list(csv.DictReader(path.open())))
-    base_row = next((r for r in runs[0] if r["best"] == "baseline"), None)
-    if base_row is None:
-        raise ValueError(f"{Path(run_dirs[0]) / 'eval.csv'}: no baseline row (the run's first line of checks)")
-    by_step = [{control_steps(r): r for r in rows if r["best"] != "baseline"} for rows in runs]
+        rows = list(csv.DictReader(path.open()))
+        base_row = base_row or next((r for r in rows if r["best"] == "baseline"), None)
+        by_step |= {control_steps(r): r for r in rows if r["best"] != "baseline"}
+    return base_row, by_step
+
+
+def seed_table(runs: list[Run]) -> tuple[list[int], dict[str, float], dict[str, np.ndarray]]:
+    """(steps every run has checked, the baseline's values, metric -> (runs, steps) array)
+    of the eval.csv files of runs of one recipe (success and impulse_ns)."""
+    if not runs:
+        raise ValueError("plot_seeds needs at least one run folder")
+    read = [run_rows(run) for run in runs]
+    if read[0][0] is None:
+        raise ValueError(f"{runs[0]}: no baseline row in eval.csv (the run's first line of checks)")
+    base_row = read[0][0]
+    by_step = [b for _, b in read]
     steps = sorted(set.intersection(*(set(b) for b in by_step)))
     keys = ("success", "impulse_ns")
     table = {k: np.array([[float(b[s][k]) for s in steps] for b in by_step]).reshape(len(runs), len(steps)) for k in keys}
     return steps, {k: float(base_row[k]) for k in keys}, table
 
 
-def plot_seeds(run_dirs: list[Path], out: Path, title: str = "") -> Path:
+def parse_run(text: str) -> Run:
+    """A run argument: a folder, or its phases' folders joined by "+" (a folder whose own name
+    has a "+" is taken whole when it exists)."""
+    path = Path(text)
+    if "+" not in text or path.exists():
+        return path
+    return [Path(part) for part in text.split("+")]
+
+
+def plot_seeds(run_dirs: list[Run], out: Path, title: str = "") -> Path:
     """Learning curves of runs of one recipe with different seeds: per validation check, the
     mean over seeds of the success rate and of the mean impulse, a band from the lowest to
     the highest seed, and the baseline's value (the same validation episodes in every run)
     as a dashed line. Checks are matched by their step count; a step that not every run has
-    reached is left out."""
+    reached is left out. A run in phases (a list of folders) is one curve."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -115,7 +138,9 @@ def main(argv: list[str] | None = None) -> Path:
         prog="python -m agents.training", description="learning curves of one recipe's seeds (mean and band)"
     )
     parser.add_argument("command", choices=("curves",))
-    parser.add_argument("runs", nargs="+", type=Path, help="run folders (each with eval.csv)")
+    parser.add_argument(
+        "runs", nargs="+", type=parse_run, help='run folders (each with eval.csv); a run in phases as "PHASE1+PHASE2+..."'
+    )
     parser.add_argument("--out", type=Path, required=True, help="the PNG to write")
     parser.add_argument("--title", default="")
     parser.add_argument("--overwrite", action="store_true")
