@@ -61,8 +61,10 @@ def test_train_evaluate_and_resume(tmp_path):
     model = PPO.load(resumed)
     assert model.num_timesteps >= 256
     assert model.learning_rate == 1e-5 and model.lr_schedule(0.5) == 1e-5 and model.clip_range(0.5) == 0.05
-    with pytest.raises(ValueError, match="policy kwargs"):  # another network cannot be resumed
+    written = (run / "train.yaml").read_text()
+    with pytest.raises(ValueError, match="cannot change the network"):  # refused before anything is written
         train(tiny(total_timesteps=320, ppo={**fine_tune, "net_arch": [8]}), run, resume=resumed)
+    assert (run / "train.yaml").read_text() == written
     rows = (run / "eval.csv").read_text().splitlines()
     assert sum(r.endswith("baseline") for r in rows) == 1  # the baseline is not evaluated again
     resumed_at = int(checkpoints[-1].stem.split("_")[1])
@@ -275,6 +277,14 @@ def test_seed_curves_average_the_checks_every_run_reached(tmp_path):
     assert steps == [50_000, 100_000, 150_000]
     np.testing.assert_allclose(table["success"], [[0.7, 0.85, 0.97], [0.7, 0.9, 0.95]])
     assert main(["curves", f"{runs[0]}+{later}", str(runs[1]), "--out", str(tmp_path / "phases.png")]).is_file()
+    # a phase resumed from an earlier checkpoint replaces the checks after it
+    branch = tmp_path / "s1_branch"
+    branch.mkdir()
+    (branch / "eval.csv").write_text("\n".join([header, f"100000,0.5,{zeros},1,"]) + "\n")
+    steps, _, table = seed_table([[runs[1], branch]])
+    assert steps == [50_000, 100_000] and table["success"].tolist() == [[0.7, 0.5]]
+    with pytest.raises(SystemExit):  # an empty phase is refused, not read as the current folder
+        main(["curves", f"{runs[0]}+", "--out", str(tmp_path / "empty.png")])
 
 
 def test_a_resume_finds_the_statistics_of_a_checkpoint_or_a_saved_model_or_refuses(tmp_path):

@@ -345,3 +345,31 @@ def test_an_off_policy_actor_starts_at_the_configured_noise(tmp_path, one_torch_
         from agents.training.zoo import zoo_entry
 
         zoo_entry(load_train_config(None, {"algo": "sac", "sac": {"initial_log_std": -3.0}}))
+
+
+@pytest.mark.parametrize("algo", ["ppo", "recurrent_ppo", "sac", "tqc"])
+def test_a_resume_runs_the_configs_settings_and_refuses_another_network(tmp_path, algo, one_torch_thread, capsys):
+    """A model built by build_model and saved resumes with the config's learning rate and
+    discount (printed), keeps what cannot change (SAC's entropy coefficient), and refuses a
+    config whose network is not the model's, naming both."""
+    from agents.policies.loading import algorithm_class
+    from agents.training.run import build_model, resume_settings
+
+    section = "ppo" if algo == "recurrent_ppo" else algo
+    vec = DummyVecEnv([lambda: Countdown(4)])
+    small = {"net_arch": [16]} | ({"n_steps": 16, "batch_size": 16} if section == "ppo" else {"buffer_size": 1000})
+    model = build_model(load_train_config(None, {"algo": algo, section: small}), vec, tmp_path, gamma=0.9)
+    model.save(tmp_path / "model.zip")
+    changed = {**small, "learning_rate": 1e-5} | ({"clip_range": 0.05} if section == "ppo" else {"ent_coef": 0.3})
+    cfg = load_train_config(None, {"algo": algo, section: changed})
+    resumed = algorithm_class(algo).load(tmp_path / "model.zip", env=vec, **resume_settings(cfg, 0.8, tmp_path / "model.zip"))
+    assert resumed.lr_schedule(0.5) == 1e-5 and resumed.gamma == 0.8
+    out = capsys.readouterr().out
+    assert "learning_rate" in out and "gamma 0.9 -> 0.8" in out
+    if section == "ppo":
+        assert resumed.clip_range(0.5) == 0.05
+    else:
+        assert "ent_coef stays the model's 'auto'" in out and resumed.log_ent_coef is not None
+    other = load_train_config(None, {"algo": algo, section: {**small, "net_arch": [8]}})
+    with pytest.raises(ValueError, match=r"net_arch \[16\]; the config asks for \[8\]"):
+        resume_settings(other, 0.9, tmp_path / "model.zip")

@@ -58,6 +58,10 @@ def plot_run(run_dir: Path, out: Path | None = None) -> Path:
 Run = Path | list[Path]  # a run folder, or the folders of one run's phases (resumed into new folders), in order
 
 
+def run_name(run: Run) -> str:
+    return str(run) if isinstance(run, (str, Path)) else "+".join(map(str, run))
+
+
 def run_rows(run: Run) -> tuple[dict | None, dict[int, dict]]:
     """(the baseline's row, control steps -> check row) of a run's eval.csv; of a run in phases,
     their checks together (a later phase's check at the same step wins), the first phase's
@@ -69,7 +73,10 @@ def run_rows(run: Run) -> tuple[dict | None, dict[int, dict]]:
             raise FileNotFoundError(f"{path}: no eval.csv (has the run made its first check?)")
         rows = list(csv.DictReader(path.open()))
         base_row = base_row or next((r for r in rows if r["best"] == "baseline"), None)
-        by_step |= {control_steps(r): r for r in rows if r["best"] != "baseline"}
+        checks = {control_steps(r): r for r in rows if r["best"] != "baseline"}
+        if checks:  # a phase resumed from an earlier checkpoint: the checks it replaces are dropped
+            by_step = {step: r for step, r in by_step.items() if step < min(checks)}
+        by_step |= checks
     return base_row, by_step
 
 
@@ -80,7 +87,7 @@ def seed_table(runs: list[Run]) -> tuple[list[int], dict[str, float], dict[str, 
         raise ValueError("plot_seeds needs at least one run folder")
     read = [run_rows(run) for run in runs]
     if read[0][0] is None:
-        raise ValueError(f"{runs[0]}: no baseline row in eval.csv (the run's first line of checks)")
+        raise ValueError(f"{run_name(runs[0])}: no baseline row in eval.csv (the run's first line of checks)")
     base_row = read[0][0]
     by_step = [b for _, b in read]
     steps = sorted(set.intersection(*(set(b) for b in by_step)))
@@ -95,7 +102,10 @@ def parse_run(text: str) -> Run:
     path = Path(text)
     if "+" not in text or path.exists():
         return path
-    return [Path(part) for part in text.split("+")]
+    parts = text.split("+")
+    if not all(parts):
+        raise ValueError(f"run {text!r} has an empty phase: write PHASE1+PHASE2")
+    return [Path(part) for part in parts]
 
 
 def plot_seeds(run_dirs: list[Run], out: Path, title: str = "") -> Path:
@@ -121,7 +131,7 @@ def plot_seeds(run_dirs: list[Run], out: Path, title: str = "") -> Path:
         ax.set_xlabel("training control steps")
         ax.set_title(f"validation {label}")
     axes[0].legend(fontsize=8)
-    fig.suptitle(title or f"validation checks of {', '.join(str(d) for d in run_dirs)}", fontsize=9)
+    fig.suptitle(title or f"validation checks of {', '.join(map(run_name, run_dirs))}", fontsize=9)
     fig.tight_layout()
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -276,23 +276,44 @@ def algorithm_settings(cfg: TrainConfig, gamma: float) -> dict:
 KEPT_ON_RESUME = ("use_sde", "sde_sample_freq", "buffer_size", "ent_coef")
 
 
+def _differs(old, new) -> bool:
+    if isinstance(old, (int, float)) and isinstance(new, (int, float)) and not isinstance(old, bool):
+        return not np.isclose(old, new, rtol=1e-9, atol=0.0)
+    return old != new
+
+
 def resume_settings(cfg: TrainConfig, gamma: float, model_path: str | os.PathLike) -> dict:
-    """The settings a resume of model_path takes from cfg (the learning rate, the update's size
-    and clipping, the discount, ...; not KEPT_ON_RESUME, PPO's ent_coef excepted): so a config
-    that lowers the learning rate for a fine-tune is what the fine-tune runs. Prints the ones
-    that differ from the model's. The network (policy_kwargs) must be the model's: SB3's load
-    refuses another, naming both."""
+    """The settings a resume of model_path takes from cfg, as keyword arguments of SB3's `load`
+    (the learning rate, the update's size and clipping, the discount, ...): so a config that
+    lowers the learning rate for a fine-tune is what the fine-tune runs. Prints those that
+    differ from the model's, and those of KEPT_ON_RESUME the model keeps (PPO's ent_coef is
+    the config's). Refuses a config whose network is not the model's."""
     from stable_baselines3.common.save_util import load_from_zip_file
 
     keep = KEPT_ON_RESUME if cfg.algo in OFF_POLICY else KEPT_ON_RESUME[:2]
-    settings = {k: v for k, v in algorithm_settings(cfg, gamma).items() if k not in keep}
+    wanted = algorithm_settings(cfg, gamma)
     saved, _, _ = load_from_zip_file(model_path, load_data=True, device="cpu")
-    for key, value in settings.items():
-        old = saved.get(key) if saved else None
+    saved = saved or {}
+    network = saved.get("policy_kwargs", {})
+    for key, value in wanted.pop("policy_kwargs").items():  # SB3 adds keys of its own (use_sde): compare ours
+        old = network.get(key)
+        if isinstance(old, (list, tuple)) and isinstance(value, (list, tuple)):
+            old, value = list(old), list(value)
+        if old is not None and _differs(old, value):
+            raise ValueError(
+                f"{model_path} has policy {key} {old!r}; the config asks for {value!r}: a resume cannot change the network"
+            )
+    settings = {}
+    for key, value in wanted.items():
+        old = saved.get(key)
         old = old(1.0) if callable(old) else old  # a schedule at the start of training
-        numbers = isinstance(old, (int, float)) and isinstance(value, (int, float))
-        if key != "policy_kwargs" and (not np.isclose(old, value, rtol=1e-9, atol=0.0) if numbers else old != value):
+        if key in keep:
+            if old is not None and _differs(old, value):
+                print(f"resume: {key} stays the model's {old!r} (the config's {value!r} cannot change on a resume)")
+            continue
+        if _differs(old, value):
             print(f"resume: {key} {old!r} -> {value!r} (the config's)")
+        settings[key] = value
     return settings
 
 
@@ -369,8 +390,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     is stopped can be resumed from its latest checkpoint."""
     from stable_baselines3.common.callbacks import CallbackList
 
+    gamma = cfg.gamma(cfg.env_config_model())
+    settings = resume_settings(cfg, gamma, resume) if resume is not None else {}  # refuses before anything is written
     env_cfg = write_run_configs(cfg, run_dir)
-    gamma = cfg.gamma(env_cfg)
     threads_before = set_torch_threads(learner_threads(cfg))  # restored at the end
     lagrangian, state = cfg.lagrangian, run_dir / "lagrangian.json"
     price = starting_multiplier(lagrangian, state) if lagrangian.impulse_limit_ns > 0 else None
@@ -381,8 +403,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
                 from stable_baselines3.common.vec_env import VecNormalize
 
                 vec = VecNormalize.load(str(resume_stats_path(resume)), vec.venv)
+                vec.gamma = gamma  # the return normalisation discounts as the config does
             model = algorithm_class(cfg.algo).load(
-                resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb"), **resume_settings(cfg, gamma, resume)
+                resume, env=vec, device="cpu", tensorboard_log=str(run_dir / "tb"), **settings
             )
             name = Path(resume).name  # a checkpoint's replay buffer: model_replay_buffer_<N>_steps.pkl beside it
             buffer = Path(resume).with_name(name.replace("model_", "model_replay_buffer_", 1)).with_suffix(".pkl")
