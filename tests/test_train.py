@@ -168,6 +168,9 @@ def test_the_zoo_hyperparameters_are_the_recipes():
     t = load_train_config(ROOT / "configs" / "train" / "reach_tqc.yaml").tqc
     assert tqc["top_quantiles_to_drop_per_net"] == t.top_quantiles_to_drop_per_net
     assert f"n_quantiles={t.n_quantiles}" in tqc["policy_kwargs"] and f"net_arch={list(t.net_arch)}" in tqc["policy_kwargs"]
+    lstm = yaml.safe_load((ROOT / "hyperparams" / "ppo_lstm.yml").read_text())["SoftArmHRCReach-v0"]  # the Zoo's name
+    r = load_train_config(ROOT / "configs" / "train" / "reach_recurrent_ppo.yaml")
+    assert r.algo == "recurrent_ppo" and lstm["policy"] == "MlpLstmPolicy" and lstm["n_steps"] == r.ppo.n_steps
 
 
 def test_an_episode_strip_is_written_as_a_png(tmp_path):

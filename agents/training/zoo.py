@@ -27,14 +27,21 @@ RECIPES: dict[tuple[str, str], str] = {
     ("sac", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
     ("sac", "SoftArmHRCGain-v0"): "configs/train/from_reward_sac.yaml",
     ("tqc", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
+    ("recurrent_ppo", "SoftArmHRCReach-v0"): "configs/train/reach_recurrent_ppo.yaml",
 }
+ZOO_NAMES = {"recurrent_ppo": "ppo_lstm"}  # the Zoo's --algo (and file) name where it is not ours
+
+
+def zoo_name(algo: str) -> str:
+    return ZOO_NAMES.get(algo, algo)
 
 
 def zoo_entry(cfg: TrainConfig) -> dict:
     """The Zoo hyperparameters of a training config (its algorithm's section)."""
     env_cfg = cfg.env_config_model()
     p = cfg.algo_params()
-    entry: dict = {"n_envs": cfg.n_envs, "n_timesteps": float(cfg.total_timesteps), "policy": "MlpPolicy"}
+    policy = "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy"
+    entry: dict = {"n_envs": cfg.n_envs, "n_timesteps": float(cfg.total_timesteps), "policy": policy}
     if cfg.normalize:
         entry["normalize"] = f"dict(norm_obs=True, norm_reward=True, gamma={cfg.gamma(env_cfg)!r}, clip_obs=10.0)"
     entry["gamma"] = cfg.gamma(env_cfg)
@@ -61,8 +68,9 @@ def zoo_entry(cfg: TrainConfig) -> dict:
 
 
 def header(algo: str) -> str:
+    name = zoo_name(algo)
     lines = [
-        f"# RL Baselines3 Zoo hyperparameters ({algo}) of the package's recipes, written by",
+        f"# RL Baselines3 Zoo hyperparameters ({name}) of the package's recipes, written by",
         "# `python -m agents.training.zoo --write` from the training configs (tests check they agree):",
         '#   pip install -e ".[zoo]"',
     ]
@@ -73,7 +81,7 @@ def header(algo: str) -> str:
         kwargs = {k: v for k, v in cfg.env.items() if k != "observation"}
         lines.append(f"#   {env_id} ({path}):")
         lines.append(
-            f"#     python -m rl_zoo3.train --algo {algo} --env {env_id} --gym-packages softarm_env -conf hyperparams/{algo}.yml"
+            f"#     python -m rl_zoo3.train --algo {name} --env {env_id} --gym-packages softarm_env -conf hyperparams/{name}.yml"
         )
         if kwargs:
             lines.append(f'#         --env-kwargs "overrides:{kwargs}"')
@@ -89,7 +97,7 @@ def expected_files() -> dict[Path, str]:
             for (a, env_id), path in RECIPES.items()
             if a == algo
         }
-        out[ROOT / "hyperparams" / f"{algo}.yml"] = header(algo) + yaml.safe_dump(entries, sort_keys=False)
+        out[ROOT / "hyperparams" / f"{zoo_name(algo)}.yml"] = header(algo) + yaml.safe_dump(entries, sort_keys=False)
     return out
 
 
