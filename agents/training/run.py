@@ -321,13 +321,10 @@ def build_model(cfg: TrainConfig, vec, run_dir: Path, gamma: float):
     """A new model of cfg.algo on `vec` logging to run_dir/tb, discounting by gamma per decision."""
     cls = algorithm_class(cfg.algo)
     common = {"seed": cfg.seed, "device": "cpu", "tensorboard_log": str(run_dir / "tb"), "verbose": 0}
-    if cfg.algo in ("ppo", "recurrent_ppo"):
-        policy = "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy"
-        return cls(policy, vec, **algorithm_settings(cfg, gamma), **common)
-    model = cls("MlpPolicy", vec, **algorithm_settings(cfg, gamma), **common)
-    p = cfg.algo_params()
-    if p.initial_log_std is not None:
-        start_log_std(model.actor, p.initial_log_std)
+    policy = "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy"
+    model = cls(policy, vec, **algorithm_settings(cfg, gamma), **common)
+    if cfg.algo in OFF_POLICY and cfg.algo_params().initial_log_std is not None:
+        start_log_std(model.actor, cfg.algo_params().initial_log_std)
     return model
 
 
