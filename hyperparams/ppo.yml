@@ -1,7 +1,7 @@
 # RL Baselines3 Zoo hyperparameters (ppo) of the package's recipes, written by
 # `python -m agents.training.zoo --write` from the training configs (tests check they agree):
 #   pip install -e ".[zoo]"
-#   SoftArmHRC-v0 (configs/train/additive_residual.yaml):
+#   SoftArmHRC-v0 (configs/train/residual.yaml):
 #     python -m rl_zoo3.train --algo ppo --env SoftArmHRC-v0 --gym-packages softarm_env -conf hyperparams/ppo.yml
 #         --env-kwargs "overrides:{'people': {'scenario': 'random'}}"
 #   SoftArmHRCGain-v0 (configs/train/from_reward.yaml):
@@ -10,19 +10,19 @@
 #   SoftArmHRCReach-v0 (configs/train/reach.yaml):
 #     python -m rl_zoo3.train --algo ppo --env SoftArmHRCReach-v0 --gym-packages softarm_env -conf hyperparams/ppo.yml
 SoftArmHRC-v0:
-  n_envs: 2
-  n_timesteps: 150000.0
+  n_envs: 1
+  n_timesteps: 300000.0
   policy: MlpPolicy
-  gamma: 0.99
-  n_steps: 2048
-  batch_size: 256
-  n_epochs: 5
-  learning_rate: 0.0001
+  normalize: dict(norm_obs=True, norm_reward=True, gamma=0.9950124791926823, clip_obs=10.0)
+  gamma: 0.9950124791926823
+  n_steps: 1024
+  batch_size: 64
+  n_epochs: 10
+  learning_rate: 0.0003
   gae_lambda: 0.95
-  clip_range: 0.1
+  clip_range: 0.2
   ent_coef: 0.0
-  target_kl: 0.01
-  policy_kwargs: dict(net_arch=[64, 64], log_std_init=-1.5)
+  policy_kwargs: dict(net_arch=[64, 64], log_std_init=-1.0)
 SoftArmHRCGain-v0:
   n_envs: 2
   n_timesteps: 120000.0

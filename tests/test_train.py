@@ -156,12 +156,17 @@ def test_the_zoo_hyperparameters_are_the_recipes():
     for path, text in expected_files().items():
         assert path.read_text() == text, f"{path}: run python -m agents.training.zoo --write"
     zoo = yaml.safe_load((ROOT / "hyperparams" / "ppo.yml").read_text())["SoftArmHRC-v0"]
-    cfg = load_train_config(ROOT / "configs" / "train" / "additive_residual.yaml")
+    cfg = load_train_config(ROOT / "configs" / "train" / "residual.yaml")
     p = cfg.ppo
     assert zoo["n_envs"] == cfg.n_envs and zoo["n_timesteps"] == cfg.total_timesteps
-    for key in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gamma", "gae_lambda", "clip_range", "target_kl"):
+    for key in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gae_lambda", "clip_range"):
         assert zoo[key] == getattr(p, key), key
+    assert "target_kl" not in zoo and p.target_kl is None  # SB3's default: no limit
+    assert zoo["gamma"] == pytest.approx(np.exp(-0.01 / 2.0))  # 2 s horizon at 100 Hz decisions
     assert zoo["policy_kwargs"] == f"dict(net_arch={list(p.net_arch)}, log_std_init={p.log_std_init})"
+    sac = yaml.safe_load((ROOT / "hyperparams" / "sac.yml").read_text())["SoftArmHRC-v0"]
+    s = load_train_config(ROOT / "configs" / "train" / "residual_sac.yaml").sac
+    assert (sac["train_freq"], sac["gradient_steps"]) == (s.train_freq, s.gradient_steps) == (5, 1)
     reach = yaml.safe_load((ROOT / "hyperparams" / "sac.yml").read_text())["SoftArmHRCReach-v0"]
     assert reach["gamma"] == pytest.approx(np.exp(-0.05 / 2.0))  # 2 s horizon at 20 Hz decisions
     tqc = yaml.safe_load((ROOT / "hyperparams" / "tqc.yml").read_text())["SoftArmHRCReach-v0"]
@@ -213,15 +218,15 @@ def test_an_old_config_with_the_default_eval_seed_loads_and_another_is_refused(t
 
 
 def test_a_recipe_s_reward_is_the_one_its_zoo_command_passes():
-    """The additive recipe trains on the env's default reward and its RL Zoo command adds none;
-    the from-reward recipe prices contact at 60 per N s and its Zoo command passes that."""
+    """The residual benchmark recipe trains on the env's default reward and its RL Zoo command adds
+    only the people; the from-reward recipe prices contact at 60 per N s and its Zoo command passes that."""
     from softarm_env.config import RewardConfig
 
     header = (ROOT / "hyperparams" / "ppo.yml").read_text().split("\nSoftArmHRC-v0:")[0]
-    additive = load_train_config(ROOT / "configs" / "train" / "additive_residual.yaml")
-    assert "reward" not in additive.env and additive.env_config_model().reward == RewardConfig()
-    command = header.split("SoftArmHRC-v0 (configs/train/additive_residual.yaml):")[1].split("#   SoftArmHRC")[0]
-    assert "reward" not in command
+    residual = load_train_config(ROOT / "configs" / "train" / "residual.yaml")
+    assert "reward" not in residual.env and residual.env_config_model().reward == RewardConfig()
+    command = header.split("SoftArmHRC-v0 (configs/train/residual.yaml):")[1].split("#   SoftArmHRC")[0]
+    assert "reward" not in command and "'scenario': 'random'" in command
     recipe = load_train_config(ROOT / "configs" / "train" / "from_reward.yaml")
     assert recipe.env_config_model().reward.impulse_weight_per_ns == 60.0
     command = header.split("SoftArmHRCGain-v0 (configs/train/from_reward.yaml):")[1].split("#   SoftArmHRC")[0]

@@ -360,7 +360,12 @@ def test_a_resume_runs_the_configs_settings_and_refuses_another_network(tmp_path
     small = {"net_arch": [16]} | ({"n_steps": 16, "batch_size": 16} if section == "ppo" else {"buffer_size": 1000})
     model = build_model(load_train_config(None, {"algo": algo, section: small}), vec, tmp_path, gamma=0.9)
     model.save(tmp_path / "model.zip")
-    changed = {**small, "learning_rate": 1e-5} | ({"clip_range": 0.05} if section == "ppo" else {"ent_coef": 0.3})
+    if section != "ppo":  # a new model runs its config's update frequency
+        assert model.train_freq.frequency == 1 and model.gradient_steps == 1
+        resume_settings(load_train_config(None, {"algo": algo, section: small}), 0.9, tmp_path / "model.zip")
+        assert "train_freq" not in capsys.readouterr().out  # SB3's TrainFreq(1, step) is the config's 1
+    off_policy = {"ent_coef": 0.3, "train_freq": 5, "gradient_steps": 2}
+    changed = {**small, "learning_rate": 1e-5} | ({"clip_range": 0.05} if section == "ppo" else off_policy)
     cfg = load_train_config(None, {"algo": algo, section: changed})
     resumed = algorithm_class(algo).load(tmp_path / "model.zip", env=vec, **resume_settings(cfg, 0.8, tmp_path / "model.zip"))
     assert resumed.lr_schedule(0.5) == 1e-5 and resumed.gamma == 0.8
@@ -370,6 +375,7 @@ def test_a_resume_runs_the_configs_settings_and_refuses_another_network(tmp_path
         assert resumed.clip_range(0.5) == 0.05
     else:
         assert "ent_coef stays the model's 'auto'" in out and resumed.log_ent_coef is not None
+        assert "train_freq 1 -> 5" in out and resumed.train_freq.frequency == 5 and resumed.gradient_steps == 2
     other = load_train_config(None, {"algo": algo, section: {**small, "net_arch": [8]}})
     with pytest.raises(ValueError, match=r"net_arch \[16\]; the config asks for \[8\]"):
         resume_settings(other, 0.9, tmp_path / "model.zip")

@@ -264,6 +264,8 @@ def algorithm_settings(cfg: TrainConfig, gamma: float) -> dict:
         "buffer_size": p.buffer_size,
         "batch_size": p.batch_size,
         "learning_starts": p.learning_starts,
+        "train_freq": p.train_freq,
+        "gradient_steps": p.gradient_steps,
         "ent_coef": p.ent_coef,
         "gamma": gamma,
         "policy_kwargs": policy_kwargs,
@@ -307,6 +309,7 @@ def resume_settings(cfg: TrainConfig, gamma: float, model_path: str | os.PathLik
     for key, value in wanted.items():
         old = saved.get(key)
         old = old(1.0) if callable(old) else old  # a schedule at the start of training
+        old = getattr(old, "frequency", old)  # SB3 keeps train_freq as TrainFreq(frequency, unit)
         if key in keep:
             if old is not None and _differs(old, value):
                 print(f"resume: {key} stays the model's {old!r} (the config's {value!r} cannot change on a resume)")

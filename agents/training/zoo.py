@@ -21,7 +21,9 @@ from .config import TrainConfig, load_train_config
 ROOT = Path(__file__).resolve().parents[2]
 # (algorithm, env id) -> the training config of that benchmark row or recipe
 RECIPES: dict[tuple[str, str], str] = {
-    ("ppo", "SoftArmHRC-v0"): "configs/train/additive_residual.yaml",
+    ("ppo", "SoftArmHRC-v0"): "configs/train/residual.yaml",
+    ("sac", "SoftArmHRC-v0"): "configs/train/residual.yaml",
+    ("tqc", "SoftArmHRC-v0"): "configs/train/residual.yaml",
     ("ppo", "SoftArmHRCGain-v0"): "configs/train/from_reward.yaml",
     ("ppo", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
     ("sac", "SoftArmHRCReach-v0"): "configs/train/reach.yaml",
@@ -52,6 +54,8 @@ def zoo_entry(cfg: TrainConfig) -> dict:
             entry |= {"use_sde": True, "sde_sample_freq": p.sde_sample_freq}
     else:
         entry |= {k: getattr(p, k) for k in ("learning_rate", "buffer_size", "batch_size", "learning_starts", "ent_coef")}
+        if (p.train_freq, p.gradient_steps) != (1, 1):  # SB3's and the Zoo's defaults otherwise
+            entry |= {"train_freq": p.train_freq, "gradient_steps": p.gradient_steps}
     if cfg.algo in ("ppo", "recurrent_ppo"):
         policy_kwargs = f"net_arch={list(p.net_arch)}, log_std_init={p.log_std_init}"
     elif p.initial_log_std is None:
