@@ -37,12 +37,21 @@ def main(argv: list[str] | None = None) -> Path:
     parser.add_argument("--n-envs", type=int, default=None)
     parser.add_argument("--resume", default=None, help="a checkpoint .zip to continue from")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
+    parser.add_argument("--init-from", default=None, help="a PPO model .zip whose networks a new run starts from")
     args = parser.parse_args(argv)
     overrides = {
         k: v
         for k, v in (("total_timesteps", args.total_timesteps), ("seed", args.seed), ("n_envs", args.n_envs))
         if v is not None
     }
+    if args.init_from is not None:
+        if args.resume is not None:
+            raise SystemExit("--init-from starts a new run from a model's networks; --resume continues a run: give one")
+        try:
+            check_model_file(args.init_from)
+        except ValueError as exc:
+            raise SystemExit(f"--init-from {args.init_from!r}: {exc}") from None
+        overrides["warm_start"] = {"model": args.init_from}
     try:
         cfg = load_train_config(args.config, overrides)  # fails here, naming the key, before any work
     except ConfigError as exc:
@@ -53,11 +62,12 @@ def main(argv: list[str] | None = None) -> Path:
             check_model_file(args.resume)
         except ValueError as exc:
             raise SystemExit(f"--resume {args.resume!r}: {exc}") from None
-    if args.resume is not None and cfg.normalize:
-        try:
-            resume_stats_path(args.resume)
-        except FileNotFoundError as exc:
-            raise SystemExit(f"--resume: {exc}") from None
+    for flag, model in (("--resume", args.resume), ("--init-from", args.init_from)):
+        if model is not None and cfg.normalize:
+            try:
+                resume_stats_path(model)
+            except FileNotFoundError as exc:
+                raise SystemExit(f"{flag}: {exc}") from None
     try:
         prepare_run_dir(run_dir, args.overwrite, resume=args.resume is not None)
     except FileExistsError as exc:

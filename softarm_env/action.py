@@ -15,7 +15,8 @@ fraction, so that b acts only where the law softens (near people: CF-VST) and b 
 baseline (b > 0 softer, down to the arm's minimum); "joint_position" and
 "joint_delta", three entries that set the target the arm's PD tracks
 (softarm_env.commander, which decides every step's command).
-With controller.residual_reflex_gain k > 0 (residual mode) the action has a last entry r:
+With controller.residual_reflex_gain k > 0 (residual mode, or absolute mode with a joint
+interface) the action has a last entry r:
 the torque command gains k max(r, 0) tau_ext / max torque, tau_ext the contact reflex's
 held external torque (softarm_env.control.reflex; r <= 0: no reflex, the baseline).
 """
@@ -28,7 +29,15 @@ from typing import Any, get_args
 import numpy as np
 from gymnasium import spaces
 
-from .names import N_ACTIONS, N_JOINTS, SHARED_GAIN_INTERFACES, ActionInterface, ActionMode, ResidualTorque
+from .names import (
+    JOINT_INTERFACES,
+    N_ACTIONS,
+    N_JOINTS,
+    SHARED_GAIN_INTERFACES,
+    ActionInterface,
+    ActionMode,
+    ResidualTorque,
+)
 
 # the entries each interface's action has before the reflex entry
 INTERFACE_SIZES: dict[str, int] = {
@@ -90,7 +99,7 @@ class ActionCodec:
         self.cforce_share = 1.0 if cforce_in_torque else 0.0
         if not (np.isfinite(reflex_gain) and reflex_gain >= 0):
             raise ValueError(f"reflex_gain {reflex_gain!r} must be a finite number >= 0")
-        self.reflex = has_reflex_entry(mode, reflex_gain)  # a 7th action entry
+        self.reflex = has_reflex_entry(mode, reflex_gain, interface)  # a last action entry
         self.reflex_gain = float(reflex_gain) if self.reflex else 0.0
         # the command of the stiffness law's maximum fraction, from which its softening is measured
         self.law_max_command = float(self.stiffness_command(np.asarray(law_max_stiffness_fraction)))
@@ -234,15 +243,19 @@ def _clip_unit(x: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(x, -1.0), 1.0)
 
 
-def has_reflex_entry(mode: ActionMode, reflex_gain: float) -> bool:
-    """Whether the action has the 7th, reflex entry: in residual mode with a gain > 0."""
-    return mode == "residual" and reflex_gain > 0
+def has_reflex_entry(mode: ActionMode, reflex_gain: float, interface: ActionInterface = "command") -> bool:
+    """Whether the action has the last, reflex entry: with a gain > 0, in residual mode or in
+    absolute mode with a joint interface (the PD's torque gains the reflex's; an absolute
+    "command" action is the command itself)."""
+    return reflex_gain > 0 and (mode == "residual" or interface in JOINT_INTERFACES)
 
 
 def action_size(cfg) -> int:
     """The number of action entries an EnvConfig's env takes: its interface's, plus 1 with the reflex."""
     c = cfg.controller
-    return INTERFACE_SIZES[c.action_interface] + int(has_reflex_entry(c.action_mode, c.residual_reflex_gain))
+    return INTERFACE_SIZES[c.action_interface] + int(
+        has_reflex_entry(c.action_mode, c.residual_reflex_gain, c.action_interface)
+    )
 
 
 def codec_from_config(cfg, max_torque_nm: np.ndarray, max_stiffness_nm_per_rad: np.ndarray) -> ActionCodec:

@@ -388,7 +388,8 @@ class ControllerConfig(Settings):
     # episode: a policy that has come to rest against someone hands back to the baseline
     # (0: never). The baseline policy's own episodes are unchanged by it.
     contact_latch_s: float = Field(0.0, ge=0.0, le=1e3)
-    # > 0 (residual mode): the action has a 7th entry r, the contact reflex: for
+    # > 0 (residual mode, or absolute with a joint interface): the action has a last entry r,
+    # the contact reflex: for
     # reflex_hold_s after each step with contact the torque gains this gain * max(r, 0) *
     # the felt external torque (the joint torques of the contact forces), so that the arm
     # yields to what it touches (0: no such entry; r <= 0: the baseline). Gains near 1
@@ -426,10 +427,11 @@ class ControllerConfig(Settings):
                 f"residual_torque 'cforce_gain' acts on the baseline's C-force and needs action_mode 'residual', "
                 f"not {self.action_mode!r}"
             )
-        if self.residual_reflex_gain > 0 and self.action_mode != "residual":
+        if self.residual_reflex_gain > 0 and self.action_mode != "residual" and self.action_interface not in JOINT_INTERFACES:
             raise ValueError(
-                f"residual_reflex_gain {self.residual_reflex_gain} adds a residual action entry and needs action_mode "
-                f"'residual', not {self.action_mode!r}"
+                f"residual_reflex_gain {self.residual_reflex_gain} adds an action entry and needs action_mode 'residual' "
+                f"or a joint action_interface {list(JOINT_INTERFACES)}, not {self.action_mode!r} with "
+                f"{self.action_interface!r}"
             )
         if self.residual_reflex_gain > 0 and self.reflex_hold_s <= 0:
             raise ValueError(

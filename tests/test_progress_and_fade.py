@@ -227,12 +227,16 @@ def test_contact_reflex_holds_the_felt_torque_for_its_hold_then_lets_go():
         ContactReflex(hold_s=float("nan"), dt_s=0.01)
 
 
-def test_reflex_entry_only_where_the_codec_is_residual():
+def test_reflex_entry_only_where_the_codec_is_residual_or_tracks_a_joint_target():
     from softarm_env.action import ActionCodec
 
     args = (np.full(3, 10.0), np.full(3, 5.0), 0.1)
     residual = ActionCodec(*args, "residual", 0.3, reflex_gain=0.5)
     assert residual.space.shape == (7,) and ActionCodec(*args, "absolute", 0.3, reflex_gain=0.5).space.shape == (6,)
+    for interface in ("joint_delta", "joint_position"):  # absolute: the PD's torque gains the reflex's
+        assert ActionCodec(*args, "absolute", 0.3, reflex_gain=0.5, interface=interface).space.shape == (4,)
+    with pytest.raises(ValueError, match="residual_reflex_gain 0.5 adds an action entry.*'absolute' with 'command'"):
+        load_config(None, {"controller": {"action_mode": "absolute", "residual_reflex_gain": 0.5}})
     base = np.array([0.1, 0.2, -0.3, 0.0, 0.5, 1.0])
     felt = np.array([2.0, -4.0, 1.0])
     a = residual.check(np.array([0.2, 0, 0, 0, 0, 0, -1.0]))  # r <= 0: no reflex

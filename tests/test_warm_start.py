@@ -379,3 +379,53 @@ def test_a_resume_runs_the_configs_settings_and_refuses_another_network(tmp_path
     other = load_train_config(None, {"algo": algo, section: {**small, "net_arch": [8]}})
     with pytest.raises(ValueError, match=r"net_arch \[16\]; the config asks for \[8\]"):
         resume_settings(other, 0.9, tmp_path / "model.zip")
+
+
+class Countdown3(Countdown):
+    action_space = gym.spaces.Box(-1, 1, (3,), np.float32)
+
+
+class Countdown4(Countdown):
+    action_space = gym.spaces.Box(-1, 1, (4,), np.float32)
+
+
+def test_a_run_starts_from_a_saved_models_networks_with_a_new_action_entry_at_zero(tmp_path, one_torch_thread):
+    """warm_start.model: a PPO with one more action entry starts as the saved model (its
+    actions on the old entries, its value, its log-std, its VecNormalize statistics), the
+    new entry at mean 0 with the config's log_std_init; another observation is refused."""
+    import torch
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents.training.run import build_model
+    from agents.training.warm_start import start_from_model
+
+    small = {"net_arch": [16], "n_steps": 16, "batch_size": 16, "log_std_init": -1.0}
+    old_vec = VecNormalize(DummyVecEnv([Countdown3]))
+    old = build_model(load_train_config(None, {"algo": "ppo", "ppo": small}), old_vec, tmp_path, gamma=0.9)
+    old.learn(64)  # trained weights and statistics, not the initial ones
+    old.save(tmp_path / "old.zip")
+    old_vec.save(str(tmp_path / "old_vecnormalize.pkl"))
+    vec = VecNormalize(DummyVecEnv([Countdown4]))
+    cfg = load_train_config(None, {"algo": "ppo", "ppo": {**small, "log_std_init": 0.0}})
+    new = build_model(cfg, vec, tmp_path, gamma=0.9)
+    summary = start_from_model(new, vec, tmp_path / "old.zip", tmp_path / "old_vecnormalize.pkl")
+    assert summary["action_entries"] == [3, 4]
+    np.testing.assert_array_equal(vec.obs_rms.mean, old_vec.obs_rms.mean)
+    obs = np.array([[0.0, 1.0], [2.0, 1.0], [3.0, 1.0]], np.float32)
+    a_old, _ = old.predict(obs, deterministic=True)
+    a_new, _ = new.predict(obs, deterministic=True)
+    np.testing.assert_allclose(a_new[:, :3], a_old, atol=1e-6)
+    np.testing.assert_array_equal(a_new[:, 3], 0.0)
+    with torch.no_grad():
+        t = torch.as_tensor(obs)
+        np.testing.assert_allclose(new.policy.predict_values(t).numpy(), old.policy.predict_values(t).numpy(), atol=1e-6)
+        log_std = new.policy.log_std.numpy()
+    np.testing.assert_array_equal(log_std[:3], old.policy.log_std.detach().numpy())
+    assert log_std[3] == 0.0 and np.any(log_std[:3] != -1.0)  # the saved model's trained noise kept
+    other = build_model(cfg, VecNormalize(DummyVecEnv([Countdown])), tmp_path, gamma=0.9)  # 6 entries: fine
+    start_from_model(other, other.get_env(), tmp_path / "old.zip", tmp_path / "old_vecnormalize.pkl")
+    with pytest.raises(ValueError, match=r"net_arch|mlp_extractor|shape"):
+        wide = build_model(load_train_config(None, {"algo": "ppo", "ppo": {**small, "net_arch": [8]}}), vec, tmp_path, 0.9)
+        start_from_model(wide, vec, tmp_path / "old.zip", tmp_path / "old_vecnormalize.pkl")
+    with pytest.raises(ValueError, match="needs algo 'ppo'"):
+        load_train_config(None, {"algo": "sac", "warm_start": {"model": "old.zip"}})

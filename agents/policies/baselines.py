@@ -92,11 +92,14 @@ class BaselinePolicy:
             return np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)
         if self.interface == "joint_position":
             target = state[..., self.target_slice]
-            return joint_position_action(target, self.lower_rad, self.upper_rad).astype(np.float32)
-        if self.interface == "joint_delta":  # toward the task's target from the tracked one
+            action = joint_position_action(target, self.lower_rad, self.upper_rad)
+        elif self.interface == "joint_delta":  # toward the task's target from the tracked one
             error = state[..., self.target_slice] - state[..., self.joint_target_slice]
-            return np.clip(error / self.delta_max_rad, -1.0, 1.0).astype(np.float32)
-        return state[..., self.base_slice].astype(np.float32)
+            action = np.clip(error / self.delta_max_rad, -1.0, 1.0)
+        else:
+            return state[..., self.base_slice].astype(np.float32)
+        reflex = np.zeros(action.shape[:-1] + (self.n_actions - action.shape[-1],))  # no reflex
+        return np.concatenate([action, reflex], axis=-1).astype(np.float32)
 
     def predict(
         self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True

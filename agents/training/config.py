@@ -178,6 +178,11 @@ class TrainConfig(Settings):
             raise ValueError(
                 f"warm_start.teacher {self.warm_start.teacher!r} needs algo 'ppo', 'sac' or 'tqc', not {self.algo!r}"
             )
+        if self.warm_start.model and (self.warm_start.teacher or self.algo != "ppo"):
+            raise ValueError(
+                f"warm_start.model {self.warm_start.model!r} starts a PPO run from a saved PPO model: it needs algo "
+                f"'ppo' (not {self.algo!r}) and no warm_start.teacher (not {self.warm_start.teacher!r})"
+            )
         if self.warm_start.teacher and self.algo in OFF_POLICY:
             check_off_policy_warm_start(self.algo, self.algo_params().learning_starts, self.warm_start.dagger_rounds)
         return self

@@ -31,7 +31,7 @@ from softarm_env.files import save_atomically, write_text_atomically
 
 from .config import OFF_POLICY, TrainConfig
 from .lagrangian import DualAscent, ImpulsePrice, starting_multiplier
-from .warm_start import warm_start, warm_start_off_policy
+from .warm_start import start_from_model, warm_start, warm_start_off_policy
 
 ENV_ID = "softarm_env:SoftArmHRC-v0"  # importable id: SubprocVecEnv workers import the package
 
@@ -415,6 +415,11 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
                 warnings.warn(f"resuming {resume} without a replay buffer: {buffer} does not exist", UserWarning)
         else:
             model = build_model(cfg, vec, run_dir, gamma)
+            if cfg.warm_start.model:
+                stats = resume_stats_path(cfg.warm_start.model) if cfg.normalize else None
+                summary = start_from_model(model, vec, cfg.warm_start.model, stats)
+                write_text_atomically(run_dir / "warm_start.json", json.dumps(summary, indent=1))
+                print(f"networks from {cfg.warm_start.model}: {summary}")
             if cfg.warm_start.teacher:
                 if cfg.algo in OFF_POLICY:
                     summary = warm_start_off_policy(model, vec, env_cfg, cfg.warm_start, cfg.seed)
@@ -428,7 +433,12 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
         callbacks = CallbackList(
             [
                 checkpoint_callback(per_env, run_dir / "checkpoints", cfg.algo in OFF_POLICY, cfg.normalize),
-                SafetyEvalCallback.make(env_cfg, cfg, run_dir, check_at_start=resume is None and bool(cfg.warm_start.teacher)),
+                SafetyEvalCallback.make(
+                    env_cfg,
+                    cfg,
+                    run_dir,
+                    check_at_start=resume is None and bool(cfg.warm_start.teacher or cfg.warm_start.model),
+                ),
                 *([DualAscent(lagrangian, state)] if price is not None else []),
             ]
         )

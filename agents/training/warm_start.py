@@ -26,6 +26,12 @@ action, and the critic then takes `critic_steps` updates on that buffer with the
 the entropy coefficient held, so that the first actor update follows a critic that has seen
 the teacher's states rather than an untrained one. The teacher's transitions stay in the
 buffer; DAgger rounds are PPO's only.
+
+`model` instead starts a PPO run from a saved PPO model's networks (`start_from_model`): the
+same observation, the same network, and the same action entries first; entries the saved
+model lacks (appended last, such as the reflex entry) start at mean 0 with the config's
+log_std_init, so the deterministic policy is the saved one wherever a 0 entry is what it did
+before. Its VecNormalize statistics come with it. A run so started counts its own timesteps.
 """
 
 from __future__ import annotations
@@ -52,6 +58,9 @@ class WarmStartParams(Settings):
     dagger_steps: int = Field(10_000, ge=100)  # env steps per DAgger round (all envs together)
     # SAC/TQC only: critic updates on the teacher's transitions, the actor held, before learning
     critic_steps: int = Field(5_000, ge=0, le=10_000_000)
+    # PPO only, instead of a teacher: a saved PPO model (.zip) whose networks the run starts from
+    # (see start_from_model); "" = none
+    model: str = ""
 
 
 @dataclass
@@ -394,4 +403,50 @@ def warm_start_off_policy(model, vec, env_cfg: EnvConfig, params: WarmStartParam
         "teacher_success_rate": rollouts["success_rate"],
         **actor,
         **critic,
+    }
+
+
+# the policy's parameters whose first axis is the action's (PPO's Gaussian head)
+ACTION_ROWS = ("action_net.weight", "action_net.bias", "log_std")
+
+
+def start_from_model(model, vec, path, stats_path=None) -> dict:
+    """model (a new PPO) with the networks of the saved PPO model at path, and with vec a
+    VecNormalize the statistics at stats_path (the model's own): every parameter copied,
+    but where model's action has more entries than the saved one's, the extra rows of the
+    action head (weight and bias 0: mean 0) and of log_std (model's own) are kept. ValueError,
+    naming the parameter, for another observation, network or fewer action entries."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    saved = PPO.load(path, device="cpu")
+    n_saved, n_new = saved.action_space.shape[0], model.action_space.shape[0]
+    if saved.observation_space.shape != model.observation_space.shape or n_new < n_saved:
+        raise ValueError(
+            f"warm_start.model {path!s}: observation {saved.observation_space.shape}, {n_saved} action entries; "
+            f"this env's are {model.observation_space.shape} and {n_new} (the same observation, at least as many actions)"
+        )
+    old, new = saved.policy.state_dict(), model.policy.state_dict()
+    if set(old) != set(new):
+        raise ValueError(f"warm_start.model {path!s}: its policy's parameters {sorted(set(old) ^ set(new))} differ")
+    for key, value in new.items():
+        w = old[key]
+        if w.shape == value.shape:
+            new[key] = w.clone()
+        elif key in ACTION_ROWS and w.shape[1:] == value.shape[1:] and w.shape[0] == n_saved:
+            if key != "log_std":
+                value[n_saved:] = 0.0
+            value[:n_saved] = w
+        else:
+            raise ValueError(f"warm_start.model {path!s}: {key} has shape {tuple(w.shape)}, this network {tuple(value.shape)}")
+    model.policy.load_state_dict(new)
+    if isinstance(vec, VecNormalize) != (stats_path is not None):
+        raise ValueError(f"warm_start.model {path!s}: VecNormalize statistics {stats_path} for a VecEnv {type(vec).__name__}")
+    if stats_path is not None:
+        loaded = VecNormalize.load(str(stats_path), vec.venv)
+        vec.obs_rms, vec.ret_rms = loaded.obs_rms, loaded.ret_rms
+    return {
+        "model": str(path),
+        "action_entries": [n_saved, n_new],
+        "vecnormalize": None if stats_path is None else str(stats_path),
     }
