@@ -22,7 +22,7 @@ from pathlib import Path
 from agents.policies.loading import check_model_file
 from agents.training.config import load_train_config
 from agents.training.curves import plot_run
-from agents.training.run import prepare_run_dir, resume_stats_path, train
+from agents.training.run import check_start_model, prepare_run_dir, resume_stats_path, train
 from softarm_env.config import ConfigError
 
 DEFAULT_CONFIG = Path(__file__).resolve().parent / "configs" / "train" / "default.yaml"
@@ -62,12 +62,12 @@ def main(argv: list[str] | None = None) -> Path:
             check_model_file(args.resume)
         except ValueError as exc:
             raise SystemExit(f"--resume {args.resume!r}: {exc}") from None
-    for flag, model in (("--resume", args.resume), ("--init-from", args.init_from)):
-        if model is not None and cfg.normalize:
-            try:
-                resume_stats_path(model)
-            except FileNotFoundError as exc:
-                raise SystemExit(f"{flag}: {exc}") from None
+    try:
+        if args.resume is not None and cfg.normalize:
+            resume_stats_path(args.resume)
+        check_start_model(cfg)
+    except (FileNotFoundError, ValueError) as exc:
+        raise SystemExit(f"{'--resume' if args.resume else '--init-from'}: {exc}") from None
     try:
         prepare_run_dir(run_dir, args.overwrite, resume=args.resume is not None)
     except FileExistsError as exc:

@@ -18,7 +18,7 @@ baseline (b > 0 softer, down to the arm's minimum); "joint_position" and
 With controller.residual_reflex_gain k > 0 (residual mode, or absolute mode with a joint
 interface) the action has a last entry r:
 the torque command gains k max(r, 0) tau_ext / max torque, tau_ext the contact reflex's
-held external torque (softarm_env.control.reflex; r <= 0: no reflex, the baseline).
+held external torque (softarm_env.control.reflex; r <= 0: no reflex, the command as without it).
 """
 
 from __future__ import annotations

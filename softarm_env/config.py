@@ -392,8 +392,9 @@ class ControllerConfig(Settings):
     # the contact reflex: for
     # reflex_hold_s after each step with contact the torque gains this gain * max(r, 0) *
     # the felt external torque (the joint torques of the contact forces), so that the arm
-    # yields to what it touches (0: no such entry; r <= 0: the baseline). Gains near 1
-    # cancel the contact's resistance and go unstable (docs/training.md).
+    # yields to what it touches (0: no such entry; r <= 0: the command without the reflex).
+    # Gains near 1 cancel the contact's resistance and go unstable (docs/training.md; under
+    # absolute joint targets 1.0 strikes a clamped hand again and again, 0.5 settles).
     residual_reflex_gain: float = Field(0.0, ge=0.0, le=1.0)
     reflex_hold_s: float = Field(0.3, ge=0.0, le=10.0)
     # what the reflex and the contact latch feel: "contacts", the simulator's contact forces

@@ -369,12 +369,13 @@ def test_external_torque_balances_the_arm_at_rest_on_a_hand(make_env):
 
 
 def _absolute_reflex_env(make_env, reflex_gain):
-    """_reflex_env's clamped hand under absolute joint-target increments (the PD toward the
-    tracked target), with the reflex entry at reflex_gain (0: a 3-entry action)."""
+    """_reflex_env's clamped hand under absolute joint-target increments at 20 Hz (the PD toward
+    the tracked target, as in SoftArmHRCAbsolute-v0), with the reflex entry at reflex_gain (0: a
+    3-entry action)."""
     cfg = merge(
         scenario_config("hand_clamp", [0.0, 0.6, 0.0], [0.0, -0.2, 0.0], 2.0, "absolute", True, "none", "cf_vsta"),
         {
-            "controller": {"action_interface": "joint_delta", "residual_reflex_gain": reflex_gain},
+            "controller": {"action_interface": "joint_delta", "decision_steps": 5, "residual_reflex_gain": reflex_gain},
             "observation": {"info_level": "full", "tracked_target_error": True},
         },
     )
@@ -383,9 +384,10 @@ def _absolute_reflex_env(make_env, reflex_gain):
 
 def test_reflex_entry_under_absolute_joint_increments_yields_and_is_off_at_zero(make_env):
     """Absolute joint_delta with the reflex entry: the baseline fills it with 0 and runs the
-    3-entry env's episode step for step; the increments toward the target with r = 1 press
-    less on the clamped hand, each step's torque command the PD's plus gain * the held torque."""
-    plain, reflexive = _absolute_reflex_env(make_env, 0.0), _absolute_reflex_env(make_env, 0.3)
+    3-entry env's episode step for step; the increments toward the target with r = 1 at the
+    pilot's gain 0.5 settle on the clamped hand (at 1.0 they strike it again and again) and
+    press less."""
+    plain, reflexive = _absolute_reflex_env(make_env, 0.0), _absolute_reflex_env(make_env, 0.5)
     assert plain.action_space.shape == (3,) and reflexive.action_space.shape == (4,)
     a, b = _episode(plain), _episode(reflexive)
     assert a[-1][1]["peak_contact_force_n"] > 3  # the PD presses the arm on the hand
@@ -402,9 +404,10 @@ def test_reflex_entry_under_absolute_joint_increments_yields_and_is_off_at_zero(
         forces.append(info["peak_contact_force_n"])
         if terminated or truncated:
             break
-    assert yielded > 10
-    # at rest the reflex cancels 0.3 of the contact torque: 1 / 1.3 = 0.77 of the force
-    assert 0.7 < forces[-1] / a[-1][1]["peak_contact_force_n"] < 0.85
+    assert yielded > 5
+    assert np.ptp(forces[-10:]) < 0.1  # settled: no repeated strikes over the last 0.5 s
+    # at rest the reflex cancels 0.5 of the contact torque: 1 / 1.5 = 0.67 of the force
+    assert 0.6 < forces[-1] / a[-1][1]["peak_contact_force_n"] < 0.75
 
 
 def test_the_latch_hands_back_to_the_baseline_without_the_reflex(make_env):

@@ -1,6 +1,7 @@
 """Training end to end with a tiny budget: config -> model file -> held-out evaluation
 table, resume from a checkpoint, and the CLI's refusals."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -358,3 +359,30 @@ def test_usable_cores_follow_a_schedulers_omp_num_threads(monkeypatch):
     assert threads_beside(0) == 1
     monkeypatch.setenv("OMP_NUM_THREADS", "not a number")  # ignored
     assert usable_cores() >= 1
+
+
+def test_a_run_started_from_a_model_records_it_and_keeps_it_on_resume(tmp_path):
+    """train.py --init-from: the run starts from the model's networks (warm_start.json), its
+    train.yaml names the model also after a resume; --init-from with --resume, or a model whose
+    statistics the config would not use, is refused before any folder is made."""
+    import yaml
+
+    import train as train_script
+    from agents.training.run import check_start_model
+
+    start = tmp_path / "start"
+    prepare_run_dir(start, overwrite=False, resume=False)
+    train(tiny(total_timesteps=64, eval_freq_steps=10_000), start)
+    model = start / "final_model.zip"
+    run = tmp_path / "run"
+    prepare_run_dir(run, overwrite=False, resume=False)
+    train(tiny(warm_start={"model": str(model)}), run)
+    assert json.loads((run / "warm_start.json").read_text())["action_entries"] == [6, 6]
+    checkpoint = run / "checkpoints" / "model_64_steps.zip"
+    train(tiny(total_timesteps=192), run, resume=checkpoint)
+    assert yaml.safe_load((run / "train.yaml").read_text())["warm_start"]["model"] == str(model)
+    with pytest.raises(SystemExit, match="give one"):
+        train_script.main(["--init-from", str(model), "--resume", str(checkpoint), "--out", str(tmp_path / "x")])
+    with pytest.raises(ValueError, match="normalize: false"):
+        check_start_model(tiny(normalize=False, warm_start={"model": str(model)}))
+    assert not (tmp_path / "x").exists()

@@ -389,6 +389,17 @@ class Countdown4(Countdown):
     action_space = gym.spaces.Box(-1, 1, (4,), np.float32)
 
 
+class WideCountdown4(Countdown4):
+    observation_space = gym.spaces.Box(-10, 10, (3,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        return np.zeros(3, np.float32), {}
+
+    def step(self, action):
+        obs, *rest = super().step(action)
+        return np.append(obs, 0.0).astype(np.float32), *rest
+
+
 def test_a_run_starts_from_a_saved_models_networks_with_a_new_action_entry_at_zero(tmp_path, one_torch_thread):
     """warm_start.model: a PPO with one more action entry starts as the saved model (its
     actions on the old entries, its value, its log-std, its VecNormalize statistics), the
@@ -408,7 +419,8 @@ def test_a_run_starts_from_a_saved_models_networks_with_a_new_action_entry_at_ze
     vec = VecNormalize(DummyVecEnv([Countdown4]))
     cfg = load_train_config(None, {"algo": "ppo", "ppo": {**small, "log_std_init": 0.0}})
     new = build_model(cfg, vec, tmp_path, gamma=0.9)
-    summary = start_from_model(new, vec, tmp_path / "old.zip", tmp_path / "old_vecnormalize.pkl")
+    stats = tmp_path / "old_vecnormalize.pkl"
+    summary = start_from_model(new, vec, tmp_path / "old.zip", stats, n_main=3)  # 3 increments, then the reflex
     assert summary["action_entries"] == [3, 4]
     np.testing.assert_array_equal(vec.obs_rms.mean, old_vec.obs_rms.mean)
     obs = np.array([[0.0, 1.0], [2.0, 1.0], [3.0, 1.0]], np.float32)
@@ -422,10 +434,22 @@ def test_a_run_starts_from_a_saved_models_networks_with_a_new_action_entry_at_ze
         log_std = new.policy.log_std.numpy()
     np.testing.assert_array_equal(log_std[:3], old.policy.log_std.detach().numpy())
     assert log_std[3] == 0.0 and np.any(log_std[:3] != -1.0)  # the saved model's trained noise kept
-    other = build_model(cfg, VecNormalize(DummyVecEnv([Countdown])), tmp_path, gamma=0.9)  # 6 entries: fine
-    start_from_model(other, other.get_env(), tmp_path / "old.zip", tmp_path / "old_vecnormalize.pkl")
-    with pytest.raises(ValueError, match=r"net_arch|mlp_extractor|shape"):
+    with pytest.raises(ValueError, match="3 action entries"):  # only the reflex entry may be new
+        start_from_model(new, vec, tmp_path / "old.zip", stats)
+    six = VecNormalize(DummyVecEnv([Countdown]))
+    with pytest.raises(ValueError, match="3 action entries; this env's are .* and 6"):  # 3 targets are not 6 commands
+        start_from_model(build_model(cfg, six, tmp_path, gamma=0.9), six, tmp_path / "old.zip", stats, n_main=6)
+    with pytest.raises(ValueError, match=r"mlp_extractor.* has shape"):
         wide = build_model(load_train_config(None, {"algo": "ppo", "ppo": {**small, "net_arch": [8]}}), vec, tmp_path, 0.9)
-        start_from_model(wide, vec, tmp_path / "old.zip", tmp_path / "old_vecnormalize.pkl")
+        start_from_model(wide, vec, tmp_path / "old.zip", stats, n_main=3)
+    wider = VecNormalize(DummyVecEnv([WideCountdown4]))
+    with pytest.raises(ValueError, match=r"observation \(2,\).*this env's are \(3,\)"):
+        start_from_model(build_model(cfg, wider, tmp_path, gamma=0.9), wider, tmp_path / "old.zip", stats, n_main=3)
+    sac = build_model(
+        load_train_config(None, {"algo": "sac", "sac": {"net_arch": [16], "buffer_size": 1000}}), old_vec, tmp_path, 0.9
+    )
+    sac.save(tmp_path / "sac.zip")
+    with pytest.raises(ValueError, match="is a sac model"):
+        start_from_model(new, vec, tmp_path / "sac.zip", stats, n_main=3)
     with pytest.raises(ValueError, match="needs algo 'ppo'"):
         load_train_config(None, {"algo": "sac", "warm_start": {"model": "old.zip"}})

@@ -86,7 +86,7 @@ class BaselinePolicy:
         self.name = f"{c.cforce.variant}+{c.stiffness.policy}[{c.stiffness.min_fraction:g}-{c.stiffness.max_fraction:g}]"
 
     def action(self, observation: Any) -> np.ndarray:
-        """The action(s) (..., 6 or 7) for observation(s) (..., D) or a Dict observation."""
+        """The action(s) (..., the env's entries) for observation(s) (..., D) or a Dict observation."""
         state = np.asarray(observation["state"] if isinstance(observation, dict) else observation)
         if self.action_mode == "residual":
             return np.zeros(state.shape[:-1] + (self.n_actions,), dtype=np.float32)

@@ -27,7 +27,7 @@ __all__ = ["NormalizedPolicy", "RandomPolicy", "check_model_fits", "load_model",
 
 
 class RandomPolicy:
-    """Uniform random actions in [-1, 1]^n (seeded; n = 6, or 7 with the reflex entry)."""
+    """Uniform random actions in [-1, 1]^n (seeded; n the env's action entries)."""
 
     def __init__(self, seed: int = 0, n_actions: int = 6) -> None:
         self.rng, self.n_actions = np.random.default_rng(seed), n_actions
@@ -84,7 +84,7 @@ def check_model_fits(spec: str, model, env_cfg: EnvConfig) -> None:
     if tuple(model.action_space.shape) != actions:
         raise SystemExit(
             f"--policy {spec!r}: its action has shape {tuple(model.action_space.shape)}, the env's {actions} "
-            "(controller.residual_reflex_gain > 0 adds a 7th entry); give the model's own env with --env-config"
+            "(controller.residual_reflex_gain > 0 adds the reflex entry, last); give the model's own env with --env-config"
         )
     if env_cfg.observation.include_depth_image:
         return

@@ -50,8 +50,9 @@ class SACParams(Settings):
     buffer_size: int = Field(200_000, ge=1000)
     batch_size: int = Field(256, ge=8)
     learning_starts: int = Field(2000, ge=0)
-    # an update of gradient_steps every train_freq decisions (SB3's defaults 1 and 1); at 100 Hz a
-    # train_freq of 5 gives the 20 Hz variants' number of updates per control step
+    # an update of gradient_steps every train_freq steps of the VecEnv (decisions with one env;
+    # SB3's defaults 1 and 1); at 100 Hz a train_freq of 5 gives the 20 Hz variants' number of
+    # updates per control step
     train_freq: int = Field(1, ge=1)
     gradient_steps: int = Field(1, ge=1)
     gamma: float = Field(0.99, gt=0.0, le=1.0)

@@ -26,6 +26,7 @@ from agents.evaluation.episodes import cases, evaluate, means, paired_difference
 from agents.policies.baselines import BaselinePolicy
 from agents.policies.cores import set_torch_threads, threads_beside
 from agents.policies.loading import NormalizedPolicy, algorithm_class, stats_path
+from softarm_env.action import INTERFACE_SIZES
 from softarm_env.config import EnvConfig, config_to_dict
 from softarm_env.files import save_atomically, write_text_atomically
 
@@ -392,6 +393,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
 
     gamma = cfg.gamma(cfg.env_config_model())
     settings = resume_settings(cfg, gamma, resume) if resume is not None else {}  # refuses before anything is written
+    if resume is not None:
+        cfg = started_from(cfg, run_dir)
+    check_start_model(cfg)
     env_cfg = write_run_configs(cfg, run_dir)
     threads_before = set_torch_threads(learner_threads(cfg))  # restored at the end
     lagrangian, state = cfg.lagrangian, run_dir / "lagrangian.json"
@@ -417,7 +421,8 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
             model = build_model(cfg, vec, run_dir, gamma)
             if cfg.warm_start.model:
                 stats = resume_stats_path(cfg.warm_start.model) if cfg.normalize else None
-                summary = start_from_model(model, vec, cfg.warm_start.model, stats)
+                n_main = INTERFACE_SIZES[env_cfg.controller.action_interface]
+                summary = start_from_model(model, vec, cfg.warm_start.model, stats, n_main)
                 write_text_atomically(run_dir / "warm_start.json", json.dumps(summary, indent=1))
                 print(f"networks from {cfg.warm_start.model}: {summary}")
             if cfg.warm_start.teacher:
@@ -455,6 +460,33 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
         vec.close()
         set_torch_threads(threads_before)
     return final
+
+
+def check_start_model(cfg: TrainConfig) -> None:
+    """ValueError unless cfg's warm_start.model (if any) has the statistics its normalize
+    asks for: VecNormalize's beside it with normalize: true, none with false."""
+    model = cfg.warm_start.model
+    if not model:
+        return
+    if cfg.normalize:
+        resume_stats_path(model)  # FileNotFoundError naming the files looked for
+    elif stats_path(model).is_file():
+        raise ValueError(
+            f"warm_start.model {model} was trained on VecNormalize statistics ({stats_path(model)}); "
+            "this config has normalize: false"
+        )
+
+
+def started_from(cfg: TrainConfig, run_dir: Path) -> TrainConfig:
+    """cfg with the warm_start.model that run_dir's train.yaml records, so that a resumed run
+    still says which model its networks started from."""
+    import yaml
+
+    saved = run_dir / "train.yaml"
+    if cfg.warm_start.model or not saved.is_file():
+        return cfg
+    model = ((yaml.safe_load(saved.read_text()) or {}).get("warm_start") or {}).get("model", "")
+    return cfg.model_copy(update={"warm_start": cfg.warm_start.model_copy(update={"model": model})}) if model else cfg
 
 
 def write_run_configs(cfg: TrainConfig, run_dir: Path) -> EnvConfig:

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydantic import Field
 
-from agents.policies.loading import load_policy
+from agents.policies.loading import load_policy, saved_algorithm
 from softarm_env.config import EnvConfig, Settings, config_to_dict
 
 
@@ -410,22 +410,31 @@ def warm_start_off_policy(model, vec, env_cfg: EnvConfig, params: WarmStartParam
 ACTION_ROWS = ("action_net.weight", "action_net.bias", "log_std")
 
 
-def start_from_model(model, vec, path, stats_path=None) -> dict:
+def start_from_model(model, vec, path, stats_path=None, n_main: int | None = None) -> dict:
     """model (a new PPO) with the networks of the saved PPO model at path, and with vec a
     VecNormalize the statistics at stats_path (the model's own): every parameter copied,
     but where model's action has more entries than the saved one's, the extra rows of the
-    action head (weight and bias 0: mean 0) and of log_std (model's own) are kept. ValueError,
-    naming the parameter, for another observation, network or fewer action entries."""
+    action head (weight and bias 0: mean 0) and of log_std (model's own; gSDE's: its extra
+    columns) are kept. n_main: the env interface's entries before the reflex entry, which a
+    saved model must have all of (only the reflex entry may be new). ValueError, naming it,
+    for another algorithm, observation (shape or bounds), network or action layout."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
+    if (algo := saved_algorithm(path)) != "ppo":
+        raise ValueError(f"warm_start.model {path!s} is a {algo} model; a PPO run starts from a PPO model")
     saved = PPO.load(path, device="cpu")
     n_saved, n_new = saved.action_space.shape[0], model.action_space.shape[0]
-    if saved.observation_space.shape != model.observation_space.shape or n_new < n_saved:
+    theirs, ours = saved.observation_space, model.observation_space
+    same_obs = theirs.shape == ours.shape and np.allclose(theirs.low, ours.low) and np.allclose(theirs.high, ours.high)
+    allowed = (n_new,) if n_main is None else (n_new, n_main)
+    if not same_obs or n_saved not in allowed or n_saved > n_new:
         raise ValueError(
-            f"warm_start.model {path!s}: observation {saved.observation_space.shape}, {n_saved} action entries; "
-            f"this env's are {model.observation_space.shape} and {n_new} (the same observation, at least as many actions)"
+            f"warm_start.model {path!s}: observation {theirs.shape}, {n_saved} action entries; this env's are "
+            f"{ours.shape} and {n_new} (the same observation and bounds; the same actions, or all but the reflex entry)"
         )
+    if saved.use_sde != model.use_sde:
+        raise ValueError(f"warm_start.model {path!s}: use_sde {saved.use_sde}, the config's {model.use_sde}")
     old, new = saved.policy.state_dict(), model.policy.state_dict()
     if set(old) != set(new):
         raise ValueError(f"warm_start.model {path!s}: its policy's parameters {sorted(set(old) ^ set(new))} differ")
@@ -433,6 +442,8 @@ def start_from_model(model, vec, path, stats_path=None) -> dict:
         w = old[key]
         if w.shape == value.shape:
             new[key] = w.clone()
+        elif key == "log_std" and model.use_sde and w.shape == (value.shape[0], n_saved):
+            value[:, :n_saved] = w  # gSDE: (features, actions)
         elif key in ACTION_ROWS and w.shape[1:] == value.shape[1:] and w.shape[0] == n_saved:
             if key != "log_std":
                 value[n_saved:] = 0.0
