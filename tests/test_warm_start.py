@@ -434,6 +434,11 @@ def test_a_run_starts_from_a_saved_models_networks_with_a_new_action_entry_at_ze
         log_std = new.policy.log_std.numpy()
     np.testing.assert_array_equal(log_std[:3], old.policy.log_std.detach().numpy())
     assert log_std[3] == 0.0 and np.any(log_std[:3] != -1.0)  # the saved model's trained noise kept
+    on = build_model(cfg, vec, tmp_path, gamma=0.9)
+    start_from_model(on, vec, tmp_path / "old.zip", stats, n_main=3, new_entry_mean=1.0)  # the new entry starts on
+    a_on, _ = on.predict(obs, deterministic=True)
+    np.testing.assert_allclose(a_on[:, :3], a_old, atol=1e-6)
+    np.testing.assert_array_equal(a_on[:, 3], 1.0)
     with pytest.raises(ValueError, match="3 action entries"):  # only the reflex entry may be new
         start_from_model(new, vec, tmp_path / "old.zip", stats)
     six = VecNormalize(DummyVecEnv([Countdown]))

@@ -422,7 +422,7 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
             if cfg.warm_start.model:
                 stats = resume_stats_path(cfg.warm_start.model) if cfg.normalize else None
                 n_main = INTERFACE_SIZES[env_cfg.controller.action_interface]
-                summary = start_from_model(model, vec, cfg.warm_start.model, stats, n_main)
+                summary = start_from_model(model, vec, cfg.warm_start.model, stats, n_main, cfg.warm_start.new_entry_mean)
                 write_text_atomically(run_dir / "warm_start.json", json.dumps(summary, indent=1))
                 print(f"networks from {cfg.warm_start.model}: {summary}")
             if cfg.warm_start.teacher:

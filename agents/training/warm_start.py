@@ -29,9 +29,9 @@ buffer; DAgger rounds are PPO's only.
 
 `model` instead starts a PPO run from a saved PPO model's networks (`start_from_model`): the
 same observation, the same network, and the same action entries first; entries the saved
-model lacks (appended last, such as the reflex entry) start at mean 0 with the config's
-log_std_init, so the deterministic policy is the saved one wherever a 0 entry is what it did
-before. Its VecNormalize statistics come with it. A run so started counts its own timesteps.
+model lacks (appended last, such as the reflex entry) start at mean `new_entry_mean` (0: the
+deterministic policy is the saved one wherever a 0 entry is what it did before) with the
+config's log_std_init. Its VecNormalize statistics come with it. A run so started counts its own timesteps.
 """
 
 from __future__ import annotations
@@ -61,6 +61,8 @@ class WarmStartParams(Settings):
     # PPO only, instead of a teacher: a saved PPO model (.zip) whose networks the run starts from
     # (see start_from_model); "" = none
     model: str = ""
+    # the mean (before clipping to [-1, 1]) of the action entries the saved model lacks
+    new_entry_mean: float = Field(0.0, ge=-1.0, le=1.0)
 
 
 @dataclass
@@ -410,11 +412,11 @@ def warm_start_off_policy(model, vec, env_cfg: EnvConfig, params: WarmStartParam
 ACTION_ROWS = ("action_net.weight", "action_net.bias", "log_std")
 
 
-def start_from_model(model, vec, path, stats_path=None, n_main: int | None = None) -> dict:
+def start_from_model(model, vec, path, stats_path=None, n_main: int | None = None, new_entry_mean: float = 0.0) -> dict:
     """model (a new PPO) with the networks of the saved PPO model at path, and with vec a
     VecNormalize the statistics at stats_path (the model's own): every parameter copied,
     but where model's action has more entries than the saved one's, the extra rows of the
-    action head (weight and bias 0: mean 0) and of log_std (model's own; gSDE's: its extra
+    action head (weight 0, bias new_entry_mean: that mean everywhere) and of log_std (model's own; gSDE's: its extra
     columns) are kept. n_main: the env interface's entries before the reflex entry, which a
     saved model must have all of (only the reflex entry may be new). ValueError, naming it,
     for another algorithm, observation (shape or bounds), network or action layout."""
@@ -446,7 +448,7 @@ def start_from_model(model, vec, path, stats_path=None, n_main: int | None = Non
             value[:, :n_saved] = w  # gSDE: (features, actions)
         elif key in ACTION_ROWS and w.shape[1:] == value.shape[1:] and w.shape[0] == n_saved:
             if key != "log_std":
-                value[n_saved:] = 0.0
+                value[n_saved:] = new_entry_mean if key == "action_net.bias" else 0.0
             value[:n_saved] = w
         else:
             raise ValueError(f"warm_start.model {path!s}: {key} has shape {tuple(w.shape)}, this network {tuple(value.shape)}")
@@ -459,5 +461,6 @@ def start_from_model(model, vec, path, stats_path=None, n_main: int | None = Non
     return {
         "model": str(path),
         "action_entries": [n_saved, n_new],
+        "new_entry_mean": new_entry_mean,
         "vecnormalize": None if stats_path is None else str(stats_path),
     }
