@@ -4,3 +4,5 @@ base: residual.yaml
 algo: sac
 sac:
   initial_log_std: -1.5
+# (hyperparams/sac.yml's SoftArmHRC-v0 entry is residual.yaml's SAC with SB3's starting noise: RL Zoo
+# has no setting for the actor's starting log-std, as for the Reach rows)
