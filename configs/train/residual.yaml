@@ -13,7 +13,7 @@ eval_per_named: 3
 checkpoint_freq_steps: 50000
 # SAC and TQC (`algo: sac` / `tqc`; reach.yaml's sections): an update every 5 decisions, the 20 Hz
 # variants' number of updates per control step (one per decision at 100 Hz, 300k updates, would
-# take about 2 h more on one core here: 19 ms per update of the 256x256 networks, measured alone)
+# take about 1.6 h of updates alone on one core here: 19 ms per update of the 256x256 networks)
 sac: &off_policy
   train_freq: 5
 tqc: *off_policy
