@@ -25,6 +25,7 @@ import yaml
 from annotated_types import Ge, Le
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from .action import has_reflex_entry
 from .names import (
     BODY_PART_NAMES,
     JOINT_INTERFACES,
@@ -428,7 +429,9 @@ class ControllerConfig(Settings):
                 f"residual_torque 'cforce_gain' acts on the baseline's C-force and needs action_mode 'residual', "
                 f"not {self.action_mode!r}"
             )
-        if self.residual_reflex_gain > 0 and self.action_mode != "residual" and self.action_interface not in JOINT_INTERFACES:
+        if self.residual_reflex_gain > 0 and not has_reflex_entry(
+            self.action_mode, self.residual_reflex_gain, self.action_interface
+        ):
             raise ValueError(
                 f"residual_reflex_gain {self.residual_reflex_gain} adds an action entry and needs action_mode 'residual' "
                 f"or a joint action_interface {list(JOINT_INTERFACES)}, not {self.action_mode!r} with "

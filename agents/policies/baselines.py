@@ -98,8 +98,9 @@ class BaselinePolicy:
             action = np.clip(error / self.delta_max_rad, -1.0, 1.0)
         else:
             return state[..., self.base_slice].astype(np.float32)
-        reflex = np.zeros(action.shape[:-1] + (self.n_actions - action.shape[-1],))  # no reflex
-        return np.concatenate([action, reflex], axis=-1).astype(np.float32)
+        if self.n_actions > action.shape[-1]:  # the reflex entry, off
+            action = np.concatenate([action, np.zeros(action.shape[:-1] + (1,))], axis=-1)
+        return action.astype(np.float32)
 
     def predict(
         self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True

@@ -393,9 +393,10 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
 
     gamma = cfg.gamma(cfg.env_config_model())
     settings = resume_settings(cfg, gamma, resume) if resume is not None else {}  # refuses before anything is written
+    # a resumed run keeps the model it started from on record (not re-read: it may be gone)
+    start_stats = check_start_model(cfg) if resume is None else None
     if resume is not None:
         cfg = started_from(cfg, run_dir)
-    check_start_model(cfg)
     env_cfg = write_run_configs(cfg, run_dir)
     threads_before = set_torch_threads(learner_threads(cfg))  # restored at the end
     lagrangian, state = cfg.lagrangian, run_dir / "lagrangian.json"
@@ -420,9 +421,10 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
         else:
             model = build_model(cfg, vec, run_dir, gamma)
             if cfg.warm_start.model:
-                stats = resume_stats_path(cfg.warm_start.model) if cfg.normalize else None
                 n_main = INTERFACE_SIZES[env_cfg.controller.action_interface]
-                summary = start_from_model(model, vec, cfg.warm_start.model, stats, n_main, cfg.warm_start.new_entry_mean)
+                summary = start_from_model(
+                    model, vec, cfg.warm_start.model, start_stats, n_main, cfg.warm_start.new_entry_mean
+                )
                 write_text_atomically(run_dir / "warm_start.json", json.dumps(summary, indent=1))
                 print(f"networks from {cfg.warm_start.model}: {summary}")
             if cfg.warm_start.teacher:
@@ -462,19 +464,21 @@ def train(cfg: TrainConfig, run_dir: Path, resume: str | os.PathLike | None = No
     return final
 
 
-def check_start_model(cfg: TrainConfig) -> None:
-    """ValueError unless cfg's warm_start.model (if any) has the statistics its normalize
-    asks for: VecNormalize's beside it with normalize: true, none with false."""
+def check_start_model(cfg: TrainConfig) -> Path | None:
+    """The VecNormalize statistics of cfg's warm_start.model (None without normalize or a
+    model); ValueError unless it has those its normalize asks for: VecNormalize's beside it
+    with normalize: true (FileNotFoundError naming the files looked for), none with false."""
     model = cfg.warm_start.model
     if not model:
-        return
+        return None
     if cfg.normalize:
-        resume_stats_path(model)  # FileNotFoundError naming the files looked for
-    elif stats_path(model).is_file():
+        return resume_stats_path(model)
+    if stats_path(model).is_file():
         raise ValueError(
             f"warm_start.model {model} was trained on VecNormalize statistics ({stats_path(model)}); "
             "this config has normalize: false"
         )
+    return None
 
 
 def started_from(cfg: TrainConfig, run_dir: Path) -> TrainConfig:

@@ -430,13 +430,15 @@ def start_from_model(model, vec, path, stats_path=None, n_main: int | None = Non
     theirs, ours = saved.observation_space, model.observation_space
     same_obs = theirs.shape == ours.shape and np.allclose(theirs.low, ours.low) and np.allclose(theirs.high, ours.high)
     allowed = (n_new,) if n_main is None else (n_new, n_main)
-    if not same_obs or n_saved not in allowed or n_saved > n_new:
+    if not same_obs or n_saved not in allowed:
         raise ValueError(
             f"warm_start.model {path!s}: observation {theirs.shape}, {n_saved} action entries; this env's are "
             f"{ours.shape} and {n_new} (the same observation and bounds; the same actions, or all but the reflex entry)"
         )
     if saved.use_sde != model.use_sde:
         raise ValueError(f"warm_start.model {path!s}: use_sde {saved.use_sde}, the config's {model.use_sde}")
+    if isinstance(vec, VecNormalize) != (stats_path is not None):
+        raise ValueError(f"warm_start.model {path!s}: VecNormalize statistics {stats_path} for a VecEnv {type(vec).__name__}")
     old, new = saved.policy.state_dict(), model.policy.state_dict()
     if set(old) != set(new):
         raise ValueError(f"warm_start.model {path!s}: its policy's parameters {sorted(set(old) ^ set(new))} differ")
@@ -453,8 +455,6 @@ def start_from_model(model, vec, path, stats_path=None, n_main: int | None = Non
         else:
             raise ValueError(f"warm_start.model {path!s}: {key} has shape {tuple(w.shape)}, this network {tuple(value.shape)}")
     model.policy.load_state_dict(new)
-    if isinstance(vec, VecNormalize) != (stats_path is not None):
-        raise ValueError(f"warm_start.model {path!s}: VecNormalize statistics {stats_path} for a VecEnv {type(vec).__name__}")
     if stats_path is not None:
         loaded = VecNormalize.load(str(stats_path), vec.venv)
         vec.obs_rms, vec.ret_rms = loaded.obs_rms, loaded.ret_rms
